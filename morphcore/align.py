@@ -1,0 +1,151 @@
+"""Cyclic start-shift search for corresponding closed polygons (SPEC 3, --align).
+
+Both searches run in O(n log n) through FFT cross-correlation.
+
+Angle criterion (the work of (5.6) extended over shifts delta)::
+
+    cost(delta, k) = sum_j w_j (phi1_{j+delta} + 2 pi k - phi0_j)^2
+
+with the wrap phi1_{j+n} = phi1_j + 2 pi tau1 (the edge angles of a closed
+curve of turning number tau1 grow by 2 pi tau1 per lap). Writing
+c = 2 pi tau1, g_m = phi1_m - (c/n) m (a periodic sequence) and
+h_j = phi0_j - (c/n) j, the index m = (j + delta) mod n satisfies
+j + delta - m = n [j + delta >= n], so
+
+    phi1_{j+delta} (with wrap) = g_m + (c/n)(j + delta)
+
+and the cost becomes sum_j w_j (g_{j+delta mod n} - h_j + beta)^2 with the scalar
+beta = (c/n) delta + 2 pi k. Its three delta-dependent sums are circular
+cross-correlations of (w, g^2), (w h, g) and (w, g); the best integer k for a
+shift is the rounding of the unconstrained optimum (the cost is a convex
+parabola in k).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["best_cyclic_shift", "best_cyclic_shift_position", "shift_cost"]
+
+#: Candidates from the FFT ranking that are re-scored exactly (guards FFT rounding).
+_RESCORE = 8
+
+
+def _corr(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Circular cross-correlation r[d] = sum_j a_j b_{(j+d) mod n} (real inputs)."""
+    n = len(a)
+    return np.fft.irfft(np.conj(np.fft.rfft(a)) * np.fft.rfft(b), n)
+
+
+def shift_cost(phi0, phi1, tau1: int, shift: int, k: int, w=None) -> float:
+    """The angle cost of one (shift, k), computed directly in O(n)."""
+    phi0 = np.asarray(phi0, dtype=np.float64)
+    phi1 = np.asarray(phi1, dtype=np.float64)
+    n = len(phi0)
+    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
+    idx = np.arange(n) + shift
+    wraps = idx // n  # how many laps past the end: each adds 2 pi tau1
+    psi = phi1[idx % n] + 2 * np.pi * tau1 * wraps
+    return float(np.sum(w * (psi + 2 * np.pi * k - phi0) ** 2))
+
+
+def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
+    """Shift delta and integer k minimising the angle work between two polygons.
+
+    Parameters
+    ----------
+    phi0, phi1 : (n,) array_like
+        Unwrapped edge angles (``morphcore.polygon.edge_angles``) of source and
+        target, same n.
+    tau1 : int
+        Turning number of the target (gives the wrap phi1_{j+n} = phi1_j + 2 pi tau1).
+    w : (n,) array_like, optional
+        Weights per source edge j (default all ones).
+
+    Returns
+    -------
+    shift : int
+        delta in [0, n): the target's edge ``shift`` should correspond to edge 0.
+    k : int
+        The multiple of 2 pi added to the shifted target's angles.
+    cost : float
+        sum_j w_j (phi1_{j+delta} + 2 pi k - phi0_j)^2 at the optimum.
+
+    Examples
+    --------
+    >>> phi = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+    >>> best_cyclic_shift(phi, np.roll(phi, 3), 1)[0]
+    5
+    """
+    phi0 = np.asarray(phi0, dtype=np.float64)
+    phi1 = np.asarray(phi1, dtype=np.float64)
+    n = len(phi0)
+    if phi1.shape != phi0.shape or n == 0:
+        raise ValueError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
+    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
+    c = 2 * np.pi * tau1
+    j = np.arange(n)
+    g = phi1 - (c / n) * j  # periodic part of phi1
+    h = phi0 - (c / n) * j
+    # Centre g and h to keep the correlations well conditioned; constants move into beta.
+    g0, h0 = g.mean(), h.mean()
+    g, h = g - g0, h - h0
+    W = w.sum()
+    A = _corr(w, g * g)  # sum_j w_j g_m^2
+    B = _corr(w * h, g)  # sum_j w_j h_j g_m
+    C = _corr(w, g)  # sum_j w_j g_m
+    Swh, Swhh = float(np.sum(w * h)), float(np.sum(w * h * h))
+    D = C - Swh  # sum_j w_j (g_m - h_j)
+    # beta = (c/n) delta + 2 pi k + (g0 - h0); best real beta = -D / W; k rounds it.
+    delta = np.arange(n)
+    base = (c / n) * delta + (g0 - h0)
+    k = np.rint((-D / W - base) / (2 * np.pi))
+    beta = base + 2 * np.pi * k
+    cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
+    order = np.argsort(cost)[: min(_RESCORE, n)]
+    best = None
+    for d in order:
+        kk = int(k[d])
+        exact = shift_cost(phi0, phi1, tau1, int(d), kk, w)
+        # k's neighbours too: rounding of an FFT-noisy optimum can be off by one.
+        for k2 in (kk - 1, kk + 1):
+            e2 = shift_cost(phi0, phi1, tau1, int(d), k2, w)
+            if e2 < exact:
+                exact, kk = e2, k2
+        if best is None or exact < best[2]:
+            best = (int(d), kk, exact)
+    return best  # type: ignore[return-value]
+
+
+def best_cyclic_shift_position(P0, P1) -> tuple[int, float]:
+    """Shift delta minimising sum_j |p1_{j+delta} - p0_j|^2 after centring both.
+
+    Parameters
+    ----------
+    P0, P1 : (n, 2) array_like
+
+    Returns
+    -------
+    shift : int
+        Target vertex ``shift`` corresponds to source vertex 0.
+    cost : float
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> best_cyclic_shift_position(sq, np.roll(sq, -1, axis=0))[0]
+    3
+    """
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    if P0.shape != P1.shape:
+        raise ValueError(f"P0 and P1 should have the same shape, not {P0.shape} and {P1.shape}")
+    n = len(P0)
+    z0 = (P0[:, 0] - P0[:, 0].mean()) + 1j * (P0[:, 1] - P0[:, 1].mean())
+    z1 = (P1[:, 0] - P1[:, 0].mean()) + 1j * (P1[:, 1] - P1[:, 1].mean())
+    # sum_j |z1_{j+d} - z0_j|^2 = |z0|^2 + |z1|^2 - 2 Re sum_j conj(z0_j) z1_{j+d}
+    r = np.fft.ifft(np.conj(np.fft.fft(z0)) * np.fft.fft(z1))
+    cost = np.sum(np.abs(z0) ** 2) + np.sum(np.abs(z1) ** 2) - 2 * r.real
+    d = int(np.argmin(cost))
+    exact = float(np.sum(np.abs(np.roll(z1, -d) - z0) ** 2))
+    return d, exact

@@ -1,0 +1,426 @@
+"""The closing projection (5.1): the closed polygon nearest to the ideal one.
+
+Given ideal unit edge lengths a_j = Lbar_j > 0 and ideal edge angles phi_j, find
+
+    minimise   sum_j f(L_j; a_j),   f(L; a) = 1/2 (L^2/a - L - a + a^2/L)
+    subject to sum_j L_j e^{i phi_j} = 0   (the polygon closes)
+               sum_j L_j = 1               (unit perimeter).
+
+The dedicated solver works in the ratio x_j = L_j / a_j, where f(L; a) =
+a g(x) with g(x) = 1/2 (x^2 - x - 1 + 1/x): every unknown is near 1 whatever n is,
+so one tolerance fits every problem size. It is an infeasible-start Newton method
+on the KKT system
+
+    a_j (g'(x_j) + q_j . v) = 0,      sum_j a_j x_j q_j = b,
+
+with q_j = (cos phi_j, sin phi_j, 1) and b = (0, 0, 1). The Hessian of the
+objective is diagonal, h_j = a_j g''(x_j), so each Newton step needs only the 3x3
+Schur complement S = sum_j (a_j / g''_j) q_j q_j^T: O(n) work per iteration.
+All frames of a morph are solved together as one batch (leading axis = frame),
+in chunks small enough for the working arrays to stay in cache.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError, SolverError
+
+__all__ = [
+    "KKT_TOL",
+    "MAX_NEWTON_ITER",
+    "ClosingResult",
+    "close_lengths",
+    "newton_close",
+    "close_interpolated",
+]
+
+#: Newton stops when the relative KKT residual (primal and dual) is at most this.
+KKT_TOL = 1e-12
+#: Newton iterations allowed before a frame counts as unconverged.
+MAX_NEWTON_ITER = 60
+#: Fraction of the distance to the boundary x = 0 that one step may cover.
+_FRACTION_TO_BOUNDARY = 0.995
+#: Armijo-style sufficient decrease of the residual norm in the backtracking.
+_DECREASE = 1e-4
+#: With evenly spaced times, directions are rotated chunk to chunk and recomputed
+#: exactly every this many chunks (rounding grows by ~1e-16 per rotation).
+_REANCHOR = 16
+#: Number of float64 working values (frames x n) per chunk: about 1 MiB per array.
+_CHUNK_VALUES = 1 << 15
+
+
+@dataclass(frozen=True)
+class ClosingResult:
+    """Solution of a batch of closing problems.
+
+    Attributes
+    ----------
+    lengths : (T, n) array
+        Closed unit edge lengths L (sum 1 per frame).
+    iterations : (T,) int array
+        Newton iterations each frame needed (0 for a frame already optimal).
+    residual : (T,) array
+        Final relative KKT residual of each frame.
+    multipliers : (T, 3) array
+        Lagrange multipliers v, useful to warm-start a neighbouring problem.
+    edges : (T, n, 2) array or None
+        Edge vectors L_j (cos phi_j, sin phi_j), when asked for.
+    """
+
+    lengths: np.ndarray
+    iterations: np.ndarray
+    residual: np.ndarray
+    multipliers: np.ndarray
+    edges: np.ndarray | None = None
+
+
+def close_lengths(ideal_lengths, angles, *, solver: str = "newton", return_result: bool = False):
+    """Close polygons: the lengths L solving (5.1) for ideal lengths and angles.
+
+    Parameters
+    ----------
+    ideal_lengths : (n,) or (T, n) array_like
+        Ideal edge lengths, all > 0. They are scaled to sum to one per frame.
+    angles : same shape as ``ideal_lengths``
+        Ideal edge angles phi (radians).
+    solver : {"newton", "ecos"}
+        The dedicated batched Newton solver, or the cvxpy + ECOS SOCP reference.
+    return_result : bool
+        Return the full :class:`ClosingResult` (Newton only) instead of lengths.
+
+    Returns
+    -------
+    lengths : array of the input's shape
+        Strictly positive lengths summing to one, with sum L e^{i phi} = 0.
+
+    Raises
+    ------
+    SolverError
+        If a frame does not converge (the problem is infeasible or degenerate).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> L = close_lengths([0.3, 0.2, 0.3, 0.2], np.pi / 2 * np.arange(4))
+    >>> np.round(L, 6).tolist()
+    [0.25, 0.25, 0.25, 0.25]
+    """
+    a = np.asarray(ideal_lengths, dtype=np.float64)
+    phi = np.asarray(angles, dtype=np.float64)
+    if a.shape != phi.shape or a.ndim not in (1, 2):
+        raise InputError(
+            f"ideal lengths and angles should both have shape (n,) or (T, n), "
+            f"not {a.shape} and {phi.shape}"
+        )
+    single = a.ndim == 1
+    a2 = a[None, :] if single else a
+    phi2 = phi[None, :] if single else phi
+    if a2.shape[1] < 3:
+        raise InputError(f"a polygon needs at least 3 edges, not {a2.shape[1]}")
+    if not (np.all(np.isfinite(a2)) and np.all(np.isfinite(phi2))):
+        raise InputError("ideal lengths and angles must be finite numbers")
+    if np.any(a2 <= 0):
+        raise InputError("ideal lengths must all be positive")
+    a2 = a2 / a2.sum(axis=1, keepdims=True)
+    if solver == "newton":
+        res = newton_close(a2, phi2)
+        if return_result:
+            return res
+        L = res.lengths
+    elif solver == "ecos":
+        from .reference import ecos_close  # cvxpy is imported only here
+
+        L = np.stack([ecos_close(a2[f], phi2[f]) for f in range(a2.shape[0])])
+    else:
+        raise InputError(f"{solver!r} is not a valid solver, must be one of 'newton', 'ecos'")
+    return L[0] if single else L
+
+
+def newton_close(
+    a: np.ndarray,
+    phi: np.ndarray,
+    *,
+    x0: np.ndarray | None = None,
+    v0: np.ndarray | None = None,
+    tol: float = KKT_TOL,
+    max_iter: int = MAX_NEWTON_ITER,
+    times: np.ndarray | None = None,
+    warm_start: bool = True,
+) -> ClosingResult:
+    """Solve a batch of closing problems by infeasible-start Newton (see module doc).
+
+    ``a`` (T, n) must be positive with rows summing to one; ``phi`` (T, n).
+    ``x0``/``v0`` optionally start the first chunk (ratios L/a and multipliers).
+    With ``warm_start`` each later chunk starts from the last solution of the
+    chunk before it (the solution is smooth in t, Lemma 5.2); otherwise every
+    frame starts at the ideal curve x = 1, v = 0. ``times`` only serves error
+    messages. Raises :class:`SolverError` naming the first unconverged frame.
+    """
+    T, n = a.shape
+    L = np.empty_like(a)
+    iters = np.zeros(T, dtype=np.int64)
+    resid = np.zeros(T)
+    mult = np.zeros((T, 3))
+    chunk = max(1, min(T, _CHUNK_VALUES // n))
+    work = _Chunk(chunk, n)
+    x_start, v_start = x0, v0
+    for lo in range(0, T, chunk):
+        hi = min(T, lo + chunk)
+        m = work.load(a[lo:hi], phi[lo:hi])
+        x, v, it, r = _newton_chunk(work, m, x_start, v_start, tol, max_iter)
+        _raise_unconverged(r, it, None if times is None else times[lo:hi], tol)
+        np.multiply(a[lo:hi], x, out=L[lo:hi])
+        iters[lo:hi] = it
+        resid[lo:hi] = r
+        mult[lo:hi] = v
+        if warm_start:
+            x_start, v_start = x[-1].copy(), v[-1]
+    return ClosingResult(L, iters, resid, mult)
+
+
+def close_interpolated(
+    L0: np.ndarray,
+    L1: np.ndarray,
+    phi0: np.ndarray,
+    phi1: np.ndarray,
+    times: np.ndarray,
+    *,
+    warm_start: bool = True,
+    edges: bool = False,
+    tol: float = KKT_TOL,
+    max_iter: int = MAX_NEWTON_ITER,
+) -> ClosingResult:
+    """Close the ideal curves of a two-curve morph at every time in ``times``.
+
+    The ideal curve at t has lengths (1-t) L0 + t L1 and angles
+    (1-t) phi0 + t phi1 (Algorithm 1). Frames are grouped in chunks that stride
+    through time: chunk k holds frames k, k+K, k+2K, ... so that each frame of
+    chunk k+1 is the time neighbour of one frame of chunk k. With
+    ``warm_start`` every chunk after the second starts from an extrapolation of
+    the two chunks before it (x0 = x_{k-1}^2 / x_{k-2}, which stays positive;
+    v0 = 2 v_{k-1} - v_{k-2}). When the times are evenly spaced the directions of
+    chunk k+1 are those of chunk k rotated by dt (phi1 - phi0): one complex
+    multiplication instead of a cosine and a sine per entry, re-anchored
+    exactly every few chunks. With ``edges`` the result carries the edge
+    vectors, computed from the directions already at hand.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    T = times.shape[0]
+    n = L0.shape[0]
+    L = np.empty((T, n))
+    iters = np.zeros(T, dtype=np.int64)
+    resid = np.zeros(T)
+    mult = np.zeros((T, 3))
+    E = np.empty((T, n, 2)) if edges else None
+    if T == 0:
+        return ClosingResult(L, iters, resid, mult, E)
+    m = max(1, min(T, _CHUNK_VALUES // n))
+    K = -(-T // m)  # number of chunks
+    d = phi1 - phi0
+    dL = L1 - L0
+    steps = np.diff(times)
+    uniform = T > 1 and np.all(np.abs(steps - steps[0]) <= 1e-12 * max(1.0, abs(steps[0])))
+    if uniform:
+        cos_step, sin_step = np.cos(steps[0] * d), np.sin(steps[0] * d)
+    work = _Chunk(m, n)
+    a = np.empty((m, n))
+    prev = prev2 = None  # (x, v) of the last two chunks
+    rows_prev = 0
+    for k in range(K):
+        idx = np.arange(k, T, K)[:m]
+        rows = idx.size
+        tk = times[idx][:, None]
+        ak = a[:rows]
+        np.multiply(dL, tk, out=ak)
+        ak += L0
+        ak /= ak.sum(axis=1, keepdims=True)
+        work.a = ak
+        if uniform and k % _REANCHOR and rows <= rows_prev:
+            work.rotate(rows, cos_step, sin_step)
+        else:
+            work.load(ak, phi0 + tk * d)
+        rows_prev = rows
+        x0 = v0 = None
+        if warm_start and prev is not None:
+            if prev2 is None:
+                x0, v0 = prev[0][:rows], prev[1][:rows]
+            else:
+                x0 = prev[0][:rows] * (prev[0][:rows] / prev2[0][:rows])
+                v0 = 2.0 * prev[1][:rows] - prev2[1][:rows]
+        x, v, it, r = _newton_chunk(work, rows, x0, v0, tol, max_iter)
+        if x0 is not None and np.any(~(r <= tol)):
+            # A poor extrapolation: retry those frames from the ideal curve.
+            x, v, it2, r = _newton_chunk(work, rows, None, None, tol, max_iter)
+            it = it + it2
+        _raise_unconverged(r, it, times[idx], tol)
+        Lk = ak * x
+        L[idx] = Lk
+        if edges:
+            E[idx, :, 0] = Lk * work.c[:rows]
+            E[idx, :, 1] = Lk * work.s[:rows]
+        iters[idx] = it
+        resid[idx] = r
+        mult[idx] = v
+        prev2, prev = prev, (x.copy(), v)
+    return ClosingResult(L, iters, resid, mult, E)
+
+
+def _raise_unconverged(r, it, times, tol):
+    bad = np.flatnonzero(~(r <= tol))
+    if bad.size:
+        b = int(bad[0])
+        when = f"t = {times[b]:.6g}" if times is not None else f"frame {b}"
+        raise SolverError(
+            f"the closing solver did not converge at {when}: relative KKT residual "
+            f"{r[b]:.3g} after {it[b]} iterations (tolerance {tol:g})"
+        )
+
+
+class _Chunk:
+    """Preallocated working arrays for one chunk of frames.
+
+    Every n-sized array of the iteration lives here and is reused in place:
+    allocating fresh arrays each iteration costs more (page faults) than the
+    arithmetic itself at the sizes the solver sees.
+    """
+
+    def __init__(self, m: int, n: int) -> None:
+        shape = (m, n)
+        for name in ("c", "s", "cc", "cs", "ss", "x", "xt", "inv", "inv2", "rho", "tmp",
+                     "gpp", "h", "dx"):
+            setattr(self, name, np.empty(shape))
+
+    def load(self, a, phi=None, cos=None, sin=None):
+        """Set the problem: lengths a and directions (from phi, or given cos/sin)."""
+        m = a.shape[0]
+        self.a = a
+        c, s = self.c[:m], self.s[:m]
+        if cos is None:
+            np.cos(phi, out=c)
+            np.sin(phi, out=s)
+        else:
+            c[...] = cos
+            s[...] = sin
+        np.multiply(c, c, out=self.cc[:m])
+        np.multiply(c, s, out=self.cs[:m])
+        np.multiply(s, s, out=self.ss[:m])
+        return m
+
+    def rotate(self, m: int, cos_step: np.ndarray, sin_step: np.ndarray) -> None:
+        """Advance every direction by the same angle step: (c, s) <- R(step) (c, s)."""
+        c, s, tmp = self.c[:m], self.s[:m], self.tmp[:m]
+        np.multiply(s, sin_step, out=tmp)
+        np.multiply(c, sin_step, out=self.cs[:m])  # cs as scratch, refilled below
+        c *= cos_step
+        c -= tmp
+        s *= cos_step
+        s += self.cs[:m]
+        np.multiply(c, c, out=self.cc[:m])
+        np.multiply(c, s, out=self.cs[:m])
+        np.multiply(s, s, out=self.ss[:m])
+
+    def residual(self, m: int, x: np.ndarray, v: np.ndarray):
+        """Fill inv, inv2, rho at (x, v); return (dual norm, primal residual (m, 3))."""
+        a, c, s = self.a, self.c[:m], self.s[:m]
+        tmp, rho, inv, inv2 = self.tmp[:m], self.rho[:m], self.inv[:m], self.inv2[:m]
+        np.divide(1.0, x, out=inv)
+        np.multiply(inv, inv, out=inv2)
+        # rho_j = g'(x_j) + q_j . v, with g'(x) = x - 1/2 - 1/(2 x^2)
+        np.multiply(inv2, -0.5, out=rho)
+        rho += x
+        rho += (v[:, 2] - 0.5)[:, None]
+        np.multiply(c, v[:, 0:1], out=tmp)
+        rho += tmp
+        np.multiply(s, v[:, 1:2], out=tmp)
+        rho += tmp
+        np.multiply(a, x, out=tmp)
+        rp = np.empty((m, 3))
+        rp[:, 0] = np.vecdot(tmp, c)
+        rp[:, 1] = np.vecdot(tmp, s)
+        rp[:, 2] = tmp.sum(axis=1) - 1.0
+        np.multiply(rho, rho, out=tmp)
+        dual = np.sqrt(np.vecdot(a, tmp))
+        return dual, rp
+
+
+def _relative(dual, rp, v):
+    """Relative KKT residual (dual part scaled by the multipliers' size) and the norm."""
+    primal = np.sqrt(np.einsum("ij,ij->i", rp, rp))
+    return np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal), np.hypot(dual, primal)
+
+
+def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
+    """Newton iterations on the chunk loaded in ``w``.
+
+    Returns (x, v, iterations, relative residual); ``x`` is a view into ``w``.
+    """
+    a = w.a
+    n = a.shape[1]
+    c, s, cc, cs, ss = w.c[:m], w.s[:m], w.cc[:m], w.cs[:m], w.ss[:m]
+    inv, inv2, rho, tmp = w.inv[:m], w.inv2[:m], w.rho[:m], w.tmp[:m]
+    gpp, h, dx = w.gpp[:m], w.h[:m], w.dx[:m]
+    x, xt = w.x[:m], w.xt[:m]
+    if x0 is None:
+        x.fill(1.0)
+    else:
+        x[...] = x0
+    v = np.zeros((m, 3)) if v0 is None else np.array(np.broadcast_to(v0, (m, 3)), dtype=np.float64)
+    iters = np.zeros(m, dtype=np.int64)
+    dual, rp = w.residual(m, x, v)
+    rel, norm = _relative(dual, rp, v)
+    S = np.empty((m, 3, 3))
+    for _ in range(max_iter):
+        todo = rel > tol
+        if not np.any(todo):
+            break
+        iters += todo
+        # g''(x) = 1 + 1/x^3 and h = a / g''
+        np.multiply(inv2, inv, out=gpp)
+        gpp += 1.0
+        np.divide(a, gpp, out=h)
+        S[:, 0, 0] = np.vecdot(h, cc)
+        S[:, 0, 1] = S[:, 1, 0] = np.vecdot(h, cs)
+        S[:, 0, 2] = S[:, 2, 0] = np.vecdot(h, c)
+        S[:, 1, 1] = np.vecdot(h, ss)
+        S[:, 1, 2] = S[:, 2, 1] = np.vecdot(h, s)
+        S[:, 2, 2] = h.sum(axis=1)
+        np.multiply(h, rho, out=tmp)
+        rhs = rp.copy()
+        rhs[:, 0] -= np.vecdot(tmp, c)
+        rhs[:, 1] -= np.vecdot(tmp, s)
+        rhs[:, 2] -= tmp.sum(axis=1)
+        try:
+            dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
+        except np.linalg.LinAlgError:
+            break  # a singular Schur complement: the angles do not span the plane
+        # dx = -(rho + q . dv) / g''
+        np.multiply(c, dv[:, 0:1], out=dx)
+        np.multiply(s, dv[:, 1:2], out=tmp)
+        dx += tmp
+        dx += dv[:, 2:3]
+        dx += rho
+        np.divide(dx, gpp, out=dx)
+        np.negative(dx, out=dx)
+        # Fraction to the boundary: the largest step keeping every x > 0.
+        np.divide(dx, x, out=tmp)
+        worst = tmp.min(axis=1)
+        with np.errstate(divide="ignore"):
+            alpha = np.where(worst < 0, np.minimum(1.0, -_FRACTION_TO_BOUNDARY / worst), 1.0)
+        alpha[~todo] = 0.0
+        # Backtrack on the residual norm, only while some frame's step fails.
+        for _ls in range(40):
+            np.multiply(dx, alpha[:, None], out=xt)
+            xt += x
+            vt = v + alpha[:, None] * dv
+            dual_t, rp_t = w.residual(m, xt, vt)
+            rel_t, norm_t = _relative(dual_t, rp_t, vt)
+            fail = todo & ~(norm_t <= (1.0 - _DECREASE * alpha) * norm)
+            if not np.any(fail):
+                break
+            alpha[fail] *= 0.5
+        x, xt = xt, x
+        v, rp, rel, norm = vt, rp_t, rel_t, norm_t
+    return x, v, iters, rel

@@ -1,0 +1,174 @@
+"""Edges, external angles and turning numbers of closed polygons.
+
+A polygon is an ``(n, 2)`` float64 array of vertices, closed implicitly: edge ``j``
+goes from vertex ``j`` to vertex ``j + 1 (mod n)``. Batches ``(T, n, 2)`` are
+accepted wherever the docstring says so (leading axes are frames).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import InputError, NotRegularError
+
+__all__ = [
+    "MIN_EDGE_RATIO",
+    "CUSP_MARGIN",
+    "as_polygon",
+    "edge_vectors",
+    "edge_lengths",
+    "external_angles",
+    "turning_number",
+    "check_regular",
+    "edge_angles",
+    "remove_common_duplicates",
+]
+
+#: An edge shorter than this fraction of the perimeter counts as zero-length.
+MIN_EDGE_RATIO = 1e-12
+#: A turn within this many radians of pi counts as a cusp (a reversal of direction).
+CUSP_MARGIN = 1e-9
+
+
+def as_polygon(P, name: str = "polygon") -> np.ndarray:
+    """Check that ``P`` is an ``(n, 2)`` array of finite numbers with n >= 3."""
+    P = np.asarray(P, dtype=np.float64)
+    if P.ndim != 2 or P.shape[1] != 2:
+        raise InputError(f"{name} should be an (n, 2) array of vertices, not shape {P.shape}")
+    if P.shape[0] < 3:
+        raise InputError(f"{name} needs at least 3 vertices, not {P.shape[0]}")
+    if not np.all(np.isfinite(P)):
+        bad = int(np.argwhere(~np.isfinite(P))[0, 0])
+        raise InputError(f"{name} has a NaN or infinite coordinate at vertex {bad}")
+    return P
+
+
+def edge_vectors(P: np.ndarray) -> np.ndarray:
+    """Edge j = P[j+1] - P[j] (mod n). Works on ``(..., n, 2)``."""
+    return np.roll(P, -1, axis=-2) - P
+
+
+def edge_lengths(P: np.ndarray) -> np.ndarray:
+    """Lengths of the edges, shape ``(..., n)``."""
+    E = edge_vectors(P)
+    return np.hypot(E[..., 0], E[..., 1])
+
+
+def external_angles(P: np.ndarray) -> np.ndarray:
+    """External angle theta_j at vertex j: the turn from edge j-1 to edge j.
+
+    Returned in [-pi, pi] by atan2(cross, dot); a value of +-pi is a cusp.
+    Works on ``(..., n, 2)``.
+    """
+    E = edge_vectors(P)
+    Eprev = np.roll(E, 1, axis=-2)  # edge j-1 arrives at vertex j
+    cross = Eprev[..., 0] * E[..., 1] - Eprev[..., 1] * E[..., 0]
+    dot = Eprev[..., 0] * E[..., 0] + Eprev[..., 1] * E[..., 1]
+    return np.arctan2(cross, dot)
+
+
+def turning_number(P) -> int:
+    """Turning number tau = sum(theta_j) / 2pi of a closed regular polygon.
+
+    Parameters
+    ----------
+    P : (n, 2) array_like
+        Vertices, closed implicitly.
+
+    Returns
+    -------
+    int
+        +1 for a simple counter-clockwise polygon, -1 clockwise, 0 for a
+        figure-eight.
+
+    Raises
+    ------
+    NotRegularError
+        If the polygon has a zero-length edge or a cusp.
+
+    Examples
+    --------
+    >>> turning_number([[0, 0], [1, 0], [1, 1], [0, 1]])
+    1
+    >>> turning_number([[0, 0], [0, 1], [1, 1], [1, 0]])
+    -1
+    """
+    P = as_polygon(P)
+    check_regular(P)
+    return int(np.rint(external_angles(P).sum() / (2 * np.pi)))
+
+
+def check_regular(P: np.ndarray, name: str = "polygon") -> None:
+    """Raise :class:`NotRegularError` naming the first bad vertex, if any."""
+    lengths = edge_lengths(P)
+    perimeter = lengths.sum()
+    if not perimeter > 0:
+        raise NotRegularError(f"{name} is a single point (zero perimeter)")
+    short = np.flatnonzero(lengths <= MIN_EDGE_RATIO * perimeter)
+    if short.size:
+        j = int(short[0])
+        x, y = P[j]
+        raise NotRegularError(
+            f"{name} has a zero-length edge from vertex {j} at ({x:.6g}, {y:.6g}) "
+            f"(shorter than {MIN_EDGE_RATIO:g} of the perimeter)"
+        )
+    theta = external_angles(P)
+    cusp = np.flatnonzero(np.abs(theta) >= np.pi - CUSP_MARGIN)
+    if cusp.size:
+        j = int(cusp[0])
+        x, y = P[j]
+        raise NotRegularError(
+            f"{name} is not regular: cusp at vertex {j} ({x:.6g}, {y:.6g}), where the "
+            f"direction reverses (turn within {CUSP_MARGIN:g} rad of pi)"
+        )
+
+
+def edge_angles(P: np.ndarray) -> np.ndarray:
+    """Cumulative edge angles phi_j (radians), continuous along the polygon.
+
+    phi_0 is the principal value atan2 of edge 0, in (-pi, pi]; then
+    phi_j = phi_{j-1} + theta_j, so phi is *not* wrapped: it grows by about
+    2 pi tau over the polygon. Works on ``(..., n, 2)``.
+    """
+    E = edge_vectors(P)
+    phi0 = np.arctan2(E[..., 0, 1], E[..., 0, 0])
+    theta = external_angles(P)
+    # theta_0 is the turn into edge 0 (from edge n-1): not part of the run from edge 0.
+    theta = theta.copy()
+    theta[..., 0] = 0.0
+    return phi0[..., None] + np.cumsum(theta, axis=-1)
+
+
+def remove_common_duplicates(P0: np.ndarray, P1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Drop vertices that repeat their predecessor in *both* polygons at once.
+
+    A vertex that repeats its predecessor in only one of the two polygons would
+    give a zero-length edge that the other polygon cannot match; it is an error
+    naming the vertex index.
+    """
+    if P0.shape != P1.shape:
+        raise InputError(
+            f"source and target need the same number of vertices, not {len(P0)} and {len(P1)}"
+        )
+    L0 = edge_lengths(P0)
+    L1 = edge_lengths(P1)
+    tol0 = MIN_EDGE_RATIO * L0.sum()
+    tol1 = MIN_EDGE_RATIO * L1.sum()
+    z0 = L0 <= tol0
+    z1 = L1 <= tol1
+    both = z0 & z1
+    one = z0 ^ z1
+    if np.any(one):
+        j = int(np.flatnonzero(one)[0])
+        which = "source" if z0[j] else "target"
+        raise NotRegularError(
+            f"{which} has a zero-length edge from vertex {j} where the other polygon does not; "
+            f"remove the repeated point or resample"
+        )
+    if np.any(both):
+        # Edge j has zero length: vertex j+1 repeats vertex j. Drop vertex j+1.
+        drop = (np.flatnonzero(both) + 1) % len(P0)
+        keep = np.ones(len(P0), dtype=bool)
+        keep[drop] = False
+        P0, P1 = P0[keep], P1[keep]
+    return P0, P1
