@@ -1,0 +1,106 @@
+"""Parse untrusted SVG bytes safely.
+
+Every SVG regmorph reads goes through :func:`parse_xml` first. It uses
+defusedxml, so entity declarations of any kind (the "billion laughs" and
+quadratic blow-up bombs, external entities such as
+``<!ENTITY x SYSTEM "file:///etc/passwd">``) are refused as soon as the
+parser meets the declaration: nothing is expanded, fetched or read. A plain
+``<!DOCTYPE svg PUBLIC ...>`` line without entity declarations, common in files
+exported by drawing programs, is accepted; its DTD is never fetched.
+"""
+
+from __future__ import annotations
+
+import os
+import xml.etree.ElementTree as ET
+
+from defusedxml import DefusedXmlException
+from defusedxml.ElementTree import fromstring
+
+from morphcore.errors import InputError, LimitError
+
+__all__ = ["MAX_FILE_BYTES", "read_bytes", "parse_xml"]
+
+#: Largest SVG file regmorph reads (bytes). Real icons and glyphs are a few kB.
+MAX_FILE_BYTES = 20 * 1024 * 1024
+
+
+def read_bytes(path: str | os.PathLike, *, limit: int = MAX_FILE_BYTES) -> bytes:
+    """Read a file's bytes, refusing files larger than ``limit``.
+
+    Raises
+    ------
+    InputError
+        If the file is missing, a directory or unreadable.
+    LimitError
+        If it is larger than ``limit`` bytes.
+    """
+    name = os.fspath(path)
+    try:
+        with open(name, "rb") as f:
+            data = f.read(limit + 1)
+    except FileNotFoundError:
+        raise InputError("no such file; check the path", source=name) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, not an SVG file", source=name) from None
+    except OSError as exc:
+        raise InputError(f"cannot read the file ({exc.strerror or exc})", source=name) from None
+    check_size(data, name, limit)
+    return data
+
+
+def check_size(data: bytes, name: str, limit: int = MAX_FILE_BYTES) -> None:
+    """Raise :class:`LimitError` if ``data`` is longer than ``limit`` bytes."""
+    if len(data) > limit:
+        raise LimitError(
+            f"file is larger than the limit of {limit // (1024 * 1024)} MB "
+            f"({limit} bytes); simplify or split it",
+            source=name,
+        )
+
+
+def parse_xml(data: bytes, name: str = "<input>", *, limit: int = MAX_FILE_BYTES) -> ET.Element:
+    """Parse SVG bytes into an ElementTree root, refusing entities and DTD tricks.
+
+    Parameters
+    ----------
+    data : bytes
+        The document.
+    name : str
+        File name for error messages.
+
+    Returns
+    -------
+    xml.etree.ElementTree.Element
+        The root element.
+
+    Raises
+    ------
+    InputError
+        Malformed XML, entity declarations, empty input.
+    LimitError
+        Input larger than ``limit`` bytes.
+
+    Examples
+    --------
+    >>> parse_xml(b'<svg xmlns="http://www.w3.org/2000/svg"/>').tag
+    '{http://www.w3.org/2000/svg}svg'
+    """
+    if isinstance(data, str):
+        data = data.encode("utf-8")
+    check_size(data, name, limit)
+    if not data.strip():
+        raise InputError("file is empty; expected an SVG document", source=name)
+    try:
+        return fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    except DefusedXmlException as exc:
+        raise InputError(
+            f"refused: the document declares XML entities or external references "
+            f"({type(exc).__name__}); regmorph never expands or fetches them. "
+            f"Remove the <!DOCTYPE ...> entity declarations",
+            source=name,
+        ) from None
+    except ET.ParseError as exc:
+        raise InputError(f"malformed XML ({exc}); expected an SVG document", source=name) from None
+    except (ValueError, LookupError, RecursionError) as exc:  # bad encoding declarations etc.
+        raise InputError(f"malformed XML ({exc}); expected an SVG document", source=name) from None
