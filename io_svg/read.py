@@ -29,6 +29,7 @@ from .xmlsafe import parse_xml, read_bytes
 __all__ = [
     "SVG_NS",
     "CLOSE_TOL",
+    "SNAP_TOL",
     "SHAPE_TAGS",
     "Style",
     "Document",
@@ -42,6 +43,9 @@ __all__ = [
 SVG_NS = "http://www.w3.org/2000/svg"
 #: A subpath without Z whose end is this close to its start (relative to its size) is closed.
 CLOSE_TOL = 1e-9
+#: A closing gap (Z) up to this fraction of the subpath's size is closed by moving the
+#: last point onto the first, not by a tiny extra segment (which would double back).
+SNAP_TOL = 1e-4
 #: Elements regmorph reads as shapes.
 SHAPE_TAGS = ("path", "rect", "circle", "ellipse", "polygon", "polyline", "line")
 #: Containers whose children are drawn.
@@ -493,6 +497,20 @@ def _segments(raw: RawSubpath, M: np.ndarray, where: str) -> list:
     return out
 
 
+def _move_end(seg, end: complex):
+    """``seg`` with its end point moved to ``end`` (a Bezier's last control point moves along)."""
+    delta = end - seg.end
+    if isinstance(seg, Line):
+        return Line(seg.start, end) if seg.start != end else None
+    if isinstance(seg, QuadraticBezier):
+        return QuadraticBezier(seg.start, seg.control, end)
+    if isinstance(seg, CubicBezier):
+        return CubicBezier(seg.start, seg.control1, seg.control2 + delta, end)
+    if seg.start == end:
+        return None
+    return Arc(seg.start, seg.radius, seg.rotation, seg.large_arc, seg.sweep, end)
+
+
 def _points_of(seg) -> list[complex]:
     if isinstance(seg, Arc):
         return [seg.start, seg.end, seg.center]
@@ -510,9 +528,24 @@ def _subpaths(item: _Item, budget: list[int]) -> list[tuple[Path, bool]]:
         size = float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
         gap = abs(segs[-1].end - segs[0].start)
         closed = raw.closed or gap <= CLOSE_TOL * size
-        if closed and gap > 0:
-            if gap > CLOSE_TOL * size:
-                segs.append(Line(segs[-1].end, segs[0].start))
+        if closed and len(segs) > 1 and isinstance(segs[-1], Line) and gap == 0:
+            tail = abs(segs[-1].end - segs[-1].start)
+            if tail <= SNAP_TOL * size:  # the tiny line Z added: take it out, snap below
+                segs.pop()
+                gap = abs(segs[-1].end - segs[0].start)
+        if closed and 0 < gap <= SNAP_TOL * size:
+            # A Z that closes a rounding-sized gap (minified icons: "...4.225-13.94z"
+            # ending 0.001 from the start) would add a tiny segment that usually
+            # doubles back: a cusp. Move the last point onto the first instead.
+            snapped = _move_end(segs[-1], segs[0].start)
+            if snapped is None:
+                segs.pop()
+            else:
+                segs[-1] = snapped
+        elif closed and gap > 0:
+            segs.append(Line(segs[-1].end, segs[0].start))
+        if not segs:
+            continue
         result.append((Path(*segs), closed))
     return result
 
