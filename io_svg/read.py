@@ -253,7 +253,10 @@ def _walk(root, name: str) -> tuple[list[_Item], list[_Item]]:
         merged = _merge_style(props, elem)
         if merged.get("display") == "none":
             return
-        here = ctm @ _element_transform(elem, label, vp)
+        with np.errstate(all="ignore"):
+            here = ctm @ _element_transform(elem, label, vp)
+        if not np.all(np.isfinite(here)):
+            raise InputError(f"{label} has transforms whose product overflows to a NaN or infinite value")
         if tag == "svg" and depth > 0:
             w = _length(elem.get("width"), label, "width", vp[0], None)
             h = _length(elem.get("height"), label, "height", vp[1], None)

@@ -121,8 +121,11 @@ def parse_transform(text: str | None, where: str = "element") -> np.ndarray:
             )
         if not all(math.isfinite(a) for a in args):
             raise InputError(f"{where} has transform {name}(...) with a NaN or infinite argument")
-        M = M @ _one(name, args)
+        with np.errstate(all="ignore"):
+            M = M @ _one(name, args)
         pos = m.end()
+    if not np.all(np.isfinite(M)):
+        raise InputError(f"{where} has a transform whose matrix overflows to a NaN or infinite value")
     return M
 
 
