@@ -1,0 +1,163 @@
+"""SVG out: animated SVG (SMIL), static frames, and the formatting they share.
+
+Every frame of a shape becomes one ``d`` string with the same commands, so a
+browser can interpolate between consecutive frames; the ``<animate>`` element
+steps through them at the frames' times. Output is deterministic: the same
+frames and options give byte-identical files (coordinates are written with a
+fixed number of decimals derived from the drawing's size and ``precision``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import svgwrite
+
+__all__ = [
+    "DEFAULT_PRECISION",
+    "ShapeFrames",
+    "decimals_for",
+    "path_d",
+    "view_box",
+    "animated_svg",
+    "static_svg",
+]
+
+#: Significant digits of the drawing's size kept in every coordinate.
+DEFAULT_PRECISION = 6
+
+
+@dataclass
+class ShapeFrames:
+    """The frames of one output ``<path>``: a list of subpath frame arrays.
+
+    ``subpaths[i]`` is ``(T, n_i, 2)``; ``style`` holds SVG presentation
+    attributes (fill, stroke, stroke-width, fill-rule, ...); ``fill_values``
+    optionally gives a fill colour per frame (interpolated fills).
+    """
+
+    subpaths: list
+    style: dict = field(default_factory=dict)
+    fill_values: list | None = None
+    id: str | None = None
+
+
+def decimals_for(extent: float, precision: int = DEFAULT_PRECISION) -> int:
+    """Decimals that keep ``precision`` significant digits of ``extent``."""
+    if not extent > 0 or not math.isfinite(extent):
+        return precision
+    return max(0, precision - 1 - math.floor(math.log10(extent)))
+
+
+def _fmt(values: np.ndarray, decimals: int) -> list[str]:
+    """Format numbers with fixed decimals, normalising -0 to 0."""
+    r = np.round(values, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
+    f = f"{{:.{decimals}f}}".format
+    return [f(v) for v in r.tolist()]
+
+
+def path_d(polygons, decimals: int) -> str:
+    """``d`` for closed polygons (each ``(n, 2)``): ``M x y L x y ... Z`` per polygon."""
+    parts = []
+    for P in polygons:
+        P = np.asarray(P)
+        s = _fmt(P.reshape(-1), decimals)
+        pts = [f"{s[2 * i]} {s[2 * i + 1]}" for i in range(len(P))]
+        parts.append("M" + pts[0] + "L" + " ".join(pts[1:]) + "Z")
+    return "".join(parts)
+
+
+def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, float, float, float]:
+    """(x, y, width, height) covering every frame of every shape, plus a margin."""
+    lo = np.array([np.inf, np.inf])
+    hi = -lo
+    for shape in shapes:
+        for F in shape.subpaths:
+            F = np.asarray(F).reshape(-1, 2)
+            lo = np.minimum(lo, F.min(axis=0))
+            hi = np.maximum(hi, F.max(axis=0))
+    size = hi - lo
+    pad = margin * max(size.max(), 1e-12)
+    width = max(float(size[0] + 2 * pad), 1e-12)
+    height = max(float(size[1] + 2 * pad), 1e-12)
+    return float(lo[0] - pad), float(lo[1] - pad), width, height
+
+
+def _drawing(box, decimals):
+    x, y, w, h = box
+    f = f"{{:.{decimals}f}}".format
+    dwg = svgwrite.Drawing(
+        size=(f(w), f(h)), viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}", profile="full", debug=False
+    )
+    return dwg
+
+
+def _times_list(times: np.ndarray) -> str:
+    return ";".join(f"{t:.6f}".rstrip("0").rstrip(".") if t else "0" for t in times)
+
+
+def animated_svg(
+    shapes: list[ShapeFrames],
+    times: np.ndarray,
+    *,
+    duration: float = 2.0,
+    repeat: str = "indefinite",
+    precision: int = DEFAULT_PRECISION,
+    key_splines: str | None = None,
+) -> str:
+    """An SVG document whose paths step through their frames with SMIL ``<animate>``.
+
+    ``times`` (T,) in [0, 1] become ``keyTimes``; ``duration`` is in seconds.
+    With ``key_splines`` (one spline per interval) the animation eases with
+    ``calcMode="spline"``.
+    """
+    box = view_box(shapes)
+    dec = decimals_for(max(box[2], box[3]), precision)
+    dwg = _drawing(box, dec)
+    key_times = _times_list(np.asarray(times))
+    for shape in shapes:
+        T = shape.subpaths[0].shape[0]
+        ds = [path_d([F[f] for F in shape.subpaths], dec) for f in range(T)]
+        path = dwg.path(d=ds[0], **_style_attrs(shape.style))
+        if shape.id:
+            path["id"] = shape.id
+        anim = dict(attributeName="d", values=";".join(ds), keyTimes=key_times,
+                    dur=f"{duration:g}s", repeatCount=repeat, fill="freeze")
+        if key_splines:
+            anim.update(calcMode="spline", keySplines=key_splines)
+        path.add(dwg.animate(**anim))
+        if shape.fill_values:
+            path.add(dwg.animate(attributeName="fill", values=";".join(shape.fill_values),
+                                 keyTimes=key_times, dur=f"{duration:g}s", repeatCount=repeat,
+                                 fill="freeze"))
+        dwg.add(path)
+    return dwg.tostring() + "\n"
+
+
+def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
+               precision: int = DEFAULT_PRECISION) -> str:
+    """One frame of every shape as a static SVG (for frame sequences)."""
+    box = view_box(shapes) if box is None else box
+    dec = decimals_for(max(box[2], box[3]), precision)
+    dwg = _drawing(box, dec)
+    for shape in shapes:
+        style = dict(shape.style)
+        if shape.fill_values:
+            style["fill"] = shape.fill_values[frame]
+        path = dwg.path(d=path_d([F[frame] for F in shape.subpaths], dec), **_style_attrs(style))
+        if shape.id:
+            path["id"] = shape.id
+        dwg.add(path)
+    return dwg.tostring() + "\n"
+
+
+def _style_attrs(style: dict) -> dict:
+    """SVG presentation attributes as svgwrite keyword arguments (- becomes _)."""
+    out = {}
+    for key, value in style.items():
+        if value is None:
+            continue
+        out[key.replace("-", "_")] = str(value)
+    return out
