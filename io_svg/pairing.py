@@ -126,7 +126,8 @@ def pair_subpaths(
             parts.append(f"target subpath{'s' if len(tgt) > 1 else ''} {', '.join(tgt)}")
         raise InputError(
             f"the source has {len(paths0)} subpaths and the target {len(paths1)}; "
-            f"{' and '.join(parts)} have no partner (paired by nesting, position and size). "
+            f"{' and '.join(parts)} {'has' if len(lonely) == 1 else 'have'} no partner "
+            f"(paired by nesting, position and size). "
             f"Use --unpaired shrink to shrink them to a point (or grow them from one), "
             f"or --subpath K to morph one subpath"
         )

@@ -181,12 +181,23 @@ class Curve:
         """Normalised arc length of the point of the curve nearest to ``p``."""
         z = complex(p[0], p[1])
         i = int(np.argmin(np.abs(self.table_points - z)))
-        # refine between the neighbouring table points
+        # refine between the neighbouring table points, shrinking the bracket
         lo, hi = self.F[max(i - 1, 0)], self.F[min(i + 1, len(self.F) - 1)]
-        ell = np.linspace(lo, hi, 257)
-        pts = self.points(ell / self.length)
-        k = int(np.argmin(np.hypot(pts[:, 0] - p[0], pts[:, 1] - p[1])))
-        return float(ell[k] / self.length) % 1.0
+        best = float(self.F[i])
+        for _ in range(5):
+            ell = np.linspace(lo, hi, 65)
+            pts = self.points(ell / self.length)
+            k = int(np.argmin(np.hypot(pts[:, 0] - p[0], pts[:, 1] - p[1])))
+            best, step = float(ell[k]), (hi - lo) / 64
+            lo, hi = max(best - step, 0.0), min(best + step, self.length)
+        # a joint (corner) that is at least as near wins: anchors on corners are exact
+        joints = self.points(self.joint_s)
+        dj = np.hypot(joints[:, 0] - p[0], joints[:, 1] - p[1])
+        bp = self.points(np.array([best / self.length]))[0]
+        j = int(np.argmin(dj))
+        if dj[j] <= np.hypot(bp[0] - p[0], bp[1] - p[1]) + 1e-12 * self.length:
+            return float(self.joint_s[j])
+        return (best / self.length) % 1.0
 
 
 def uniform_polygon(curve: Curve, n: int, offset: float = 0.0) -> np.ndarray:

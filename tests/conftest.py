@@ -7,8 +7,4 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:  # run from a checkout without `pip install -e .`
     sys.path.insert(0, str(ROOT))
 
-
-def pytest_configure(config):
-    config.addinivalue_line(
-        "markers", "corpus: reads and morphs every file of tests/data/corpus (deselect with -m 'not corpus')"
-    )
+# The "corpus" marker of tests/test_corpus.py is registered in pyproject.toml.

@@ -8,7 +8,7 @@ import pytest
 from io_svg.read import read_shape
 from morphcore.errors import InputError, LimitError
 
-from iosvg_common import COORD_TOL, path_svg, svg, vertices
+from .iosvg_common import COORD_TOL, path_svg, svg, vertices
 
 SQUARE = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
 

@@ -11,7 +11,7 @@ from io_svg.read import read_shape
 from io_svg.transform import apply, parse_transform, viewport_transform
 from morphcore.errors import InputError
 
-from iosvg_common import COORD_TOL, svg, vertices
+from .iosvg_common import COORD_TOL, svg, vertices
 
 C, S = math.cos(math.radians(30)), math.sin(math.radians(30))
 T30 = math.tan(math.radians(30))
