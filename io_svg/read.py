@@ -37,6 +37,7 @@ __all__ = [
     "Shape",
     "read_document",
     "read_shape",
+    "read_shapes",
     "read_anchors",
 ]
 
@@ -741,3 +742,30 @@ def _check_not_degenerate(path: Path, where: str) -> None:
 def iter_closed(shape: Shape) -> Iterator[tuple[int, Path]]:
     """(index, path) for every subpath of ``shape``."""
     yield from enumerate(shape.subpaths)
+
+
+def read_shapes(source, *, name: str | None = None) -> list[Shape]:
+    """Every closed shape element of a document, in document order.
+
+    Open shapes and ``data-anchor`` markers are left out; an element that
+    cannot be read raises as in :func:`read_shape`. Useful to list what a file
+    holds (and for conformance tests that draw every shape).
+    """
+    root, name, doc, items, unsupported = read_document(source, name=name)
+    budget = [MAX_SEGMENTS]
+    out = []
+    try:
+        for it in items:
+            if it.elem.get("data-anchor") is not None:
+                continue
+            subs = _subpaths(it, budget)
+            if not subs or not all(c for _, c in subs):
+                continue
+            paths = [p for p, _ in subs]
+            for k, p in enumerate(paths):
+                _check_not_degenerate(p, f"{it.label} subpath {k}" if len(paths) > 1 else it.label)
+            out.append(Shape(it.elem.get("id"), it.tag, it.label, paths, _to_style(it.props), doc, name,
+                             diagonals=it.elem.get("data-diagonals")))
+    except RegmorphError as exc:
+        raise exc.with_source(name)
+    return out
