@@ -27,6 +27,9 @@ __all__ = [
 
 #: Significant digits of the drawing's size kept in every coordinate.
 DEFAULT_PRECISION = 6
+#: Displayed size (px) of the longer side of the drawing; the viewBox keeps the
+#: input's coordinates.
+DISPLAY_SIZE = 400
 
 
 @dataclass
@@ -88,8 +91,10 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
 def _drawing(box, decimals):
     x, y, w, h = box
     f = f"{{:.{decimals}f}}".format
+    k = DISPLAY_SIZE / max(w, h)
     dwg = svgwrite.Drawing(
-        size=(f(w), f(h)), viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}", profile="full", debug=False
+        size=(f"{w * k:.0f}", f"{h * k:.0f}"), viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}",
+        profile="full", debug=False,
     )
     return dwg
 
