@@ -128,7 +128,8 @@ def pair_subpaths(
             f"the source has {len(paths0)} subpaths and the target {len(paths1)}; "
             f"{' and '.join(parts)} {'has' if len(lonely) == 1 else 'have'} no partner "
             f"(paired by nesting, position and size). "
-            f"Use --unpaired shrink to shrink them to a point (or grow them from one), "
+            f"Use --unpaired shrink to shrink unpaired source subpaths to a point and grow unpaired "
+            f"target subpaths from one, "
             f"or --subpath K to morph one subpath"
         )
     pairs.sort(key=lambda p: (p[0] is None, p[0] if p[0] is not None else p[1]))

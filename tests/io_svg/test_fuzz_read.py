@@ -1,5 +1,6 @@
 """Fuzzing the reader: random bytes and mutated real SVGs raise only InputError."""
 
+import os
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
@@ -11,8 +12,8 @@ from morphcore.errors import InputError
 
 CORPUS = Path(__file__).resolve().parents[1] / "data" / "corpus"
 SEEDS = [p.read_bytes() for p in sorted(CORPUS.rglob("*.svg"))[::10]]
-#: Examples per property in the normal test run (``make fuzz`` may raise it via HYPOTHESIS profiles).
-EXAMPLES = 200
+#: Examples per property: hundreds in ``make test``, thousands under ``make fuzz``.
+EXAMPLES = 3000 if os.environ.get("HYPOTHESIS_PROFILE") == "fuzz" else 200
 
 
 def _read_or_input_error(data: bytes) -> None:
