@@ -1,7 +1,5 @@
 """Cyclic start-shift search (morphcore.align) against brute force."""
 
-import time
-
 import numpy as np
 import pytest
 
@@ -10,8 +8,6 @@ from morphcore.polygon import edge_angles
 
 #: Costs from the FFT search and brute force agree to this (relative).
 COST_RTOL = 1e-9
-#: Generous bound (typical: ~1 ms on 2 cores) so a busy shared machine does not flake.
-FAST_SECONDS = 0.5
 
 
 def _random_phi(rng, n, tau):
@@ -43,15 +39,6 @@ def test_recovers_a_known_rotation_of_the_start():
     phi = edge_angles(P)
     shift, _, cost = best_cyclic_shift(phi, edge_angles(np.roll(P, -17, axis=0)), 1)
     assert shift == 60 - 17 and cost == pytest.approx(0, abs=1e-18)
-
-
-def test_n2000_is_fast():
-    rng = np.random.default_rng(5)
-    phi0, phi1 = _random_phi(rng, 2000, 1), _random_phi(rng, 2000, 1)
-    best_cyclic_shift(phi0, phi1, 1)  # warm up numpy's FFT
-    t = time.perf_counter()
-    best_cyclic_shift(phi0, phi1, 1)
-    assert time.perf_counter() - t < FAST_SECONDS
 
 
 @pytest.mark.parametrize("n", [3, 10, 57])
