@@ -27,5 +27,11 @@ fuzz: install
 bench: install
 	$(PY) bench/bench.py
 
+# README images: the demo's filmstrip (SVG, and PNG through the raster extra).
+samples: install
+	mkdir -p out
+	$(VENV)/bin/regmorph morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -q -o out/demo.svg --filmstrip samples/demo-filmstrip.svg
+	$(VENV)/bin/regmorph morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -q -o out/demo.gif --filmstrip samples/demo-filmstrip.png
+
 clean:
 	rm -rf $(VENV) out .pytest_cache .hypothesis

@@ -1,0 +1,343 @@
+"""What the commands write: animated SVG, frame sequences, GIF, filmstrips.
+
+The output kind follows from ``-o``:
+
+- ``out.svg`` or ``-``: an animated SVG (SMIL);
+- a printf pattern (``frames/f_%04d.svg`` or ``.png``): one file per frame;
+- ``out.gif``: an animated GIF.
+
+How ``--frames``, ``--duration`` and ``--fps`` interact: ``--frames`` (default
+60) is the number of morph frames, source and target included; ``--duration``
+(default 2 s) is the time from source to target. ``--fps`` is derived from
+those two, or, when given, replaces one of them: with ``--fps`` alone (or with
+``--duration``), frames = round(duration x fps) + 1; with ``--fps`` and
+``--frames``, duration = (frames - 1) / fps. Giving all three is a usage error.
+In an animated SVG the browser interpolates between frames, so fps only sets
+how many keyframes there are; in GIFs and frame sequences each frame is shown
+for duration / (frames - 1).
+
+``--easing ease-in-out`` eases the animated SVG's clock with SMIL keySplines
+(the frames stay at uniform morph times) and evaluates frame sequences and
+GIFs at eased morph times (:mod:`io_svg.easing`). ``--loop``: ``once`` plays
+once and stays on the target, ``repeat`` loops, ``pingpong`` goes back and
+forth (an SVG or GIF lasts 2 x duration; a frame sequence gets the return
+trip as extra files, without repeating the two end frames).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import click
+import numpy as np
+
+from io_svg.easing import EASINGS
+from morphcore.errors import InputError, LimitError
+
+__all__ = [
+    "DEFAULT_FRAMES",
+    "DEFAULT_DURATION",
+    "Animation",
+    "animation_options",
+    "filmstrip_options",
+    "output_kind",
+    "resolve_animation",
+    "write_output",
+    "write_filmstrip",
+    "filmstrip_rows",
+    "write_morph_filmstrip",
+    "check_filmstrip_path",
+]
+
+DEFAULT_FRAMES = 60
+DEFAULT_DURATION = 2.0
+LOOPS = ("once", "repeat", "pingpong")
+
+
+def animation_options(f):
+    """The animation options of ``morph`` (and any command that writes animations)."""
+    options = [
+        click.option("--fps", type=click.FloatRange(0, 1000, min_open=True), default=None,
+                     help="Frames per second; replaces --frames or --duration "
+                          "(frames = duration x fps + 1)."),
+        click.option("--easing", type=click.Choice(EASINGS), default="linear", show_default=True,
+                     help="Timing: constant speed, or slow at both ends."),
+        click.option("--loop", type=click.Choice(LOOPS), default="repeat", show_default=True,
+                     help="Play once, repeat, or go back and forth."),
+        click.option("--precision", type=click.IntRange(2, 15), default=None,
+                     help="Significant digits of the drawing's size in every coordinate [default: 6]."),
+        click.option("--width", "raster_width", type=click.IntRange(16, 8192), default=None,
+                     metavar="PX", help="Width in pixels of GIF/PNG output [default: 480]."),
+    ]
+    for option in reversed(options):
+        f = option(f)
+    return filmstrip_options(f)
+
+
+def filmstrip_options(f):
+    """``--filmstrip FILE`` and ``--filmstrip-frames K`` (morph, compare, blend)."""
+    from io_svg.filmstrip import DEFAULT_COLUMNS
+
+    f = click.option("--filmstrip-frames", type=click.IntRange(2, 100), default=DEFAULT_COLUMNS,
+                     show_default=True, metavar="K",
+                     help="Frames in the filmstrip, source and target included.")(f)
+    f = click.option("--filmstrip", metavar="FILE", default=None,
+                     help="Also draw the frames side by side, coloured by correspondence "
+                          "(.svg, or .png with the raster extra).")(f)
+    return f
+
+
+@dataclass(frozen=True)
+class Animation:
+    """The animation options as resolved; ``times`` are the frames' morph times."""
+
+    kind: str
+    frames: int
+    duration: float
+    fps: float
+    easing: str
+    loop: str
+    precision: int
+    width: int
+    times: np.ndarray
+
+    def as_report(self) -> dict:
+        return {
+            "kind": self.kind,
+            "frames": self.frames,
+            "duration_s": self.duration,
+            "fps": self.fps,
+            "easing": self.easing,
+            "loop": self.loop,
+            "precision": self.precision,
+            "raster_width": self.width if self.kind in ("gif", "png") else None,
+        }
+
+
+def output_kind(output: str) -> str:
+    """``"svg"`` (animated), ``"frames"`` (static SVG per frame), ``"png"`` (PNG per frame) or ``"gif"``."""
+    lower = output.lower()
+    if "%" in output:
+        if lower.endswith(".svg"):
+            return "frames"
+        if lower.endswith(".png"):
+            return "png"
+        raise InputError("a frame pattern should end in .svg or .png, such as 'frames/f_%04d.svg'",
+                         source=output)
+    if output == "-" or lower.endswith(".svg"):
+        return "svg"
+    if lower.endswith(".gif"):
+        return "gif"
+    raise InputError("the output should be an .svg or .gif file, a frame pattern such as "
+                     "'frames/f_%04d.svg' or 'frames/f_%04d.png', or -", source=output)
+
+
+def resolve_animation(ctx: click.Context, output: str, frames: int, duration: float, options: dict,
+                      *, max_frames: int) -> Animation:
+    """Frames, duration and fps from the options (see the module docstring), and the times.
+
+    ``ctx`` tells which of ``--frames``/``--duration`` were given on the command
+    line; ``options`` holds the values of :func:`animation_options` (fps,
+    easing, loop, precision, raster_width; filmstrip keys are ignored).
+    """
+    from click.core import ParameterSource
+
+    def given(name):
+        return ctx.get_parameter_source(name) not in (ParameterSource.DEFAULT, None)
+
+    fps, easing, loop = options.get("fps"), options.get("easing", "linear"), options.get("loop", "repeat")
+    precision, raster_width = options.get("precision"), options.get("raster_width")
+    frames_given, duration_given = given("frames"), given("duration")
+    from io_svg.easing import sequence_times
+    from io_svg.raster import DEFAULT_WIDTH, require_raster
+    from io_svg.write import DEFAULT_PRECISION
+
+    kind = output_kind(output)
+    if kind in ("gif", "png"):
+        require_raster(source=output)  # fail before any work
+    if fps is not None:
+        if frames_given and duration_given:
+            raise click.UsageError("give at most two of --frames, --duration and --fps "
+                                   "(the third follows: frames = duration x fps + 1)")
+        if frames_given:
+            duration = (frames - 1) / fps
+        else:
+            frames = max(2, int(round(duration * fps)) + 1)
+            if frames > max_frames:
+                raise LimitError(f"--duration {duration:g} at --fps {fps:g} is {frames} frames, "
+                                 f"above the limit of {max_frames}", source="--fps")
+    else:
+        fps = (frames - 1) / duration
+    if kind == "svg":
+        times = np.linspace(0.0, 1.0, frames)  # the SVG eases its clock instead
+    else:
+        times = sequence_times(frames, easing)
+    return Animation(kind, int(frames), float(duration), float(fps), easing, loop,
+                     DEFAULT_PRECISION if precision is None else int(precision),
+                     DEFAULT_WIDTH if raster_width is None else int(raster_width), times)
+
+
+def _pingpong_shapes(shapes):
+    """Shapes whose frames go forward then back (end frames not repeated)."""
+    from io_svg.write import ShapeFrames
+
+    out = []
+    for s in shapes:
+        subpaths = [np.concatenate([F, F[-2::-1]]) for F in s.subpaths]
+        fills = None if not s.fill_values else list(s.fill_values) + list(s.fill_values[-2::-1])
+        out.append(ShapeFrames(subpaths, s.style, fills, s.id))
+    return out
+
+
+def _mirror_splines(splines: str) -> str:
+    """keySplines of the return trip: each spline reflected, in reverse order."""
+    out = []
+    for spline in reversed(splines.split(";")):
+        x1, y1, x2, y2 = spline.split()
+        out.append(" ".join(_flip(v) for v in (x2, y2, x1, y1)))
+    return ";".join(out)
+
+
+def _flip(v: str) -> str:
+    s = f"{1.0 - float(v):.6f}".rstrip("0").rstrip(".")
+    return s if s not in ("", "-0") else "0"
+
+
+def animated_document(shapes, anim: Animation) -> str:
+    """The animated SVG text for ``shapes`` with the options of ``anim``."""
+    from io_svg.easing import smil_timing
+    from io_svg.write import animated_svg
+
+    key_times, splines = smil_timing(anim.times, anim.easing)
+    duration = anim.duration
+    if anim.loop == "pingpong":
+        shapes = _pingpong_shapes(shapes)
+        key_times = np.concatenate([key_times / 2, 0.5 + (1.0 - key_times[-2::-1]) / 2])
+        if splines:
+            splines = splines + ";" + _mirror_splines(splines)
+        duration = 2 * duration
+    repeat = "1" if anim.loop == "once" else "indefinite"
+    return animated_svg(shapes, key_times, duration=duration, repeat=repeat,
+                        precision=anim.precision, key_splines=splines)
+
+
+def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None:
+    """Write ``shapes`` (frames at ``anim.times``) as the kind of output ``-o`` names."""
+    from io_svg.atomic import AtomicGroup, atomic_write
+    from io_svg.write import static_svg, view_box
+
+    if anim.kind == "svg":
+        atomic_write(output, animated_document(shapes, anim))
+        return
+    T = len(anim.times)
+    order = list(range(T))
+    if anim.loop == "pingpong" and anim.kind != "gif":
+        order += list(range(T - 2, 0, -1))
+    box = view_box(shapes)
+    if anim.kind == "gif":
+        from io_svg.raster import gif_bytes
+
+        svgs = [static_svg(shapes, f, box=box, precision=anim.precision) for f in order]
+        bar = progress.stage("raster", len(svgs)) if progress is not None else None
+        try:
+            data = gif_bytes(svgs, frame_ms=1000.0 * anim.duration / (T - 1), loop=anim.loop,
+                             width=anim.width, source=output,
+                             progress=(lambda i: bar.advance()) if bar else None)
+        finally:
+            if bar:
+                bar.close()
+        atomic_write(output, data)
+        return
+    try:
+        names = [output % i for i in range(len(order))]
+    except (TypeError, ValueError):
+        raise InputError("a frame pattern needs exactly one integer field such as %04d",
+                         source=output) from None
+    if len(set(names)) != len(names):
+        raise InputError("the frame pattern gives every frame the same name; use %04d", source=output)
+    bar = progress.stage("write", len(order)) if progress is not None else None
+    try:
+        with AtomicGroup() as group:
+            for name, f in zip(names, order):
+                svg = static_svg(shapes, f, box=box, precision=anim.precision)
+                if anim.kind == "png":
+                    from io_svg.raster import png_bytes
+
+                    group.write(name, png_bytes(svg, width=anim.width, source=output))
+                else:
+                    group.write(name, svg)
+                if bar:
+                    bar.advance()
+    finally:
+        if bar:
+            bar.close()
+
+
+def filmstrip_rows(results, columns: int, times, recompute):
+    """Frames at t = 0, 1/(K-1), ..., 1 for a filmstrip of K columns.
+
+    Reuses the morph's own frames when ``times`` contains all of them (e.g.
+    61 frames and K = 7), else calls ``recompute(filmstrip_times)``, which
+    must return morphs like ``results``. Returns ``(frames per subpath, times)``.
+    """
+    want = np.linspace(0.0, 1.0, columns)
+    times = np.asarray(times)
+    idx = np.searchsorted(times, want)
+    if np.all(idx < len(times)) and np.all(np.abs(times[np.minimum(idx, len(times) - 1)] - want) <= 1e-12):
+        return [m.frames[idx] for m in results], times[idx]
+    return [m.frames for m in recompute(want)], want
+
+
+def write_filmstrip(path: str, rows, s, times, *, precision=None, width=None, flags=None) -> None:
+    """Write a filmstrip (:func:`io_svg.filmstrip.filmstrip_svg`) as .svg or .png.
+
+    ``rows``, ``s``, ``times``, ``flags`` as for ``filmstrip_svg`` (every frame
+    given is drawn). A PNG is ``width`` pixels wide (default: twice the
+    filmstrip's natural size, for sharp text).
+    """
+    from io_svg.atomic import atomic_write
+    from io_svg.filmstrip import filmstrip_svg
+    from io_svg.write import DEFAULT_PRECISION
+
+    lower = path.lower()
+    if not (lower.endswith(".svg") or lower.endswith(".png")):
+        raise InputError("the filmstrip should be an .svg or .png file", source=path)
+    if lower.endswith(".png"):
+        from io_svg.raster import require_raster
+
+        require_raster(source=path)
+    svg = filmstrip_svg(rows, s, times, columns=None, flags=flags,
+                        precision=DEFAULT_PRECISION if precision is None else precision)
+    if lower.endswith(".png"):
+        from io_svg.raster import png_bytes
+
+        import re
+
+        natural = float(re.search(r'width="([0-9.]+)"', svg).group(1))
+        atomic_write(path, png_bytes(svg, width=width or int(round(2 * natural)), source=path))
+    else:
+        atomic_write(path, svg)
+
+
+def write_morph_filmstrip(path: str, columns: int, inputs, results, times, recompute, *,
+                          precision=None) -> None:
+    """The filmstrip of ``morph``: one row, K frames from t = 0 to 1, coloured by each pair's s."""
+    frames, ftimes = filmstrip_rows(results, columns, times, recompute)
+    write_filmstrip(path, [("", frames)], [p.s for p in inputs.pairs], ftimes, precision=precision)
+
+
+def check_filmstrip_path(path: str | None) -> None:
+    """Fail early (before any work) on a filmstrip name that cannot be written."""
+    if path is None:
+        return
+    lower = path.lower()
+    if not (lower.endswith(".svg") or lower.endswith(".png")):
+        raise InputError("the filmstrip should be an .svg or .png file", source=path)
+    if lower.endswith(".png"):
+        from io_svg.raster import require_raster
+
+        require_raster(source=path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise InputError(f"the output folder {folder} does not exist; create it first", source=path)

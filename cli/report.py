@@ -1,0 +1,156 @@
+"""The JSON report of ``regmorph morph --report FILE``.
+
+Every field is documented in ``docs/report.md``; ``tests/cli/test_outputs.py``
+reads the field list from that file and checks a real report against it, so
+the two cannot drift apart. The report is deterministic except for the
+``timings_s`` object (wall-clock seconds), the only place timings appear.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+
+__all__ = ["REPORT_VERSION", "build_report", "input_info"]
+
+#: Bumped when a field changes meaning or disappears (adding fields keeps it).
+REPORT_VERSION = 1
+
+
+def input_info(name: str, src, shape) -> dict:
+    """``inputs.source`` / ``inputs.target``: file name, size, SHA-256, what was read."""
+    data = None
+    if isinstance(src, tuple):  # ("<stdin>", bytes)
+        data = src[1]
+    elif isinstance(src, (str, os.PathLike)):
+        try:
+            with open(src, "rb") as fh:
+                data = fh.read()
+        except OSError:
+            data = None
+    element = getattr(shape, "id", None)
+    return {
+        "file": name,
+        "bytes": None if data is None else len(data),
+        "sha256": None if data is None else hashlib.sha256(data).hexdigest(),
+        "element_id": element,
+        "element": getattr(shape, "element", None),
+        "subpaths": len(shape.subpaths),
+    }
+
+
+def build_report(inputs, results, times, *, solver, clock, output, options=None, sources=None,
+                 samples_used=None) -> dict:
+    """The report as a JSON-ready dict.
+
+    Parameters
+    ----------
+    inputs : io_svg.MorphInputs
+    results : list of morphcore.Morph, one per pair of ``inputs``
+    times : (T,) array of the morph times of the written frames
+    solver : str
+    clock : dict of ``time.perf_counter()`` readings: start, read_sample, morph, write
+        (and optionally filmstrip)
+    output : str
+        The ``-o`` argument.
+    options : dict, optional
+        The animation options as resolved (frames, duration, fps, easing, ...).
+    sources : (source, target), optional
+        What ``cli.common.read_input`` returned for each input (path or
+        ``(name, bytes)``), for sizes and hashes.
+    samples_used : int, optional
+        Uniform samples per subpath actually used.
+    """
+    pairs = []
+    for pair, m in zip(inputs.pairs, results):
+        cert = m.certificates
+        setup = m.setup
+        iters = [int(i) for i in m.iterations]
+        pairs.append({
+            "label": pair.label,
+            "kind": pair.kind,
+            "source_subpath": pair.source_index,
+            "target_subpath": pair.target_index,
+            "vertices": int(setup.n),
+            "start_shift": float(pair.shift),
+            "target_reversed": bool(pair.reversed),
+            "k": int(setup.k),
+            "turning_number": int(setup.tau),
+            "turning_number_target": int(setup.tau1),
+            "flips": [_plain(f) for f in setup.flips],
+            "iterations": iters,
+            "iterations_total": int(sum(iters)),
+            "iterations_max": int(max(iters)) if iters else 0,
+            "certificates": [dict(t=float(t), **cert.frame(f)) for f, t in enumerate(times)],
+            "min_edge_ratio": float(cert.min_edge.min()),
+            "max_abs_turn": float(cert.max_turn.max()),
+            "max_closure_error": float(cert.closure.max()),
+            "all_regular": cert.all_regular,
+            "fallback": [_plain(dict(rec)) for rec in getattr(m, "fallback", ())],
+        })
+    src = sources or (inputs.source_name, inputs.target_name)
+    report = {
+        "report_version": REPORT_VERSION,
+        "regmorph_version": _version(),
+        "command": "morph",
+        "source": inputs.source_name,
+        "target": inputs.target_name,
+        "output": output,
+        "inputs": {
+            "source": input_info(inputs.source_name, src[0], inputs.source_shape),
+            "target": input_info(inputs.target_name, src[1], inputs.target_shape),
+        },
+        "sampling": {
+            "samples": samples_used,
+            "vertices": [int(m.setup.n) for m in results],
+        },
+        "correspondence": inputs.correspondence,
+        "align": inputs.align,
+        "solver": solver,
+        "frames": len(times),
+        "animation": dict(options or {}),
+        "times": [float(t) for t in times],
+        "turning_numbers": {
+            "source": [int(m.setup.tau) for m in results],
+            "target": [int(m.setup.tau1) for m in results],
+        },
+        "all_regular": all(m.certificates.all_regular for m in results),
+        "pairs": pairs,
+        "timings_s": _timings(clock),
+    }
+    return report
+
+
+def _timings(clock: dict) -> dict:
+    out = {
+        "read_and_sample": clock["read_sample"] - clock["start"],
+        "morph": clock["morph"] - clock["read_sample"],
+        "write": clock["write"] - clock["morph"],
+    }
+    if "filmstrip" in clock:
+        out["filmstrip"] = clock["filmstrip"] - clock["write"]
+    out["total"] = max(clock.values()) - clock["start"]
+    return {k: round(float(v), 6) for k, v in out.items()}
+
+
+def _plain(value):
+    """numpy scalars/arrays and tuples inside ``setup.flips`` as JSON-ready values."""
+    import numpy as np
+
+    if hasattr(value, "_asdict"):  # NamedTuple (morphcore.flips.Flip)
+        value = value._asdict()
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _version() -> str:
+    from . import __version__
+
+    return __version__
