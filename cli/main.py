@@ -17,6 +17,9 @@ from . import __version__
 #: name -> "module:attribute" of each subcommand.
 COMMANDS = {
     "morph": "cli.morph:morph",
+    "turning": "cli.turning:turning",
+    "check": "cli.check:check",
+    "compare": "cli.compare:compare",
 }
 
 

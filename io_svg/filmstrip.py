@@ -164,7 +164,9 @@ def filmstrip_svg(
     scale = CELL / size
     offset = (CELL - (hi - lo) * scale) / 2  # centre the box in the square cell
     labelled = any(label for label, _ in rows)
-    left = LABEL_WIDTH if labelled else GAP
+    # Wide enough for the longest label (about 0.6 em per character of sans-serif).
+    longest = max((len(str(label)) for label, _ in rows if label), default=0)
+    left = max(LABEL_WIDTH, 0.62 * FONT_SIZE * longest + 2 * GAP) if labelled else GAP
     top = CAPTION_HEIGHT + GAP if times is not None else GAP
     width = left + len(picks) * (CELL + GAP)
     height = top + len(rows) * (CELL + GAP)

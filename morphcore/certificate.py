@@ -82,5 +82,7 @@ def certify(frames: np.ndarray, expected_turning_number: int, closure: np.ndarra
         min_edge=np.nan_to_num(min_edge, nan=0.0),
         max_turn=np.abs(theta).max(axis=-1),
         turning_number=tau,
-        expected_turning_number=int(expected_turning_number),
+        # an int, or (T,) ints for a morph with flips (morphcore.flips.expected_turning_numbers)
+        expected_turning_number=(int(expected_turning_number) if np.ndim(expected_turning_number) == 0
+                                 else np.asarray(expected_turning_number, dtype=np.int64)),
     )

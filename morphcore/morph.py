@@ -147,7 +147,7 @@ def _check_feasible(setup: MorphSetup, times: np.ndarray) -> None:
 
 
 def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
-          setup: MorphSetup | None = None) -> Morph:
+          setup: MorphSetup | None = None, allow_flips: bool = False) -> Morph:
     """Regular homotopy from polygon ``P0`` to ``P1`` evaluated at ``times``.
 
     Parameters
@@ -161,6 +161,10 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
         Start each chunk of frames from the previous ones (Newton only).
     setup : MorphSetup, optional
         A prepared pair (from :func:`prepare`); ``P0``/``P1`` are then ignored.
+    allow_flips : bool
+        Different turning numbers of one sign are morphed with the fewest flips
+        (:func:`morphcore.flips.prepare_with_flips`); frames are certified against
+        the turning number before or after each flip.
 
     Returns
     -------
@@ -176,7 +180,11 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
     >>> bool(m.certificates.all_regular), np.allclose(m.frames[2], 2 * sq)
     (True, True)
     """
-    if setup is None:
+    if setup is None and allow_flips:
+        from .flips import prepare_with_flips
+
+        setup = prepare_with_flips(P0, P1)
+    elif setup is None:
         setup = prepare(P0, P1)
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
     if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
@@ -206,8 +214,13 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
     diam = (1 - times) * setup.diam0 + times * setup.diam1
     centre = (1 - times)[:, None] * setup.centre0 + times[:, None] * setup.centre1
     frames = place(unit, diam, centre)
-    cert = certify(frames, setup.tau1 if setup.flips else setup.tau,
-                   closure=closure * frames_perimeter(frames))
+    if setup.flips:  # the turning number steps at each flip (morphcore.flips)
+        from .flips import expected_turning_numbers
+
+        expected = expected_turning_numbers(setup, times)
+    else:
+        expected = setup.tau
+    cert = certify(frames, expected, closure=closure * frames_perimeter(frames))
     return Morph(frames=frames, times=times, certificates=cert, iterations=iters,
                  setup=setup, solver=solver)
 

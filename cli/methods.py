@@ -1,0 +1,76 @@
+"""Options shared by ``morph``, ``check`` and ``compare``: ``--method`` and ``--allow-flips``.
+
+``morph --method angle-length`` animates a baseline instead of regmorph (to see
+its cusps); ``--allow-flips`` lets regmorph join different turning numbers of
+one sign with the fewest flips (SPEC 5).
+"""
+
+from __future__ import annotations
+
+import click
+import numpy as np
+
+from morphcore.baselines import METHODS
+
+__all__ = ["method_option", "allow_flips_option", "input_options", "run_method", "flip_notes"]
+
+
+def method_option(f):
+    """``--method NAME``: regmorph (default) or a baseline of SPEC 4."""
+    return click.option(
+        "--method", type=click.Choice(METHODS), default="regmorph", show_default=True,
+        help="Morphing method: regmorph, or a baseline to compare with (angle-length of "
+             "Sederberg et al. 1993, the same with uniform weights, straight lines). "
+             "Baselines are not certified: their frames may have cusps.")(f)
+
+
+def allow_flips_option(f):
+    """``--allow-flips``: morph different turning numbers of one sign with flips."""
+    return click.option(
+        "--allow-flips", is_flag=True,
+        help="Allow source and target turning numbers to differ (same sign): the morph makes "
+             "the fewest possible flips, each at the vertex that costs least work.")(f)
+
+
+def input_options(f):
+    """The input options ``morph`` has, for commands that must see what ``morph`` sees."""
+    opts = [
+        click.option("--samples", type=click.IntRange(3, None), default=None,
+                     help="Uniform samples per curve (corners of both curves are always added)."),
+        click.option("--correspondence", type=click.Choice(["arclength", "nodes", "anchors"]),
+                     default="arclength", show_default=True,
+                     help="Which points correspond (as for morph)."),
+        click.option("--align", type=click.Choice(["angle", "position", "none"]), default="angle",
+                     show_default=True, help="How to choose the target's start point (as for morph)."),
+        click.option("--select", metavar="ID", default=None, help="Use the element with this id."),
+        click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
+                     help="Use only subpath K (0-based) of each shape."),
+        click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+                     show_default=True, help="Subpaths without a partner (as for morph)."),
+    ]
+    for opt in reversed(opts):
+        f = opt(f)
+    return f
+
+
+def run_method(name: str, P0, P1, times, *, allow_flips: bool = False, solver: str = "newton") -> np.ndarray:
+    """Frames ``(T, n, 2)`` of method ``name`` for one corresponding pair.
+
+    ``regmorph`` raises like :func:`morphcore.morph` (and its frames are
+    certified); the baselines never raise on bad frames, they are what they show.
+    """
+    if name == "regmorph":
+        from morphcore.morph import morph
+
+        return morph(P0, P1, times, solver=solver, allow_flips=allow_flips).frames
+    from morphcore.baselines import baseline
+    from morphcore.morph import prepare
+
+    return baseline(name, None, None, times, setup=prepare(P0, P1, check_turning=False)).frames
+
+
+def flip_notes(morph_result) -> list[str]:
+    """The stderr notes of a morph with flips (one per flip), empty otherwise."""
+    from morphcore.flips import describe_flips
+
+    return describe_flips(morph_result.setup) if morph_result.setup.flips else []

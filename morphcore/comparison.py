@@ -1,0 +1,197 @@
+"""regmorph against the baselines on one correspondence (SPEC 4, ``regmorph compare``).
+
+For every method the same polygons and times are used, and each frame is
+judged from its vertices (plus, for angle-length, the signed lengths that
+built it):
+
+- *irregular*: a cusp (a turn within CUSP_MARGIN of pi), an edge of length
+  <= MIN_EDGE_RATIO of the perimeter or drawn backwards (negative angle-length
+  L_j), or a turning number other than the one the frame should have (the
+  inputs'; with flips, the one before or after each flip; for a baseline
+  between different turning numbers, any value between the two);
+- *turning-number changes*: how often the frames' turning number changes
+  between consecutive frames (a morph with flips makes exactly |tau1 - tau0|);
+- *minimum edge ratio*: min over frames and edges of L_j(t) / ((1-t) L^0_j +
+  t L^1_j), unit lengths, signed: 1 means an edge is as long as its ideal
+  length, <= 0 that it vanished or reversed;
+- *new self-intersections*: frames with more meeting pairs of non-adjacent
+  edges than either input has.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .baselines import METHODS, baseline
+from .certificate import certify
+from .errors import InputError, RegmorphError
+from .intersections import self_intersections
+from .morph import morph, prepare
+from .polygon import MIN_EDGE_RATIO, edge_lengths
+
+__all__ = ["MethodStats", "compare_methods", "combine"]
+
+
+@dataclass
+class MethodStats:
+    """Per-frame results of one method on one pair (arrays over frames).
+
+    ``error`` is set (and the arrays are empty) when the method could not run,
+    e.g. regmorph on a pair whose closing is infeasible.
+    """
+
+    method: str
+    times: np.ndarray
+    frames: np.ndarray | None
+    irregular: np.ndarray
+    turning: np.ndarray
+    min_ratio: np.ndarray
+    intersections: np.ndarray
+    new_intersections: np.ndarray
+    seconds: float
+    error: str | None = None
+
+    @property
+    def n_irregular(self) -> int:
+        return int(self.irregular.sum())
+
+    @property
+    def tau_changes(self) -> int:
+        return int(np.count_nonzero(np.diff(self.turning)))
+
+    @property
+    def min_edge_ratio(self) -> float:
+        return float(self.min_ratio.min()) if self.min_ratio.size else float("nan")
+
+    @property
+    def n_new_intersections(self) -> int:
+        return int(self.new_intersections.sum())
+
+    def to_dict(self) -> dict:
+        """Summary numbers, for JSON."""
+        return {
+            "method": self.method,
+            "frames": int(len(self.times)),
+            "irregular_frames": self.n_irregular,
+            "turning_number_changes": self.tau_changes,
+            "turning_numbers": sorted(set(int(x) for x in self.turning)),
+            "min_edge_ratio": self.min_edge_ratio,
+            "frames_with_new_self_intersections": self.n_new_intersections,
+            "seconds": self.seconds,
+            "error": self.error,
+        }
+
+
+def _stats(method, times, frames, lengths, expected, ideal, base_cross, seconds) -> MethodStats:
+    if isinstance(expected, tuple):
+        # A baseline between different turning numbers must change it somewhere; any
+        # value between the two is accepted (its cusps are caught by the other tests).
+        lo, hi = expected
+        tau = certify(frames, lo).turning_number
+        expected = np.where((tau >= lo) & (tau <= hi), tau, lo)
+    cert = certify(frames, expected)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = (lengths / ideal).min(axis=-1)
+    ratio = np.nan_to_num(ratio, nan=-np.inf)
+    irregular = ~cert.regular | (lengths <= MIN_EDGE_RATIO).any(axis=-1)
+    cross = self_intersections(frames)
+    return MethodStats(method, times, frames, irregular, cert.turning_number, ratio, cross,
+                       cross > base_cross, seconds)
+
+
+def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False) -> list[MethodStats]:
+    """Run each method on one corresponding pair and judge every frame.
+
+    Parameters
+    ----------
+    P0, P1 : (n, 2) array_like
+        Corresponding source and target vertices.
+    times : array_like of floats in [0, 1]
+    methods : sequence of str
+        Names from :data:`morphcore.baselines.METHODS`.
+    allow_flips : bool
+        regmorph morphs different turning numbers of one sign with flips
+        (the baselines always get the plain ideal curve, as in Figure 12).
+
+    Returns
+    -------
+    list of :class:`MethodStats`, in the order of ``methods``.
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> [s.n_irregular for s in compare_methods(sq, 2 * sq, np.linspace(0, 1, 5))]
+    [0, 0, 0, 0]
+    """
+    for m in methods:
+        if m not in METHODS:
+            raise InputError(f"{m!r} is not a valid method, must be one of {', '.join(repr(x) for x in METHODS)}")
+    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    plain = prepare(P0, P1, check_turning=False)
+    t = times[:, None]
+    ideal = (1 - t) * plain.L0 + t * plain.L1
+    base_cross = int(max(self_intersections(plain.P0)[0], self_intersections(plain.P1)[0]))
+    out: list[MethodStats] = []
+    for m in methods:
+        start = time.perf_counter()
+        try:
+            if m == "regmorph":
+                if plain.tau != plain.tau1 and allow_flips:
+                    from .flips import prepare_with_flips
+
+                    res = morph(None, None, times, setup=prepare_with_flips(plain.P0, plain.P1))
+                else:
+                    res = morph(None, None, times, setup=prepare(plain.P0, plain.P1))
+                frames = res.frames
+                seconds = time.perf_counter() - start
+                ell = edge_lengths(frames)
+                lengths = ell / ell.sum(axis=-1, keepdims=True)
+                expected = res.certificates.expected_turning_number
+            else:
+                b = baseline(m, None, None, times, setup=plain)
+                seconds = time.perf_counter() - start
+                frames, lengths = b.frames, b.lengths
+                # The baselines should keep the inputs' turning number; between different
+                # ones, any value between the two.
+                expected = plain.tau if plain.tau == plain.tau1 else (
+                    min(plain.tau, plain.tau1), max(plain.tau, plain.tau1))
+        except RegmorphError as exc:
+            empty = np.zeros(0)
+            out.append(MethodStats(m, times, None, empty.astype(bool), empty.astype(np.int64), empty,
+                                   empty.astype(np.int64), empty.astype(bool),
+                                   time.perf_counter() - start, error=" ".join(str(exc).split())))
+            continue
+        out.append(_stats(m, times, frames, lengths, expected, ideal, base_cross, seconds))
+    return out
+
+
+def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
+    """Merge the stats of several pairs (a compound shape) method by method.
+
+    A frame is irregular if it is irregular in any pair; turning numbers add
+    up; the minimum ratio is the minimum; times add up.
+    """
+    if len(per_pair) == 1:
+        return per_pair[0]
+    merged = []
+    for rows in zip(*per_pair):
+        first = rows[0]
+        err = next((r.error for r in rows if r.error), None)
+        if err:
+            merged.append(MethodStats(first.method, first.times, None, np.zeros(0, bool), np.zeros(0, np.int64),
+                                      np.zeros(0), np.zeros(0, np.int64), np.zeros(0, bool),
+                                      sum(r.seconds for r in rows), error=err))
+            continue
+        merged.append(MethodStats(
+            first.method, first.times, None,
+            np.any([r.irregular for r in rows], axis=0),
+            np.sum([r.turning for r in rows], axis=0),
+            np.min([r.min_ratio for r in rows], axis=0),
+            np.sum([r.intersections for r in rows], axis=0),
+            np.any([r.new_intersections for r in rows], axis=0),
+            sum(r.seconds for r in rows),
+        ))
+    return merged

@@ -1,0 +1,264 @@
+"""Morphing curves with different turning numbers of the same sign (section 8).
+
+No regular homotopy joins curves with different turning numbers
+(Whitney-Graustein): with d = tau1 - tau0 and sigma = sign(d), at least |d|
+times some vertex must pass through a cusp, where its turn goes through +-pi
+and the turning number steps by sigma. regmorph makes exactly |d| such *flips*,
+each once, at its own vertex, chosen by minimal work in external-angle space.
+
+Work. Interpolating external angles theta^0 -> theta^1 costs
+W = sum_j w_j (theta^1_j - theta^0_j)^2, with w_j the vertex's average
+adjacent unit edge length, averaged over source and target. A flip at vertex j
+replaces the target's turn theta^1_j by theta^1_j - 2 pi sigma (the same edge
+directions, one turn the other way round), which changes W by
+
+    (theta^1_j - 2 pi sigma - theta^0_j)^2 - (theta^1_j - theta^0_j)^2
+        = 4 pi^2 - 4 pi sigma (theta^1_j - theta^0_j).
+
+The |d| vertices with the smallest extra cost (distinct vertices, ties to the
+lower index) are the flip set F. With the replaced turns theta', sum theta' =
+2 pi tau0, and the target's edge angles are rebuilt from them,
+phi'_0 = atan2(edge 0) + 2 pi k*, phi'_j = phi'_{j-1} + theta'_j (k* of (5.6)).
+The frames then come from the same projection (5.1).
+
+When does a flip happen. Every frame's edge j points exactly along
+phibar_j(t) = (1-t) phi^0_j + t phi'_j (the closing only changes lengths, and
+they stay positive), so the frame's turn at vertex j is phibar_j - phibar_{j-1}
+= (1-t) theta^0_j + t theta'_j, reduced to (-pi, pi]. At a flip vertex that
+straight line in t leaves (-pi, pi) exactly once, at
+
+    t* = (pi + sigma theta^0_j) / (sigma (theta^0_j - theta'_j))   (a value in (0, 1)),
+
+where the frame has a cusp at vertex j; just before t* the vertex turns by
+almost -sigma pi, just after by almost +sigma pi, and the frame's turning
+number has stepped by sigma. Every other frame is regular. This is exact, not
+an estimate; :func:`observed_flips` finds the same events from frames alone.
+
+Vertex 0 is special only in that its turn does not enter phi'_1..phi'_{n-1};
+flipping it leaves phi' as it is (which is why the plain algorithm, and the
+angle-length method, always flip at the first vertex).
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import NamedTuple
+
+import numpy as np
+
+from .angles import aligned_angles
+from .errors import InfeasibleError, TurningNumberError
+from .morph import MorphSetup, prepare
+from .polygon import edge_vectors, external_angles
+
+__all__ = [
+    "GAP_MARGIN",
+    "FEASIBILITY_SAMPLES",
+    "Flip",
+    "vertex_weights",
+    "flip_costs",
+    "flip_time",
+    "max_direction_gap",
+    "flipped_angles",
+    "prepare_with_flips",
+    "expected_turning_numbers",
+    "observed_flips",
+    "describe_flips",
+]
+
+#: The closing (5.1) has a strictly positive solution iff the edge directions
+#: leave no empty closed half-plane: the largest angular gap between them must
+#: be below pi by at least this.
+GAP_MARGIN = 1e-9
+#: Times at which the direction gap of a flip plan is checked.
+FEASIBILITY_SAMPLES = 1001
+#: Candidate vertex sets tried (cheapest first) when the cheapest is infeasible.
+_MAX_PLANS = 200
+
+
+class Flip(NamedTuple):
+    """One flip of a morph between different turning numbers.
+
+    ``vertex``: the vertex (of the prepared polygons) whose turn passes through
+    +-pi; ``t``: the instant of the cusp; ``direction``: +1 when the turning
+    number goes up there, -1 when it goes down; ``cost``: its extra work.
+    """
+
+    vertex: int
+    t: float
+    direction: int
+    cost: float
+
+
+def vertex_weights(L0: np.ndarray, L1: np.ndarray) -> np.ndarray:
+    """w_j: mean of the two edges at vertex j (j-1 and j), averaged over both curves."""
+    return 0.25 * (L0 + np.roll(L0, 1) + L1 + np.roll(L1, 1))
+
+
+def flip_costs(theta0: np.ndarray, theta1: np.ndarray, w: np.ndarray, sigma: int) -> np.ndarray:
+    """Extra work w_j (4 pi^2 - 4 pi sigma (theta^1_j - theta^0_j)) of a flip at each vertex.
+
+    >>> flip_costs(np.zeros(2), np.array([0.0, 3.0]), np.ones(2), 1).round(3).tolist()
+    [39.478, 1.779]
+    """
+    return w * (4 * np.pi**2 - 4 * np.pi * sigma * (theta1 - theta0))
+
+
+def flip_time(theta0_j: float, theta1p_j: float, sigma: int) -> float:
+    """The t at which (1-t) theta0_j + t theta1p_j reaches -sigma pi (the cusp).
+
+    >>> flip_time(0.0, -2 * np.pi, 1)
+    0.5
+    """
+    return float((np.pi + sigma * theta0_j) / (sigma * (theta0_j - theta1p_j)))
+
+
+def max_direction_gap(phi: np.ndarray) -> np.ndarray:
+    """Largest angular gap between the directions e^{i phi_j}, per row of ``phi``.
+
+    Lengths L > 0 with sum L_j e^{i phi_j} = 0 exist iff this is < pi (no
+    closed half-plane holds every direction). Works on ``(..., n)``.
+
+    >>> float(max_direction_gap(np.array([0, np.pi / 2, np.pi, 3 * np.pi / 2])))
+    1.5707963267948966
+    """
+    a = np.sort(np.mod(phi, 2 * np.pi), axis=-1)
+    gaps = np.diff(a, axis=-1)
+    wrap = a[..., :1] + 2 * np.pi - a[..., -1:]  # from the largest direction round to the smallest
+    return np.maximum(gaps.max(axis=-1, initial=0.0), wrap[..., 0])
+
+
+def flipped_angles(setup: MorphSetup, vertices) -> tuple[np.ndarray, np.ndarray, int]:
+    """Target turns with flips at ``vertices``, and the edge angles rebuilt from them.
+
+    Returns ``(theta', phi', k)`` where phi' is aligned to ``setup.phi0`` by k* (5.6).
+    """
+    sigma = int(np.sign(setup.tau1 - setup.tau))
+    theta1 = external_angles(setup.P1)
+    theta_p = theta1.copy()
+    theta_p[list(vertices)] -= 2 * np.pi * sigma
+    E = edge_vectors(setup.P1)
+    start = np.arctan2(E[0, 1], E[0, 0])  # principal value of edge 0, as edge_angles does
+    run = theta_p.copy()
+    run[0] = 0.0  # theta'_0 turns into edge 0: not part of the run from edge 0
+    phi_p = start + np.cumsum(run)
+    phi_p, k = aligned_angles(setup.phi0, phi_p, 0.5 * (setup.L0 + setup.L1))
+    return theta_p, phi_p, k
+
+
+def _feasible(setup: MorphSetup, phi_p: np.ndarray) -> bool:
+    t = np.linspace(0.0, 1.0, FEASIBILITY_SAMPLES)[:, None]
+    phi = (1 - t) * setup.phi0 + t * phi_p
+    return bool(np.all(max_direction_gap(phi) < np.pi - GAP_MARGIN))
+
+
+def prepare_with_flips(P0, P1) -> MorphSetup:
+    """Like :func:`morphcore.morph.prepare`, allowing different turning numbers of one sign.
+
+    Parameters
+    ----------
+    P0, P1 : (n, 2) array_like
+        Corresponding source and target vertices, both regular.
+
+    Returns
+    -------
+    MorphSetup
+        With ``phi1`` rebuilt from the flipped turns, ``tau`` = tau0, ``tau1``
+        the target's, and ``flips`` a tuple of :class:`Flip` sorted by time
+        (empty when the turning numbers agree: the setup is then ``prepare``'s).
+
+    Raises
+    ------
+    TurningNumberError
+        If the turning numbers differ and are not both positive or both negative.
+    InfeasibleError
+        If no choice of flip vertices keeps the closing feasible for every t.
+
+    Examples
+    --------
+    >>> s = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    >>> P0 = np.c_[np.cos(s) * (1.5 + np.cos(s)), np.sin(s) * (1.5 + np.cos(s))]
+    >>> P1 = np.c_[np.cos(s) * (0.5 + np.cos(s)), np.sin(s) * (0.5 + np.cos(s))]
+    >>> [f.vertex for f in prepare_with_flips(P0, P1).flips]
+    [12]
+    """
+    setup = prepare(P0, P1, check_turning=False)
+    tau0, tau1 = setup.tau, setup.tau1
+    if tau0 == tau1:
+        return setup
+    if tau0 * tau1 <= 0:
+        raise TurningNumberError(
+            f"source has turning number {tau0} and target {tau1}: flips can join different turning "
+            f"numbers only when both are positive or both negative (otherwise the closing of section 8 "
+            f"is not guaranteed to exist); redraw one of the shapes"
+        )
+    sigma = 1 if tau1 > tau0 else -1
+    count = abs(tau1 - tau0)
+    theta0 = external_angles(setup.P0)
+    theta1 = external_angles(setup.P1)
+    costs = flip_costs(theta0, theta1, vertex_weights(setup.L0, setup.L1), sigma)
+    order = np.argsort(costs, kind="stable")
+    pool = order[: min(setup.n, count + 4)]
+    plans = sorted(itertools.combinations(pool.tolist(), count), key=lambda F: (costs[list(F)].sum(), F))
+    for F in plans[:_MAX_PLANS]:
+        theta_p, phi_p, k = flipped_angles(setup, F)
+        if _feasible(setup, phi_p):
+            break
+    else:
+        raise InfeasibleError(
+            f"no choice of {count} flip vertices among the {len(pool)} cheapest keeps the closing "
+            f"feasible for every t; try another correspondence or more samples"
+        )
+    flips = tuple(sorted(
+        (Flip(int(j), flip_time(theta0[j], theta_p[j], sigma), sigma, float(costs[j])) for j in F),
+        key=lambda f: (f.t, f.vertex),
+    ))
+    return MorphSetup(
+        P0=setup.P0, P1=setup.P1, L0=setup.L0, L1=setup.L1, phi0=setup.phi0, phi1=phi_p, k=k,
+        tau=tau0, tau1=tau1, diam0=setup.diam0, diam1=setup.diam1,
+        centre0=setup.centre0, centre1=setup.centre1, flips=flips,
+    )
+
+
+def expected_turning_numbers(setup: MorphSetup, times) -> np.ndarray:
+    """Turning number each frame should have: tau0 plus the flips already made.
+
+    A frame at exactly a flip time is a cusp (irregular whatever it is compared
+    with); it is counted with the frames after the flip.
+    """
+    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    tau = np.full(times.shape, setup.tau, dtype=np.int64)
+    for f in setup.flips:
+        tau += f.direction * (times >= f.t)
+    return tau
+
+
+def observed_flips(frames: np.ndarray, times) -> list[tuple[float, float, int, int]]:
+    """Flips seen in a sequence of frames, without knowing the plan.
+
+    Between consecutive frames, a vertex whose turn jumps by more than pi has
+    passed through +-pi (a cusp in between). Returns ``(t_before, t_after,
+    vertex, direction)`` for each such jump, ``direction`` being the sign of the
+    turning-number step.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    theta = external_angles(np.asarray(frames, dtype=np.float64))
+    out = []
+    jump = np.diff(theta, axis=0)
+    for f, j in zip(*np.nonzero(np.abs(jump) > np.pi)):
+        out.append((float(times[f]), float(times[f + 1]), int(j), int(np.sign(jump[f, j]))))
+    return out
+
+
+def describe_flips(setup: MorphSetup) -> list[str]:
+    """One sentence per flip, for reports and stderr."""
+    lines = []
+    for f in setup.flips:
+        x, y = setup.P0[f.vertex]
+        way = "up" if f.direction > 0 else "down"
+        lines.append(
+            f"flip at vertex {f.vertex} (source point ({x:.6g}, {y:.6g})) at t = {f.t:.4f}: "
+            f"the turn there passes through {'-' if f.direction > 0 else '+'}pi and the turning "
+            f"number steps {way} to {setup.tau + f.direction * (1 + sum(g.t < f.t for g in setup.flips))}"
+        )
+    return lines
