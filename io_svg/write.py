@@ -66,7 +66,16 @@ def path_d(polygons, decimals: int) -> str:
     parts = []
     for P in polygons:
         P = np.asarray(P)
-        s = _fmt(P.reshape(-1), decimals)
+        # A polygon far smaller than the drawing (a subpath shrunk to a point by
+        # --unpaired shrink) can have neighbours that round onto each other: a
+        # zero-length edge in the file. Write that polygon with more decimals.
+        dec = decimals
+        while dec < decimals + 9:
+            R = np.round(P, dec)
+            if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
+                break
+            dec += 1
+        s = _fmt(P.reshape(-1), dec)
         pts = [f"{s[2 * i]} {s[2 * i + 1]}" for i in range(len(P))]
         parts.append("M" + pts[0] + "L" + " ".join(pts[1:]) + "Z")
     return "".join(parts)
