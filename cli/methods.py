@@ -12,7 +12,8 @@ import numpy as np
 
 from morphcore.baselines import METHODS
 
-__all__ = ["method_option", "allow_flips_option", "input_options", "run_method", "flip_notes"]
+__all__ = ["method_option", "allow_flips_option", "input_options", "run_method", "morph_with", "flip_notes",
+           "extra_notes"]
 
 
 def method_option(f):
@@ -74,3 +75,36 @@ def flip_notes(morph_result) -> list[str]:
     from morphcore.flips import describe_flips
 
     return describe_flips(morph_result.setup) if morph_result.setup.flips else []
+
+
+def morph_with(name: str, P0, P1, times, *, solver: str = "newton", allow_flips: bool = False):
+    """A ``morphcore.Morph`` of method ``name`` (what ``morph --method`` animates).
+
+    For a baseline the certificate is computed from its frames like regmorph's
+    (against the source's turning number), so reports show its failures;
+    ``solver`` is then the method's name and ``iterations`` are zeros.
+    """
+    from morphcore.morph import Morph, morph
+
+    if name == "regmorph":
+        return morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
+    from morphcore.baselines import baseline
+    from morphcore.certificate import certify
+    from morphcore.morph import prepare
+
+    setup = prepare(P0, P1, check_turning=False)
+    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    frames = baseline(name, None, None, times, setup=setup).frames
+    return Morph(frames=frames, times=times, certificates=certify(frames, setup.tau),
+                 iterations=np.zeros(len(times), dtype=np.int64), setup=setup, solver=name)
+
+
+def extra_notes(m) -> list[str]:
+    """stderr notes for a finished morph: each flip, or a baseline's irregular frames."""
+    from morphcore.baselines import BASELINES
+
+    if m.solver in BASELINES:
+        bad = int(np.count_nonzero(~m.certificates.regular))
+        return [f"{m.solver} is a baseline without guarantees: {bad} of {len(m.times)} frames are not "
+                f"regular (a cusp, a vanished edge or another turning number)"] if bad else []
+    return flip_notes(m)
