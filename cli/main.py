@@ -20,6 +20,7 @@ COMMANDS = {
     "turning": "cli.turning:turning",
     "check": "cli.check:check",
     "compare": "cli.compare:compare",
+    "blend": "cli.blend:blend",
 }
 
 

@@ -59,6 +59,8 @@ __all__ = [
     "morph_network",
 ]
 
+#: A face whose points lie on one line within this fraction of its size is flat.
+FLAT_FACE_TOL = 1e-9
 _FRACTION_TO_BOUNDARY = 0.995
 _DECREASE = 1e-4
 #: Float64 entries of the dense (frames, 2F+1, M) constraint array per chunk.
@@ -327,6 +329,14 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
         lens.append(np.hypot(vec[:, 0], vec[:, 1]))
         for f in range(F):
             Pf = P[net.faces[f]]
+            size = float(np.ptp(Pf, axis=0).max())
+            # Flat: every point of the face on one line (second singular value ~ 0).
+            if np.linalg.svd(Pf - Pf.mean(axis=0), compute_uv=False)[1] <= FLAT_FACE_TOL * size:
+                ds = sorted({int(e) - n for e in net.face_edges[f] if e >= n})
+                which = ", ".join(net.labels[d] for d in ds)
+                raise InputError(f"diagonal{'s' if len(ds) > 1 else ''} {which} run{'' if len(ds) > 1 else 's'} "
+                                 f"along the boundary of the {names[m]} (the face between them is flat); a "
+                                 f"diagonal must cut across the shape, not coincide with boundary edges")
             try:
                 check_regular(Pf, f"{net.face_label(f)} in the {names[m]}")
             except NotRegularError as exc:

@@ -140,11 +140,15 @@ def test_geometric_checks():
     prepare_network(hexa, dented, [(1, 3)])  # this one stays inside
 
 
-def test_face_with_a_cusp_is_refused():
+def test_flat_face_or_cusp_is_refused():
     sq = np.array([[0, 0], [1, 0], [2, 0], [2, 1], [0, 1]], float)
     # diagonal 0:2 runs along edges 0 and 1: its face is flat
-    with pytest.raises((NotRegularError, InputError)):
+    with pytest.raises(InputError, match="diagonal 0:2 runs along the boundary of the source"):
         prepare_network(sq, sq * 2, [(0, 2)])
+    # diagonal 0:3 runs through vertex 1, along edge 0: its face turns back at vertex 0 (a cusp)
+    P = np.array([[0, 0], [1, 1], [4, 1], [2, 2], [0, 3]], float)
+    with pytest.raises(NotRegularError, match="the face bounded by diagonal 0:3 in the source is not regular: cusp"):
+        prepare_network(P, P * 2, [(0, 3)])
 
 
 def test_different_turning_numbers():
