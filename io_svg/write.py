@@ -9,6 +9,7 @@ fixed number of decimals derived from the drawing's size and ``precision``).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -75,10 +76,17 @@ def path_d(polygons, decimals: int) -> str:
             if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
                 break
             dec += 1
-        s = _fmt(P.reshape(-1), dec)
-        pts = [f"{s[2 * i]} {s[2 * i + 1]}" for i in range(len(P))]
-        parts.append("M" + pts[0] + "L" + " ".join(pts[1:]) + "Z")
+        # One %-format call per polygon (same text as _fmt: fixed decimals, -0 as 0).
+        r = np.round(P.reshape(-1), dec) + 0.0
+        parts.append(_polygon_template(len(P), dec) % tuple(r.tolist()))
     return "".join(parts)
+
+
+@functools.lru_cache(maxsize=64)
+def _polygon_template(n: int, decimals: int) -> str:
+    """``M%.Nf %.NfL%.Nf %.Nf ... Z`` for a polygon of ``n`` vertices."""
+    pt = f"%.{decimals}f %.{decimals}f"
+    return "M" + pt + "L" + " ".join([pt] * (n - 1)) + "Z"
 
 
 def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, float, float, float]:
@@ -120,14 +128,16 @@ def animated_svg(
     repeat: str = "indefinite",
     precision: int = DEFAULT_PRECISION,
     key_splines: str | None = None,
+    box: tuple[float, float, float, float] | None = None,
 ) -> str:
     """An SVG document whose paths step through their frames with SMIL ``<animate>``.
 
     ``times`` (T,) in [0, 1] become ``keyTimes``; ``duration`` is in seconds.
     With ``key_splines`` (one spline per interval) the animation eases with
-    ``calcMode="spline"``.
+    ``calcMode="spline"``. ``box`` overrides the viewBox computed from the frames
+    (the streaming writer, :mod:`io_svg.stream`, knows it before the frames).
     """
-    box = view_box(shapes)
+    box = view_box(shapes) if box is None else box
     dec = decimals_for(max(box[2], box[3]), precision)
     dwg = _drawing(box, dec)
     key_times = _times_list(np.asarray(times))

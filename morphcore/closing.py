@@ -35,6 +35,8 @@ __all__ = [
     "close_lengths",
     "newton_close",
     "close_interpolated",
+    "interpolated_chunks",
+    "ClosedChunk",
 ]
 
 #: Newton stops when the relative KKT residual (primal and dual) is at most this.
@@ -215,8 +217,48 @@ def close_interpolated(
     resid = np.zeros(T)
     mult = np.zeros((T, 3))
     E = np.empty((T, n, 2)) if edges else None
+    for ch in interpolated_chunks(L0, L1, phi0, phi1, times, warm_start=warm_start,
+                                  tol=tol, max_iter=max_iter):
+        idx = ch.index
+        L[idx] = ch.lengths
+        if edges:
+            E[idx, :, 0] = ch.lengths * ch.cos
+            E[idx, :, 1] = ch.lengths * ch.sin
+        iters[idx] = ch.iterations
+        resid[idx] = ch.residual
+        mult[idx] = ch.multipliers
+    return ClosingResult(L, iters, resid, mult, E)
+
+
+@dataclass(frozen=True)
+class ClosedChunk:
+    """One chunk of closed frames from :func:`interpolated_chunks`.
+
+    ``index`` (m,) frame numbers; ``lengths`` (m, n) closed unit lengths;
+    ``cos``/``sin`` (m, n) edge directions; ``iterations``, ``residual`` (m,);
+    ``multipliers`` (m, 3). ``cos`` and ``sin`` are views into reused working
+    arrays: valid only until the next chunk is produced.
+    """
+
+    index: np.ndarray
+    lengths: np.ndarray
+    cos: np.ndarray
+    sin: np.ndarray
+    iterations: np.ndarray
+    residual: np.ndarray
+    multipliers: np.ndarray
+
+
+def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
+                        tol: float = KKT_TOL, max_iter: int = MAX_NEWTON_ITER):
+    """Generator behind :func:`close_interpolated`: yields a :class:`ClosedChunk`
+    per chunk of frames (chunk k = frames k, k+K, ...), so that a caller can
+    rebuild and place each chunk while its arrays are still in cache."""
+    times = np.asarray(times, dtype=np.float64)
+    T = times.shape[0]
+    n = L0.shape[0]
     if T == 0:
-        return ClosingResult(L, iters, resid, mult, E)
+        return
     m = max(1, min(T, _CHUNK_VALUES // n))
     K = -(-T // m)  # number of chunks
     d = phi1 - phi0
@@ -256,16 +298,8 @@ def close_interpolated(
             x, v, it2, r = _newton_chunk(work, rows, None, None, tol, max_iter)
             it = it + it2
         _raise_unconverged(r, it, times[idx], tol)
-        Lk = ak * x
-        L[idx] = Lk
-        if edges:
-            E[idx, :, 0] = Lk * work.c[:rows]
-            E[idx, :, 1] = Lk * work.s[:rows]
-        iters[idx] = it
-        resid[idx] = r
-        mult[idx] = v
+        yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v)
         prev2, prev = prev, (x.copy(), v)
-    return ClosingResult(L, iters, resid, mult, E)
 
 
 def _raise_unconverged(r, it, times, tol):

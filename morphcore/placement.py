@@ -3,14 +3,42 @@
 A closed unit-length frame is rebuilt by summing its edges (5.3); it is then
 scaled so that its diameter is the interpolated diameter of the inputs (5.5) and
 translated so that its centre of mass (5.4) is the interpolated centre.
+
+The diameter is exact (the largest vertex-vertex distance) and computed for a
+whole batch of frames at once, without a Python loop over frames:
+
+1. Radial filter: with c the centre of the bounding box, R the largest
+   |p - c| and D_lo <= D the widest pair among the extreme vertices in eight
+   directions, an end p of the diameter has |p - c| >= D - R >= D_lo - R;
+   vertices closer to c are dropped (on elongated shapes, most of them). So
+   are vertices strictly inside the octagon of those extreme vertices
+   (Akl-Toussaint).
+2. Monotone chain in rounds: the survivors of all frames are sorted by
+   (frame, x, y); every vertex that makes a non-left turn with its current
+   neighbours in the lower (upper) chain is not a hull vertex and is dropped,
+   all at once, until no chain changes. Dropping only such vertices lowers
+   (raises) the chain, so the fixed point is the hull.
+3. Rotating calipers: on each convex hull the antipodal vertex of every edge
+   comes from one ``searchsorted`` on the edges' direction angles.
+
+A frame whose chains still change after many rounds (never seen on curves)
+hands the vertices both chains kept, a superset of its hull, to scipy's qhull.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 __all__ = ["reconstruct", "diameter", "centre_of_mass", "place"]
+
+#: Rounds of the vectorised monotone chain before the frames left go to qhull.
+_MAX_ROUNDS = 400
+#: After a round dropping fewer than this fraction, rounds test direct neighbours only.
+_STALL = 0.02
+#: Offsets at which each round looks for witnesses that a vertex is not on a chain.
+_OFFSETS = (1, 8, 64)
+#: Frames are processed in blocks of at most this many vertices (bounded temporaries).
+_BLOCK_VALUES = 1 << 17
 
 
 def reconstruct(L: np.ndarray, cos_phi: np.ndarray, sin_phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -43,41 +71,237 @@ def centre_of_mass(P: np.ndarray) -> np.ndarray:
 def diameter(P: np.ndarray) -> float | np.ndarray:
     """Largest distance between two vertices. Works on ``(n, 2)`` or ``(T, n, 2)``.
 
-    The pair lies on the convex hull and is antipodal: for each hull edge, the
-    hull vertex farthest beyond it is found by a search on the edges' sorted
-    normal angles (rotating calipers without a Python loop), so the cost is
-    that of the hull, O(n log n).
+    Exact (up to rounding in the last place): the farthest pair is an antipodal
+    pair of the convex hull (see the module notes for the batched hull).
+    Frames with a non-finite coordinate have diameter nan.
+
+    Examples
+    --------
+    >>> diameter(np.array([[0, 0], [3, 0], [3, 4], [1, 1]], float))
+    5.0
     """
     P = np.asarray(P, dtype=np.float64)
-    if P.ndim == 3:
-        return np.array([diameter(F) for F in P])
-    try:
-        hull = P[ConvexHull(P).vertices]  # counter-clockwise
-    except (QhullError, ValueError):
-        # Collinear points: the diameter is the extent along the line.
-        centred = P - P.mean(axis=0)
-        _, _, vt = np.linalg.svd(centred, full_matrices=False)
-        proj = centred @ vt[0]
-        return float(proj.max() - proj.min())
-    h = len(hull)
-    if h <= 3:
-        D = hull[:, None, :] - hull[None, :, :]
-        return float(np.sqrt((D**2).sum(-1)).max())
-    E = np.roll(hull, -1, axis=0) - hull
-    # Direction angles of hull edges increase by < 2 pi around the hull (CCW).
-    ang = np.unwrap(np.arctan2(E[:, 1], E[:, 0]))
-    ang = np.concatenate([ang, ang + 2 * np.pi, ang + 4 * np.pi])
-    # Vertex j is extreme in direction u for edge angles between those of edges
-    # j-1 and j; the vertex opposite edge i is reached where direction turns by pi.
-    j = np.searchsorted(ang, ang[:h] + np.pi) % h
-    i = np.arange(h)
-    best = 0.0
+    if P.ndim not in (2, 3) or P.shape[-1] != 2:
+        raise ValueError(f"diameter needs points of shape (n, 2) or (T, n, 2), not {P.shape}")
+    if P.ndim == 2:
+        return float(_diameters(P[None])[0])
+    return _diameters(P)
+
+
+def _diameters(P: np.ndarray) -> np.ndarray:
+    """Diameters of frames ``(T, n, 2)`` (see the module notes)."""
+    T, n, _ = P.shape
+    out = np.full(T, np.nan)
+    if T == 0:
+        return out
+    if n == 0:
+        out[:] = 0.0
+        return out
+    finite = np.isfinite(P).all(axis=(1, 2))
+    if not finite.all():
+        if finite.any():
+            out[finite] = _diameters(P[finite])
+        return out
+    if T * n > _BLOCK_VALUES and T > 1:
+        step = max(1, _BLOCK_VALUES // n)
+        for lo in range(0, T, step):
+            out[lo:lo + step] = _diameters(P[lo:lo + step])
+        return out
+    x, y = P[:, :, 0], P[:, :, 1]
+    s, d = x + y, x - y
+    # Extreme vertex in the directions 0, 45, ..., 315 degrees (CCW order).
+    ext = np.stack([x.argmax(1), s.argmax(1), y.argmax(1), (-d).argmax(1),
+                    x.argmin(1), s.argmin(1), y.argmin(1), d.argmax(1)], axis=1)
+    del s, d
+    V = np.take_along_axis(P, ext[:, :, None], axis=1)  # (T, 8, 2), CCW
+    # 1a. Radial filter: with c the bounding box centre, R the largest |p - c| and
+    # D_lo <= D the widest pair of extreme vertices, an end p of the diameter
+    # satisfies D <= |p - c| + R, so |p - c| >= D_lo - R.
+    c = 0.5 * (V.max(axis=1) + V.min(axis=1))  # (T, 2)
+    dx = x - c[:, 0:1]
+    dy = y - c[:, 1:2]
+    r2 = dx * dx
+    dy *= dy
+    r2 += dy
+    del dx, dy
+    R = np.sqrt(r2.max(axis=1))
+    W = V[:, :, None, :] - V[:, None, :, :]
+    D_lo = np.sqrt((W * W).sum(axis=-1).max(axis=(1, 2)))
+    # A relative margin keeps the test safe from rounding.
+    thr = np.maximum(D_lo - R - 1e-9 * D_lo, 0.0)
+    keep = r2 >= (thr * thr)[:, None]
+    del r2
+    # 1b. Akl-Toussaint: drop vertices strictly inside the octagon of extreme
+    # vertices: strictly left of every edge V_k -> V_{k+1}, that is
+    # A_k . p + C_k > 0 with A_k = (-ey, ex) and C_k = ey vx - ex vy.
+    Ev = np.roll(V, -1, axis=1) - V
+    flat = (Ev[:, :, 0] == 0) & (Ev[:, :, 1] == 0)  # a repeated extreme vertex
+    C = Ev[:, :, 1] * V[:, :, 0] - Ev[:, :, 0] * V[:, :, 1]
+    C[flat] = np.inf
+    inside = np.ones((T, n), dtype=bool)
+    side = np.empty((T, n))
+    tmp = np.empty((T, n))
+    for k in range(8):
+        np.multiply(x, -Ev[:, k, 1:2], out=side)
+        np.multiply(y, Ev[:, k, 0:1], out=tmp)
+        side += tmp
+        side += C[:, k:k + 1]
+        inside &= side > 0
+    keep &= ~inside
+    del side, tmp, inside
+    np.put_along_axis(keep, ext, True, axis=1)
+    f_id, v_id = np.nonzero(keep)
+    X = P[f_id, v_id, 0]
+    Y = P[f_id, v_id, 1]
+    # Centre each frame on its first survivor: turn tests on the frame's own scale.
+    first_of = np.searchsorted(f_id, np.arange(T))
+    X = X - X[np.minimum(first_of, X.size - 1)][f_id]
+    Y = Y - Y[np.minimum(first_of, Y.size - 1)][f_id]
+    # 2. Monotone chain: sort by (frame, x, y); chains run from each frame's first
+    # sorted vertex to its last.
+    # One float sort: x scaled into [0, 1] per frame plus 2 * frame (monotone, so
+    # the order is right except within exact ties, which then get a full sort).
+    lo = np.full(T, np.inf)
+    hi = np.full(T, -np.inf)
+    np.minimum.at(lo, f_id, X)
+    np.maximum.at(hi, f_id, X)
+    width = np.where(hi > lo, hi - lo, 1.0)
+    key = (X - lo[f_id]) / width[f_id] + 2.0 * f_id
+    order = np.argsort(key)
+    ks = key[order]
+    if np.any(ks[1:] == ks[:-1]):
+        order = np.lexsort((Y, X, f_id))
+    f_id, X, Y = f_id[order], X[order], Y[order]
+    # Exact duplicates would justify dropping each other: keep one of each.
+    dup = np.zeros(f_id.size, dtype=bool)
+    dup[1:] = (f_id[1:] == f_id[:-1]) & (X[1:] == X[:-1]) & (Y[1:] == Y[:-1])
+    if dup.any():
+        f_id, X, Y = f_id[~dup], X[~dup], Y[~dup]
+    first = np.ones(f_id.size, dtype=bool)
+    first[1:] = f_id[1:] != f_id[:-1]
+    last = np.ones(f_id.size, dtype=bool)
+    last[:-1] = f_id[1:] != f_id[:-1]
+    ends = first | last
+    lower, lo_ok = _chain(X, Y, ends, f_id, T, +1.0)
+    upper, up_ok = _chain(X, Y, ends, f_id, T, -1.0)
+    ok = lo_ok & up_ok
+    # Hull CCW: lower chain left to right, then upper chain right to left, each
+    # without its last vertex (the other chain's first).
+    lo_keep = lower[~last[lower]]
+    up_keep = upper[~first[upper]]
+    # Reverse each frame's upper run: order by (frame, descending position).
+    up_keep = up_keep[np.lexsort((-up_keep, f_id[up_keep]))]
+    hull = np.concatenate([lo_keep, up_keep])
+    hull = hull[np.argsort(f_id[hull], kind="stable")]
+    hx, hy, hf = X[hull], Y[hull], f_id[hull]
+    out[:] = _calipers(hx, hy, hf, T)
+    for f in np.flatnonzero(~ok):
+        # Chains still changing: qhull on the points both chains kept so far
+        # (every hull vertex of the frame is among them).
+        pts = np.concatenate([lower[f_id[lower] == f], upper[f_id[upper] == f]])
+        out[f] = _qhull_diameter(np.stack([X[pts], Y[pts]], axis=1))
+    return out
+
+
+def _chain(X, Y, ends, f_id, T, sign):
+    """Indices (into the sorted points) of each frame's lower (sign +1) or upper
+    (sign -1) chain, and per frame whether it is final.
+
+    A vertex p with points a, b of its frame such that a < p < b in the sort
+    order and a non-left turn (a, p, b) is not a vertex of the lower chain
+    (for the upper chain: non-right). The first rounds test every alive vertex
+    against alive vertices 1, 2, 4, ... places to either side (within its
+    frame), so that concave pockets go at once; when a round drops few, cheap
+    rounds against the direct neighbours finish the chain. Frames still
+    changing after :data:`_MAX_ROUNDS` rounds are marked not final (their
+    chains are a superset of the hull's vertices).
+    """
+    alive = np.arange(X.size)
+    ok = np.ones(T, dtype=bool)
+    offsets = _OFFSETS
+    for _r in range(_MAX_ROUNDS):
+        x, y, fa = X[alive], Y[alive], f_id[alive]
+        N = alive.size
+        pos = np.arange(N)
+        if len(offsets) > 1:
+            lo = np.searchsorted(fa, fa, side="left")  # first alive position of the frame
+            hi = np.searchsorted(fa, fa, side="right") - 1  # last
+        else:  # neighbours: ends never drop, so they never come from another frame
+            lo, hi = 0, N - 1
+        drop = np.zeros(N, dtype=bool)
+        for k in offsets:
+            ia = np.maximum(pos - k, lo)
+            ib = np.minimum(pos + k, hi)
+            ax, ay = x[ia], y[ia]
+            cross = (x - ax) * (y[ib] - ay) - (y - ay) * (x[ib] - ax)
+            drop |= sign * cross <= 0
+            if k >= N:
+                break
+        drop &= ~ends[alive]
+        count = int(np.count_nonzero(drop))
+        if count == 0:
+            return alive, ok
+        if count < _STALL * N:
+            offsets = (1,)
+        alive = alive[~drop]
+    ok[np.unique(f_id[alive])] = False
+    return alive, ok
+
+
+def _calipers(hx, hy, hf, T):
+    """Largest vertex distance per frame of convex CCW hulls stored back to back."""
+    out = np.zeros(T)
+    N = hx.size
+    if N == 0:
+        return out
+    start = np.flatnonzero(np.r_[True, hf[1:] != hf[:-1]])
+    size = np.diff(np.r_[start, N])
+    base = np.repeat(start, size)
+    h = np.repeat(size, size)
+    local = np.arange(N) - base
+    nxt = np.arange(1, N + 1)
+    nxt[start + size - 1] = start  # each hull closes on itself
+    H = hx + 1j * hy
+    E = H[nxt] - H
+    ang = np.angle(E)
+    # Edge directions turn CCW by 2 pi around each hull: measure them from the
+    # frame's first edge, in [0, 2 pi) (the first edge at exactly 0), offset by
+    # 8 pi per frame so that all frames form one increasing sequence.
+    rel = np.mod(ang - ang[base], 2 * np.pi)
+    rel[start] = 0.0
+    offset = 8 * np.pi * hf
+    rel += offset
+    np.maximum.accumulate(rel, out=rel)  # rounding must not break monotonicity
+    # Two turns of each frame side by side: positions 2 base + local and + h.
+    doubled = np.empty(2 * N)
+    doubled[2 * base + local] = rel
+    doubled[2 * base + h + local] = rel + 2 * np.pi
+    # For edge i the antipodal vertex starts the first edge turned by >= pi.
+    pos = np.searchsorted(doubled, rel + np.pi)
+    j = np.clip(pos - 2 * base, 0, 2 * h - 1) % h
+    best = np.zeros(N)
     for di in (0, 1):
+        Hi = H[base + (local + di) % h]
         for dj in (-1, 0, 1):
-            A = hull[(i + di) % h]
-            B = hull[(j + dj) % h]
-            best = max(best, float(np.hypot(*(A - B).T).max()))
-    return best
+            Z = Hi - H[base + (j + dj) % h]
+            np.maximum(best, Z.real * Z.real + Z.imag * Z.imag, out=best)
+    out[hf[start]] = np.sqrt(np.maximum.reduceat(best, start))
+    return out
+
+
+def _qhull_diameter(F: np.ndarray) -> float:
+    """Fallback: qhull's hull (counter-clockwise in 2-D), then rotating calipers."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        H = F[ConvexHull(F).vertices]
+    except (QhullError, ValueError):
+        # Collinear: the two extreme points along the line are the diameter.
+        c = F - F.mean(axis=0)
+        _, _, vt = np.linalg.svd(c, full_matrices=False)
+        proj = c @ vt[0]
+        H = F[[int(np.argmin(proj)), int(np.argmax(proj))]]
+    return float(_calipers(H[:, 0].copy(), H[:, 1].copy(), np.zeros(len(H), dtype=np.int64), 1)[0])
 
 
 def place(

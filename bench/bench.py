@@ -1,0 +1,306 @@
+"""regmorph benchmarks (SPEC 9, issues 2 and 8): ``make bench``.
+
+Prints, measured side by side in one run on this machine:
+
+1. closing: Newton vs cvxpy + ECOS per frame at n = 500, 2000, 10000 (ECOS
+   builds its problem per frame, as the paper does with YALMIP), their ratio
+   and the largest relative difference of the solutions;
+2. stages of the pipeline (read, sample, align, close, place, write) for
+   n = 500 ... 100 000 samples and T = 100 frames, medians over repeats, with
+   the ratio of ECOS's closing time to Newton's;
+3. the Newton iterations that warm starts save;
+4. linear growth: time per frame and vertex across n and T;
+5. peak memory of a streamed T = 1000, n = 100 000 morph (in a subprocess);
+6. the CLI's wall time on two sample icons next to the bare import time of
+   its dependencies.
+
+Timings are medians of several runs (the machine is shared; single runs are
+noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
+smaller, faster pass.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+from helpers import Table, median_time, fmt_time  # noqa: E402
+
+SOURCE = ROOT / "samples" / "bootstrap-star-fill.svg"
+TARGET = ROOT / "samples" / "bootstrap-pentagon-fill.svg"
+PY = sys.executable
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def pair_at(n: int):
+    """The star -> pentagon pair sampled with about n vertices, and its setup."""
+    from io_svg.read import read_shape
+    from io_svg.sample import sample_pair
+    from morphcore.morph import prepare
+
+    s0, s1 = read_shape(str(SOURCE)), read_shape(str(TARGET))
+    smp = sample_pair(s0.subpaths[0], s1.subpaths[0], samples=n)
+    return smp, prepare(smp.P0, smp.P1)
+
+
+def ecos_frames(setup, times):
+    """ECOS solutions (problem built per frame) and the median seconds per frame."""
+    from morphcore.morph import ideal_curve
+    from morphcore.reference import ecos_close
+
+    sols, secs = [], []
+    for t in times:
+        a, phi = ideal_curve(setup, t)
+        a = a / a.sum()
+        t0 = time.perf_counter()
+        sols.append(ecos_close(a, phi))
+        secs.append(time.perf_counter() - t0)
+    return np.array(sols), float(np.median(secs))
+
+
+def newton_close_at(setup, times, warm_start=True):
+    from morphcore.closing import close_interpolated
+
+    return close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, np.asarray(times),
+                              warm_start=warm_start)
+
+
+# --------------------------------------------------------------------------- 1. closing
+
+
+def closing_table(sizes, T, repeats, ecos_counts, cache):
+    """Issue 2's table: per-frame closing, Newton vs ECOS."""
+    import cvxpy  # noqa: F401  (import time is not ECOS's solve time)
+
+    tab = Table(["n", "Newton / frame", "iters", "ECOS / frame", "ECOS frames", "ratio",
+                 "max rel diff"])
+    times = np.linspace(0.0, 1.0, T)
+    for n in sizes:
+        smp, setup = pair_at(n)
+        newton = median_time(lambda: newton_close_at(setup, times), repeats) / T
+        res = newton_close_at(setup, times)
+        k = ecos_counts[n]
+        # ECOS at interior frames of the same morph; Newton's lengths at those frames.
+        pick = np.linspace(0, T - 1, k + 2)[1:-1].round().astype(int)
+        ecos_newton_warmup(setup)
+        L_ecos, ecos = ecos_frames(setup, times[pick])
+        L_newton = res.lengths[pick]
+        diff = float(np.max(np.abs(L_newton - L_ecos) / np.abs(L_ecos)))
+        cache[setup.n] = dict(newton=newton, ecos=ecos)
+        tab.row(setup.n, fmt_time(newton), f"{res.iterations.mean():.2f}", fmt_time(ecos), k,
+                f"{ecos / newton:,.0f}x", f"{diff:.1e}")
+    return tab
+
+
+def ecos_newton_warmup(setup):
+    """One small ECOS solve so that cvxpy's first-call costs are not counted."""
+    from morphcore.reference import ecos_close
+
+    n = 64
+    phi = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    ecos_close(np.full(n, 1.0 / n), phi)
+
+
+# --------------------------------------------------------------------------- 2. stages
+
+
+def stage_table(sizes, T, repeats, ecos_cache, quick):
+    """Issue 8's stage table: median seconds per stage (per frame where it says so)."""
+    from io_svg.read import read_shape
+    from io_svg.sample import sample_pair, uniform_polygon, Curve
+    from io_svg.write import ShapeFrames, animated_svg
+    from morphcore.align import best_cyclic_shift
+    from morphcore.frames import solve_frames
+    from morphcore.polygon import edge_angles, external_angles
+
+    tab = Table(["n", "read", "sample", "align", "close/frame", "place/frame", "frame total",
+                 "write/frame", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
+    times = np.linspace(0.0, 1.0, T)
+    for n in sizes:
+        reps = repeats if n < 50_000 else max(1, repeats // 2)
+        t_read = median_time(lambda: (read_shape(str(SOURCE)), read_shape(str(TARGET))), reps)
+        s0, s1 = read_shape(str(SOURCE)), read_shape(str(TARGET))
+        p0, p1 = s0.subpaths[0], s1.subpaths[0]
+        t_sample = median_time(lambda: sample_pair(p0, p1, samples=n, align="none"), reps)
+
+        def align():
+            c0, c1 = Curve(p0), Curve(p1)
+            Q0, Q1 = uniform_polygon(c0, n), uniform_polygon(c1, n)
+            tau1 = int(np.rint(external_angles(Q1).sum() / (2 * np.pi)))
+            return best_cyclic_shift(edge_angles(Q0), edge_angles(Q1), tau1)
+
+        t_align = median_time(align, reps)
+        smp, setup = pair_at(n)
+        t_close = median_time(lambda: newton_close_at(setup, times), reps) / T
+        t_frames = median_time(lambda: solve_frames(setup, times), reps) / T
+        t_place = max(t_frames - t_close, 0.0)
+        frames, _, _ = solve_frames(setup, times)
+        shapes = [ShapeFrames([frames], {"fill": "#000"})]
+        wreps = 1 if n >= 50_000 else reps
+        t_write = median_time(lambda: animated_svg(shapes, times), wreps) / T
+        if setup.n in ecos_cache:
+            ecos = ecos_cache[setup.n]["ecos"]
+        elif quick and n >= 50_000:
+            ecos = float("nan")
+        else:
+            ecos_newton_warmup(setup)
+            _, ecos = ecos_frames(setup, [0.5])
+        tab.row(setup.n, fmt_time(t_read), fmt_time(t_sample), fmt_time(t_align), fmt_time(t_close),
+                fmt_time(t_place), fmt_time(t_frames), fmt_time(t_write), fmt_time(ecos),
+                _ratio(ecos, t_close), _ratio(ecos, t_frames))
+    return tab
+
+
+def _ratio(a, b):
+    return "-" if not np.isfinite(a) or b <= 0 else f"{a / b:,.0f}x"
+
+
+# --------------------------------------------------------------------------- 3. warm start
+
+
+def warm_table(sizes, T, repeats):
+    tab = Table(["n", "T", "iterations cold", "iterations warm", "saved", "time cold", "time warm"])
+    times = np.linspace(0.0, 1.0, T)
+    for n in sizes:
+        _, setup = pair_at(n)
+        cold = newton_close_at(setup, times, warm_start=False).iterations.sum()
+        warm = newton_close_at(setup, times, warm_start=True).iterations.sum()
+        tc = median_time(lambda: newton_close_at(setup, times, warm_start=False), repeats) / T
+        tw = median_time(lambda: newton_close_at(setup, times, warm_start=True), repeats) / T
+        tab.row(setup.n, T, int(cold), int(warm), f"{1 - warm / cold:.0%}", fmt_time(tc), fmt_time(tw))
+    return tab
+
+
+# --------------------------------------------------------------------------- 4. growth
+
+
+def growth_table(ns, Ts, repeats):
+    """Closing and whole-frame time per frame per vertex: flat rows mean linear growth."""
+    from morphcore.frames import solve_frames
+
+    tab = Table(["n", "T", "close ns/(frame*vertex)", "frame total ns/(frame*vertex)", "one frame"])
+    for n in ns:
+        _, setup = pair_at(n)
+        for T in Ts:
+            times = np.linspace(0.0, 1.0, T)
+            reps = repeats if T * n <= 1_000_000 else 1
+            c = median_time(lambda: newton_close_at(setup, times), reps)
+            f = median_time(lambda: solve_frames(setup, times), reps)
+            one = median_time(lambda: solve_frames(setup, np.array([0.5])), repeats)
+            tab.row(setup.n, T, f"{c / (T * setup.n) * 1e9:.1f}", f"{f / (T * setup.n) * 1e9:.1f}",
+                    fmt_time(one))
+    return tab
+
+
+# --------------------------------------------------------------------------- 5. memory
+
+
+def memory_table(T, n, quick):
+    tab = Table(["job", "T x n", "peak RSS", "RSS after imports", "wall"])
+    for mode in ("stream", "imports"):
+        out = subprocess.run([PY, str(ROOT / "bench" / "memjob.py"), mode, str(T), str(n)],
+                             capture_output=True, text=True, cwd=ROOT, check=False)
+        if out.returncode != 0:
+            tab.row(mode, f"{T} x {n}", "failed", out.stderr.strip().splitlines()[-1:], "")
+            continue
+        rec = dict(kv.split("=") for kv in out.stdout.split())
+        tab.row(rec["job"], f"{T} x {n}", f"{int(rec['peak_kb']) / 1024:.0f} MiB",
+                f"{int(rec['base_kb']) / 1024:.0f} MiB", fmt_time(float(rec["wall"])))
+    return tab
+
+
+# --------------------------------------------------------------------------- 6. CLI
+
+
+def cli_table(runs, frames=60):
+    env = dict(os.environ)
+    # Bytecode caching as on a normal install (this workplace sets
+    # PYTHONDONTWRITEBYTECODE); the cache goes outside the work tree.
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(Path(tempfile.gettempdir()) / "regmorph-bench-pycache")
+    regmorph = str(Path(PY).parent / "regmorph")
+    bare = [PY, "-c", "import numpy, scipy, svgpathtools, svgwrite, click"]
+    tab = Table(["command", "median wall", "min", "ratio to bare import"])
+    with tempfile.TemporaryDirectory() as tmp:
+        pairs = [("star -> pentagon", SOURCE, TARGET),
+                 ("caret -> lightning", ROOT / "samples" / "bootstrap-caret-up-fill.svg",
+                  ROOT / "samples" / "bootstrap-lightning-charge-fill.svg")]
+        cmds = [("bare import", bare)]
+        for label, a, b in pairs:
+            if a.exists() and b.exists():
+                cmds.append((f"regmorph morph {label}, {frames} frames",
+                             [regmorph, "morph", str(a), str(b), "-o", str(Path(tmp) / "o.svg"),
+                              "--frames", str(frames), "-q"]))
+        walls = {}
+        for _, cmd in cmds:  # warm-up: bytecode cache and file cache
+            subprocess.run(cmd, env=env, capture_output=True, check=False)
+        for _ in range(runs):  # interleaved, so that load changes hit all alike
+            for label, cmd in cmds:
+                t0 = time.perf_counter()
+                r = subprocess.run(cmd, env=env, capture_output=True, check=False)
+                walls.setdefault(label, []).append(time.perf_counter() - t0)
+                if r.returncode != 0:
+                    raise SystemExit(f"{label} failed: {r.stderr.decode()[-400:]}")
+        base = float(np.median(walls["bare import"]))
+        for label, _ in cmds:
+            w = walls[label]
+            tab.row(label, fmt_time(float(np.median(w))), fmt_time(min(w)), f"{np.median(w) / base:.2f}")
+    return tab
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
+    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli")
+    args = ap.parse_args(argv)
+    only = set(filter(None, args.only.split(",")))
+    want = lambda s: not only or s in only  # noqa: E731
+    quick = args.quick
+    repeats = 3 if quick else 7
+    started = time.perf_counter()
+    print(f"regmorph benchmarks  (python {sys.version.split()[0]}, numpy {np.__version__}, "
+          f"{os.cpu_count()} cores; medians of {repeats} runs unless noted)\n")
+    ecos_cache: dict = {}
+    if want("closing"):
+        sizes = [500, 2000] if quick else [500, 2000, 10000]
+        print("1. Closing per frame, T = 100 frames: Newton (batched, warm-started) vs cvxpy + ECOS "
+              "(problem built per frame)")
+        print(closing_table(sizes, 100, repeats, {500: 3, 2000: 3, 10000: 2}, ecos_cache))
+    if want("stages"):
+        sizes = [500, 2000, 10000] if quick else [500, 2000, 10000, 100000]
+        print("2. Stages, T = 100 frames (read/sample/align per morph; the rest per frame). "
+              "place = rebuild + diameter + centre + certificate")
+        print(stage_table(sizes, 100, repeats, ecos_cache, quick))
+    if want("warm"):
+        print("3. Warm starts: Newton iterations for the whole morph, from the ideal curve (cold) "
+              "and extrapolated from the previous chunks (warm)")
+        print(warm_table([500, 2000, 10000, 100000] if not quick else [2000], 100, repeats))
+    if want("growth"):
+        print("4. Growth: time per frame per vertex (flat down a column = linear in n and T)")
+        print(growth_table([2000, 20000, 100000] if not quick else [2000, 20000],
+                           [10, 100, 1000] if not quick else [10, 100], 3))
+    if want("memory"):
+        T, n = (1000, 100_000) if not quick else (100, 100_000)
+        print(f"5. Peak memory, streamed morph to an animated SVG (T = {T}, n = {n}), in a subprocess")
+        print(memory_table(T, n, quick))
+    if want("cli"):
+        print("6. CLI wall time (subprocess), interleaved runs")
+        print(cli_table(5 if quick else 9))
+    print(f"total bench time {time.perf_counter() - started:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
