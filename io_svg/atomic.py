@@ -4,30 +4,64 @@ Everything regmorph writes goes to a temporary file in the target's folder and
 is renamed into place when complete, so a failed or interrupted run never
 leaves a half-written file that ``make`` would take for a finished target.
 ``-`` means standard output.
+
+A group of files (a frame sequence, an animation with its report) is written
+to temporary files first and renamed only once every one of them is complete:
+if any write fails, or the run is interrupted (Ctrl-C, or SIGTERM while the
+group is open), every temporary file is removed and none of the targets
+appears. A failure during the final renames removes the targets this group
+had already created, so a frame sequence is never left half-renamed either.
+
+Groups nest: a group opened while another is open (in the same thread) joins
+it, so a command that wraps all its writing in one group (animation, report,
+filmstrip) lands every file together or none, while each writer keeps using
+:func:`atomic_write` on its own.
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import signal
 import sys
 import tempfile
+import threading
 
 from morphcore.errors import InputError
 
-__all__ = ["atomic_write", "AtomicGroup"]
+__all__ = ["TEMP_PREFIX", "TEMP_SUFFIX", "atomic_write", "atomic_open", "AtomicGroup"]
+
+#: Temporary files are named ``.regmorph-XXXXXXXX.tmp`` in the target's folder.
+TEMP_PREFIX = ".regmorph-"
+TEMP_SUFFIX = ".tmp"
 
 
-def _open_temp(path: str):
+def _open_temp(path: str) -> tuple[int, str]:
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
-        raise InputError(f"the output folder {folder} does not exist", source=path)
-    fd, tmp = tempfile.mkstemp(prefix=".regmorph-", suffix=".tmp", dir=folder)
-    return fd, tmp
+        raise InputError(f"the output folder {folder} does not exist; create it first", source=path)
+    if os.path.isdir(path):
+        raise InputError("is a folder; give a file name for the output", source=path)
+    try:
+        return tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
+    except OSError as err:
+        raise InputError(
+            f"cannot create a file in {folder} ({err.strerror or err}); check its permissions",
+            source=path,
+        ) from None
 
 
 def atomic_write(path: str, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` atomically (``-``: standard output)."""
+    """Write ``data`` to ``path`` atomically (``-``: standard output).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> atomic_write(os.path.join(d, "a.txt"), "hello")
+    >>> sorted(os.listdir(d))
+    ['a.txt']
+    """
     raw = data.encode("utf-8") if isinstance(data, str) else data
     if path == "-":
         sys.stdout.buffer.write(raw)
@@ -37,46 +71,150 @@ def atomic_write(path: str, data: str | bytes) -> None:
         group.write(path, raw)
 
 
+@contextlib.contextmanager
+def atomic_open(path: str):
+    """A binary file object for ``path`` that lands atomically when the block ends.
+
+    For writers that stream (Pillow, chunked animations). ``-`` yields standard
+    output's buffer.
+    """
+    if path == "-":
+        yield sys.stdout.buffer
+        sys.stdout.flush()
+        return
+    with AtomicGroup() as group, group.open(path) as fh:
+        yield fh
+
+
 class AtomicGroup:
     """Write several files that land together: all renamed at the end, or none.
 
     Used for frame sequences: if any frame fails, no frame of the run is left.
-    Temporary files are removed on any exception, KeyboardInterrupt included.
+    Temporary files are removed on any exception, KeyboardInterrupt included;
+    while the group is open in the main thread, SIGTERM is turned into
+    ``SystemExit(143)`` so that the same clean-up runs.
     """
 
     def __init__(self) -> None:
         self._pending: list[tuple[str, str]] = []
+        self._old_sigterm = None
+        self._outer: AtomicGroup | None = None
+        self._mine: list[str] = []  # temporary files this group (nested or not) made
 
     def __enter__(self) -> "AtomicGroup":
+        stack = _open_groups()
+        self._outer = stack[0] if stack else None
+        stack.append(self)
+        if self._outer is None and threading.current_thread() is threading.main_thread():
+            with contextlib.suppress(ValueError, OSError):
+                self._old_sigterm = signal.signal(signal.SIGTERM, _terminate)
         return self
 
     def write(self, path: str, data: str | bytes) -> None:
+        """Write the whole of ``data`` to a temporary file standing in for ``path``."""
         raw = data.encode("utf-8") if isinstance(data, str) else data
-        fd, tmp = _open_temp(path)
-        self._pending.append((tmp, path))
-        with os.fdopen(fd, "wb") as fh:
+        with self.open(path) as fh:
             fh.write(raw)
 
+    @contextlib.contextmanager
+    def open(self, path: str):
+        """A binary file object standing in for ``path`` until the group ends."""
+        with _signals_deferred():  # a temporary file is never created without being registered
+            fd, tmp = _open_temp(path)
+            (self._outer or self)._pending.append((tmp, path))
+            self._mine.append(tmp)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                yield fh
+        except OSError as err:
+            raise InputError(f"cannot write the output ({err.strerror or err})", source=path) from None
+
     def __exit__(self, exc_type, exc, tb) -> bool:
-        if exc_type is None:
-            try:
-                for tmp, path in self._pending:
-                    mode = 0o666 & ~_umask()
-                    os.chmod(tmp, mode)
-                    os.replace(tmp, path)
-            except OSError as err:
+        stack = _open_groups()
+        if self in stack:
+            stack.remove(self)
+        if self._outer is not None:  # nested: the outermost group commits
+            if exc_type is not None:
+                mine = set(self._mine)
+                self._outer._pending[:] = [(t, p) for t, p in self._outer._pending if t not in mine]
+                for tmp in mine:
+                    with contextlib.suppress(OSError):
+                        os.unlink(tmp)
+            return False
+        try:
+            if exc_type is None:
+                self._commit()
+            else:
                 self._cleanup()
-                raise InputError(f"cannot write the output: {err.strerror}", source=err.filename) from None
-            self._pending.clear()
-        else:
-            self._cleanup()
+        finally:
+            self._restore_signal()
         return False
 
-    def _cleanup(self) -> None:
-        for tmp, _ in self._pending:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+    def _commit(self) -> None:
+        mode = 0o666 & ~_umask()
+        created: list[str] = []  # targets this group made that did not exist before
+        try:
+            for tmp, path in self._pending:
+                os.chmod(tmp, mode)
+                existed = os.path.lexists(path)
+                os.replace(tmp, path)
+                if not existed:
+                    created.append(path)
+        except BaseException as err:
+            # Interrupted or failed half way through the renames: take back what
+            # this run created so that no partial group is left.
+            for path in created:
+                with contextlib.suppress(OSError):
+                    os.unlink(path)
+            # Name the target, never the temporary file, in the message.
+            target = next((p for t, p in self._pending if err is not None
+                           and t == getattr(err, "filename", None)), None)
+            self._cleanup()
+            if isinstance(err, OSError):
+                raise InputError(f"cannot write the output ({err.strerror or err})",
+                                 source=target or err.filename2 or err.filename) from None
+            raise
         self._pending.clear()
+
+    def _cleanup(self) -> None:
+        with _signals_deferred():  # a second Ctrl-C does not stop the clean-up half way
+            for tmp, _ in self._pending:
+                with contextlib.suppress(OSError):
+                    os.unlink(tmp)
+            self._pending.clear()
+
+    def _restore_signal(self) -> None:
+        if self._old_sigterm is not None:
+            with contextlib.suppress(ValueError, OSError):
+                signal.signal(signal.SIGTERM, self._old_sigterm)
+            self._old_sigterm = None
+
+
+_local = threading.local()
+_DEFERRED = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextlib.contextmanager
+def _signals_deferred():
+    """Hold SIGINT and SIGTERM until the block ends (where the platform allows)."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, _DEFERRED)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _open_groups() -> list:
+    if not hasattr(_local, "groups"):
+        _local.groups = []
+    return _local.groups
+
+
+def _terminate(signum, frame):  # SIGTERM while temporary files exist
+    raise SystemExit(128 + signum)
 
 
 def _umask() -> int:

@@ -177,6 +177,13 @@ def prepare_inputs(
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
     shape0 = _read(source, source_name, select, subpath)
     shape1 = _read(target, target_name, select, subpath)
+    if correspondence == "anchors":
+        for shape in (shape0, shape1):  # name the file that repeats an anchor
+            names = [a.name for a in shape.anchors]
+            dup = next((a for i, a in enumerate(names) if a in names[:i]), None)
+            if dup is not None:
+                raise InputError(f"two anchors are named {dup!r}; anchor names must be unique",
+                                 source=shape.source)
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     try:

@@ -241,6 +241,10 @@ def _walk(root, name: str) -> tuple[list[_Item], list[_Item]]:
     unsupported: list[_Item] = []
     counters: dict[str, int] = {}
     rtag, is_svg = _local(root.tag)
+    if rtag == "svg" and not is_svg:
+        ns = root.tag[1:].partition("}")[0]
+        raise InputError(f"the root <svg> element is in the namespace {ns!r}, not the SVG namespace "
+                         f"'http://www.w3.org/2000/svg'; fix its xmlns", source=name)
     if rtag != "svg" or not is_svg:
         raise InputError(f"expected an <svg> root element, not <{rtag or root.tag}>", source=name)
 
@@ -662,12 +666,14 @@ def _select(name, doc, items, unsupported, select, subpath) -> Shape:
             raise InputError(f"{chosen.label} is empty: it draws no segment")
     else:
         first_open: tuple[_Item, int] | None = None
+        first_empty: _Item | None = None
         for it in candidates:
             try:
                 subs = _subpaths(it, budget)
             except InputError:
                 raise
             if not subs:
+                first_empty = first_empty or it
                 continue
             if all(c for _, c in subs) or (subpath is not None and subpath < len(subs) and subs[subpath][1]):
                 chosen = it
@@ -677,10 +683,16 @@ def _select(name, doc, items, unsupported, select, subpath) -> Shape:
         if chosen is None:
             if first_open is not None:
                 it, k = first_open
+                if it.tag == "line":
+                    raise InputError(f"no closed shape; the file draws only {it.label}, a <line> (an open path): "
+                                     f"expected a path ending in Z, rect, circle, ellipse or polygon")
                 raise InputError(
                     f"{it.label} is an open path (subpath {k} does not end where it starts and has no Z); "
                     f"closing it silently would change the shape: add Z to close it"
                 )
+            if first_empty is not None:
+                raise InputError(f"no closed shape; {first_empty.label} is empty: it draws no segment "
+                                 f"(empty path data, or a single point)")
             if unsupported:
                 it = unsupported[0]
                 raise InputError(f"no closed shape; the file draws {it.label}, a <{it.tag}> element, which "
@@ -731,6 +743,15 @@ def _check_not_degenerate(path: Path, where: str) -> None:
     size = max(float(np.ptp(x)), float(np.ptp(y)))
     if not size > 0:
         raise InputError(f"{where} is a single point; expected a shape with an inside")
+    from morphcore.polygon import COORDINATE_LIMIT
+
+    big = float(np.max(np.abs(z)))
+    if not big <= COORDINATE_LIMIT or size < 1 / COORDINATE_LIMIT:
+        from morphcore.errors import LimitError
+
+        raise LimitError(f"{where} spans {size:.3g} units with coordinates up to {big:.3g}; "
+                         f"regmorph needs sizes and coordinates between {1 / COORDINATE_LIMIT:g} "
+                         f"and {COORDINATE_LIMIT:g}: rescale the drawing")
     # Flat means every point on one line: the second singular value of the centred
     # points vanishes. (Signed area would wrongly call a figure-eight flat.)
     c = np.column_stack([x - x.mean(), y - y.mean()])

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import InputError, NotRegularError
+from .errors import InputError, LimitError, NotRegularError
 
 __all__ = [
     "MIN_EDGE_RATIO",
     "CUSP_MARGIN",
+    "COORDINATE_LIMIT",
     "as_polygon",
     "edge_vectors",
     "edge_lengths",
@@ -28,6 +29,10 @@ __all__ = [
 MIN_EDGE_RATIO = 1e-12
 #: A turn within this many radians of pi counts as a cusp (a reversal of direction).
 CUSP_MARGIN = 1e-9
+#: Coordinates may not exceed this in absolute value, and a polygon may not be
+#: smaller than its reciprocal: products of edge vectors must stay finite and
+#: normal in float64 (beyond that, angles overflow to NaN or underflow to 0).
+COORDINATE_LIMIT = 1e100
 
 
 def as_polygon(P, name: str = "polygon") -> np.ndarray:
@@ -99,7 +104,12 @@ def turning_number(P) -> int:
 
 
 def check_regular(P: np.ndarray, name: str = "polygon") -> None:
-    """Raise :class:`NotRegularError` naming the first bad vertex, if any."""
+    """Raise :class:`NotRegularError` naming the first bad vertex, if any.
+
+    Raises :class:`~morphcore.errors.LimitError` for coordinates beyond
+    :data:`COORDINATE_LIMIT` or a polygon smaller than its reciprocal.
+    """
+    _check_range(P, name)
     lengths = edge_lengths(P)
     perimeter = lengths.sum()
     if not perimeter > 0:
@@ -121,6 +131,17 @@ def check_regular(P: np.ndarray, name: str = "polygon") -> None:
             f"{name} is not regular: cusp at vertex {j} ({x:.6g}, {y:.6g}), where the "
             f"direction reverses (turn within {CUSP_MARGIN:g} rad of pi)"
         )
+
+
+def _check_range(P: np.ndarray, name: str) -> None:
+    big = float(np.max(np.abs(P)))
+    if not big <= COORDINATE_LIMIT:
+        raise LimitError(f"{name} has a coordinate of {big:.3g}, beyond the limit of "
+                         f"{COORDINATE_LIMIT:g}; scale the drawing down")
+    size = float(np.max(np.ptp(P, axis=0)))
+    if 0 < size < 1 / COORDINATE_LIMIT:
+        raise LimitError(f"{name} is only {size:.3g} across, below the limit of "
+                         f"{1 / COORDINATE_LIMIT:g}; scale the drawing up")
 
 
 def edge_angles(P: np.ndarray) -> np.ndarray:
@@ -162,8 +183,8 @@ def remove_common_duplicates(P0: np.ndarray, P1: np.ndarray) -> tuple[np.ndarray
         j = int(np.flatnonzero(one)[0])
         which = "source" if z0[j] else "target"
         raise NotRegularError(
-            f"{which} has a zero-length edge from vertex {j} where the other polygon does not; "
-            f"remove the repeated point or resample"
+            f"{which} has a zero-length edge from vertex {j} (shorter than {MIN_EDGE_RATIO:g} of "
+            f"the perimeter) where the other polygon does not; remove the repeated point or resample"
         )
     if np.any(both):
         # Edge j has zero length: vertex j+1 repeats vertex j. Drop vertex j+1.
