@@ -22,7 +22,7 @@ test: install
 	$(PY) -m pytest -q
 
 fuzz: install
-	HYPOTHESIS_PROFILE=fuzz $(PY) -m pytest -q tests -k "fuzz or property"
+	HYPOTHESIS_PROFILE=fuzz $(PY) -m pytest -q tests -k "fuzz or property" --hypothesis-show-statistics
 
 bench: install
 	$(PY) bench/bench.py

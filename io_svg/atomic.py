@@ -64,11 +64,29 @@ def atomic_write(path: str, data: str | bytes) -> None:
     """
     raw = data.encode("utf-8") if isinstance(data, str) else data
     if path == "-":
-        sys.stdout.buffer.write(raw)
-        sys.stdout.flush()
+        with _stdout_errors():
+            sys.stdout.buffer.write(raw)
+            sys.stdout.flush()
         return
     with AtomicGroup() as group:
         group.write(path, raw)
+
+
+@contextlib.contextmanager
+def _stdout_errors():
+    """Standard output that fails (full disk, closed pipe) becomes an InputError naming ``-``."""
+    try:
+        yield
+    except BrokenPipeError:
+        # The reader went away (``| head``): point stdout at /dev/null so that
+        # Python's final flush does not complain a second time.
+        with contextlib.suppress(OSError, ValueError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        raise InputError("standard output was closed before everything was written "
+                         "(the reading program stopped early)", source="-") from None
+    except OSError as err:
+        raise InputError(f"cannot write to standard output ({err.strerror or err})", source="-") from None
 
 
 @contextlib.contextmanager
@@ -79,8 +97,9 @@ def atomic_open(path: str):
     output's buffer.
     """
     if path == "-":
-        yield sys.stdout.buffer
-        sys.stdout.flush()
+        with _stdout_errors():
+            yield sys.stdout.buffer
+            sys.stdout.flush()
         return
     with AtomicGroup() as group, group.open(path) as fh:
         yield fh

@@ -274,3 +274,36 @@ def test_good_input_still_works(tmp_path, source):
     assert result.exit_code == 0, result.output
     assert out.read_text().startswith("<svg")
     assert [p.name for p in tmp_path.iterdir()] == ["out.svg"]
+
+
+def _commands() -> list[str]:
+    from click import Context
+
+    return main.list_commands(Context(main))
+
+
+OTHER_COMMANDS = {
+    "turning": lambda bad: ["turning", bad],
+    "check": lambda bad: ["check", bad, str(OK)],
+    "compare": lambda bad: ["compare", bad, str(OK), "--frames", "5"],
+    "blend": lambda bad: ["blend", str(OK), bad, "--weights", "0.5,0.5", "-o", "{out}"],
+}
+
+
+@pytest.mark.parametrize("bad, pattern", [("nope.svg", "no such file"),
+                                          ("billion-laughs.svg", "declares XML entities"),
+                                          ("open-path.svg", "open path")],
+                         ids=["missing", "bomb", "open-path"])
+@pytest.mark.parametrize("command", sorted(OTHER_COMMANDS))
+def test_every_command_refuses_bad_input_cleanly(tmp_path, command, bad, pattern):
+    if command not in _commands():
+        pytest.skip(f"no {command} command yet")
+    out = tmp_path / "out.svg"
+    argv = [a.replace("{out}", str(out)) for a in OTHER_COMMANDS[command](_bad(bad))]
+    result = CliRunner().invoke(main, argv)
+    assert result.exit_code == 1, result.output
+    assert isinstance(result.exception, SystemExit)
+    errors = [line for line in result.stderr.splitlines() if line.startswith("Error:")]
+    assert len(errors) == 1 and re.search(pattern, errors[0]), result.stderr
+    assert _bad(bad) in errors[0]  # the message names the bad file
+    assert not out.exists()

@@ -172,3 +172,42 @@ def test_sigterm_inside_a_group_removes_temporary_files(tmp_path):
         assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
     """)
     assert subprocess.run([sys.executable, "-c", script2], timeout=60).returncode == 0
+
+
+class _FailingStdout:
+    def __init__(self, exc):
+        self.buffer = self
+        self._exc = exc
+
+    def write(self, data):
+        raise self._exc
+
+    def flush(self):
+        pass
+
+    def fileno(self):
+        raise ValueError("no file descriptor")
+
+
+@pytest.mark.parametrize("exc, match", [(BrokenPipeError(32, "Broken pipe"), "standard output was closed"),
+                                        (OSError(28, "No space left on device"), "No space left")],
+                         ids=["closed-pipe", "disk-full"])
+def test_stdout_failures_become_input_errors(monkeypatch, exc, match):
+    monkeypatch.setattr(sys, "stdout", _FailingStdout(exc))
+    with pytest.raises(InputError, match=match) as info:
+        atomic_write("-", "data")
+    assert info.value.source == "-"
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_cli_stdout_to_a_full_disk():
+    bad = ROOT / "tests" / "data" / "bad"
+    with open("/dev/full", "wb") as full:
+        proc = subprocess.run([sys.executable, "-c", "from cli.main import main; main()", "morph",
+                               str(bad / "ok-square.svg"), str(bad / "ok-circle.svg"), "-o", "-"],
+                              stdout=full, stderr=subprocess.PIPE, text=True, timeout=120,
+                              cwd=ROOT)
+    assert proc.returncode == 1
+    assert proc.stderr.strip().splitlines()[-1] == (
+        "Error: -: cannot write to standard output (No space left on device)")
+    assert "Traceback" not in proc.stderr
