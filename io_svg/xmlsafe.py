@@ -11,18 +11,22 @@ exported by drawing programs, is accepted; its DTD is never fetched.
 
 from __future__ import annotations
 
+import io
 import os
 import xml.etree.ElementTree as ET
 
 from defusedxml import DefusedXmlException
-from defusedxml.ElementTree import fromstring
+from defusedxml.ElementTree import iterparse
 
 from morphcore.errors import InputError, LimitError
 
-__all__ = ["MAX_FILE_BYTES", "read_bytes", "parse_xml"]
+__all__ = ["MAX_FILE_BYTES", "MAX_ELEMENTS", "read_bytes", "parse_xml"]
 
 #: Largest SVG file regmorph reads (bytes). Real icons and glyphs are a few kB.
 MAX_FILE_BYTES = 20 * 1024 * 1024
+#: Most XML elements regmorph parses: refused while parsing, so that a file of
+#: millions of empty elements costs neither seconds nor hundreds of MB.
+MAX_ELEMENTS = 200_000
 
 
 def read_bytes(path: str | os.PathLike, *, limit: int = MAX_FILE_BYTES) -> bytes:
@@ -59,6 +63,23 @@ def check_size(data: bytes, name: str, limit: int = MAX_FILE_BYTES) -> None:
         )
 
 
+def _parse_counted(data: bytes, name: str) -> ET.Element:
+    """defusedxml's parse, stopped with a LimitError past :data:`MAX_ELEMENTS` elements."""
+    root = None
+    count = 0
+    for _, elem in iterparse(io.BytesIO(data), events=("start",), forbid_dtd=False,
+                             forbid_entities=True, forbid_external=True):
+        if root is None:
+            root = elem
+        count += 1
+        if count > MAX_ELEMENTS:
+            raise LimitError(f"the document has more than the limit of {MAX_ELEMENTS} XML elements; "
+                             f"simplify it or extract the shape", source=name)
+    if root is None:  # pragma: no cover - expat reports an empty document itself
+        raise InputError("no XML element found; expected an SVG document", source=name)
+    return root
+
+
 def parse_xml(data: bytes, name: str = "<input>", *, limit: int = MAX_FILE_BYTES) -> ET.Element:
     """Parse SVG bytes into an ElementTree root, refusing entities and DTD tricks.
 
@@ -92,7 +113,7 @@ def parse_xml(data: bytes, name: str = "<input>", *, limit: int = MAX_FILE_BYTES
     if not data.strip():
         raise InputError("file is empty; expected an SVG document", source=name)
     try:
-        return fromstring(data, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+        return _parse_counted(data, name)
     except DefusedXmlException as exc:
         raise InputError(
             f"refused: the document declares XML entities or external references "

@@ -52,6 +52,13 @@ def _many_segments(tmp: Path) -> str:
     return str(path)
 
 
+def _many_elements(tmp: Path) -> str:
+    path = tmp / "many-elements.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg"><rect width="1" height="1"/>'
+                    + "<g/>" * 200_001 + "</svg>")
+    return str(path)
+
+
 def _empty_file(tmp: Path) -> str:
     path = tmp / "empty.svg"
     path.write_bytes(b"")
@@ -147,6 +154,8 @@ CASES = [
      r"larger than the limit of 20 MB"),
     ("limit-segments", lambda tmp: [_many_segments(tmp), str(OK)],
      lambda tmp: str(tmp / "many-segments.svg"), r"more than the limit of 100000 path segments"),
+    ("limit-elements", lambda tmp: [str(OK), _many_elements(tmp)],
+     lambda tmp: str(tmp / "many-elements.svg"), r"more than the limit of 200000 XML elements"),
     ("limit-samples", lambda tmp: [str(OK), str(CIRCLE), "--samples", "300000"], lambda tmp: "--samples",
      r"300000 samples is above the limit of 200000"),
     ("limit-frames", lambda tmp: [str(OK), str(CIRCLE), "--frames", "100001"], lambda tmp: "--frames",
