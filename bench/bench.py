@@ -195,10 +195,13 @@ def growth_table(ns, Ts, repeats):
     for n in ns:
         _, setup = pair_at(n)
         for T in Ts:
+            if T * n > 20_000_000:
+                continue  # T = 1000 at n = 100 000 is the memory job's (section 5)
             times = np.linspace(0.0, 1.0, T)
-            reps = repeats if T * n <= 1_000_000 else 1
-            c = median_time(lambda: newton_close_at(setup, times), reps)
-            f = median_time(lambda: solve_frames(setup, times), reps)
+            small = T * n <= 1_000_000
+            reps, warm = (repeats, 1) if small else (1, 0)
+            c = median_time(lambda: newton_close_at(setup, times), reps, warm)
+            f = median_time(lambda: solve_frames(setup, times), reps, warm)
             one = median_time(lambda: solve_frames(setup, np.array([0.5])), repeats)
             tab.row(setup.n, T, f"{c / (T * setup.n) * 1e9:.1f}", f"{f / (T * setup.n) * 1e9:.1f}",
                     fmt_time(one))

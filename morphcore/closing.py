@@ -54,6 +54,16 @@ _REANCHOR = 16
 _CHUNK_VALUES = 1 << 15
 
 
+def _rowdot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Row-wise dot products of two (m, n) arrays.
+
+    einsum rather than np.vecdot: vecdot calls BLAS ddot, which OpenBLAS runs
+    on several threads above 10 000 entries; on a loaded machine the threads'
+    start-up and spin-waiting cost more than the sums (seconds per morph).
+    """
+    return np.einsum("ij,ij->i", x, y)
+
+
 @dataclass(frozen=True)
 class ClosingResult:
     """Solution of a batch of closing problems.
@@ -372,11 +382,11 @@ class _Chunk:
         rho += tmp
         np.multiply(a, x, out=tmp)
         rp = np.empty((m, 3))
-        rp[:, 0] = np.vecdot(tmp, c)
-        rp[:, 1] = np.vecdot(tmp, s)
+        rp[:, 0] = _rowdot(tmp, c)
+        rp[:, 1] = _rowdot(tmp, s)
         rp[:, 2] = tmp.sum(axis=1) - 1.0
         np.multiply(rho, rho, out=tmp)
-        dual = np.sqrt(np.vecdot(a, tmp))
+        dual = np.sqrt(_rowdot(a, tmp))
         return dual, rp
 
 
@@ -415,16 +425,16 @@ def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
         np.multiply(inv2, inv, out=gpp)
         gpp += 1.0
         np.divide(a, gpp, out=h)
-        S[:, 0, 0] = np.vecdot(h, cc)
-        S[:, 0, 1] = S[:, 1, 0] = np.vecdot(h, cs)
-        S[:, 0, 2] = S[:, 2, 0] = np.vecdot(h, c)
-        S[:, 1, 1] = np.vecdot(h, ss)
-        S[:, 1, 2] = S[:, 2, 1] = np.vecdot(h, s)
+        S[:, 0, 0] = _rowdot(h, cc)
+        S[:, 0, 1] = S[:, 1, 0] = _rowdot(h, cs)
+        S[:, 0, 2] = S[:, 2, 0] = _rowdot(h, c)
+        S[:, 1, 1] = _rowdot(h, ss)
+        S[:, 1, 2] = S[:, 2, 1] = _rowdot(h, s)
         S[:, 2, 2] = h.sum(axis=1)
         np.multiply(h, rho, out=tmp)
         rhs = rp.copy()
-        rhs[:, 0] -= np.vecdot(tmp, c)
-        rhs[:, 1] -= np.vecdot(tmp, s)
+        rhs[:, 0] -= _rowdot(tmp, c)
+        rhs[:, 1] -= _rowdot(tmp, s)
         rhs[:, 2] -= tmp.sum(axis=1)
         try:
             dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
