@@ -162,7 +162,10 @@ CASES = [
      r"100001 frames is above the limit of 100000"),
     ("limit-frames-times-samples",
      lambda tmp: [str(OK), str(CIRCLE), "--frames", "100000", "--samples", "100000"], lambda tmp: str(OK),
-     r"above the limit of 5000000; use fewer --frames or --samples"),
+     r"above the limit of 100000000 for one job; use fewer --frames or --samples"),
+    ("limit-frames-in-memory",  # ping-pong is not streamed: every frame is held in memory
+     lambda tmp: [str(OK), str(CIRCLE), "--frames", "20000", "--samples", "400", "--loop", "pingpong"],
+     lambda tmp: str(OK), r"above the limit of 5000000; use fewer --frames or --samples"),
 ]
 if HAS_DIAGONALS:
     CASES.append(
