@@ -191,7 +191,8 @@ def growth_table(ns, Ts, repeats):
     """Closing and whole-frame time per frame per vertex: flat rows mean linear growth."""
     from morphcore.frames import solve_frames
 
-    tab = Table(["n", "T", "close ns/(frame*vertex)", "frame total ns/(frame*vertex)", "one frame"])
+    tab = Table(["n", "T", "close ns/(frame*vertex)", "frame total ns/(frame*vertex)",
+                 "one frame: close", "one frame: total"])
     for n in ns:
         _, setup = pair_at(n)
         for T in Ts:
@@ -202,9 +203,11 @@ def growth_table(ns, Ts, repeats):
             reps, warm = (repeats, 1) if small else (1, 0)
             c = median_time(lambda: newton_close_at(setup, times), reps, warm)
             f = median_time(lambda: solve_frames(setup, times), reps, warm)
-            one = median_time(lambda: solve_frames(setup, np.array([0.5])), repeats)
+            half = np.array([0.5])
+            one_c = median_time(lambda: newton_close_at(setup, half), repeats)
+            one = median_time(lambda: solve_frames(setup, half), repeats)
             tab.row(setup.n, T, f"{c / (T * setup.n) * 1e9:.1f}", f"{f / (T * setup.n) * 1e9:.1f}",
-                    fmt_time(one))
+                    fmt_time(one_c), fmt_time(one))
     return tab
 
 
@@ -212,8 +215,8 @@ def growth_table(ns, Ts, repeats):
 
 
 def memory_table(T, n, quick):
-    tab = Table(["job", "T x n", "peak RSS", "RSS after imports", "wall"])
-    for mode in ("stream", "imports"):
+    tab = Table(["job", "T x n", "peak RSS", "RSS before the job", "wall"])
+    for mode in ("stream",):
         out = subprocess.run([PY, str(ROOT / "bench" / "memjob.py"), mode, str(T), str(n)],
                              capture_output=True, text=True, cwd=ROOT, check=False)
         if out.returncode != 0:

@@ -5,7 +5,8 @@ with n vertices over T frames, streamed: a first pass for the viewBox and the
 certificates, a second that writes the animated SVG block by block (to
 /dev/null). ``imports``: only the imports and the sampled pair, for the
 baseline. Prints ``job=... peak_kb=... base_kb=... wall=...`` (peak resident
-set from getrusage, which includes the interpreter and the libraries).
+set, VmHWM, reset after the set-up so that it covers the morph and the write;
+it includes the interpreter and the libraries, about 115 MB).
 """
 
 from __future__ import annotations
@@ -20,8 +21,38 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 
+def _status_kb(field: str) -> int | None:
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith(field + ":"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
+
+
+def reset_peak() -> None:
+    """Reset the peak resident set (Linux: writing 5 to clear_refs resets VmHWM).
+
+    getrusage's ru_maxrss cannot be reset, and a child started by a big parent
+    can inherit the parent's high-water mark, so it is not used when /proc is there.
+    """
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+    except OSError:
+        pass
+
+
+def peak_kb() -> int:
+    hwm = _status_kb("VmHWM")
+    return hwm if hwm is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+
 def rss_kb() -> int:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    rss = _status_kb("VmRSS")
+    return rss if rss is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
 def main() -> None:
@@ -41,6 +72,7 @@ def main() -> None:
     setup = prepare(smp.P0, smp.P1)
     times = np.linspace(0.0, 1.0, T)
     base = rss_kb()
+    reset_peak()
     t0 = time.perf_counter()
     if mode == "stream":
         bounds = Bounds()
@@ -57,7 +89,7 @@ def main() -> None:
             write_animated_svg(fh, shapes, times, lambda k: ([b.frames] for b in iter_morph(setup, times)),
                                box=box)
     wall = time.perf_counter() - t0
-    print(f"job={mode} peak_kb={rss_kb()} base_kb={base} wall={wall:.3f}")
+    print(f"job={mode} peak_kb={peak_kb()} base_kb={base} wall={wall:.3f}")
 
 
 if __name__ == "__main__":

@@ -107,13 +107,25 @@ def _diameters(P: np.ndarray) -> np.ndarray:
         for lo in range(0, T, step):
             out[lo:lo + step] = _diameters(P[lo:lo + step])
         return out
-    x, y = P[:, :, 0], P[:, :, 1]
+    # Work in coordinates centred on the bounding box and scaled by a power of two
+    # to size about one: squares neither underflow nor overflow, and turn tests
+    # see the frame's own scale.
+    x0, y0 = P[:, :, 0], P[:, :, 1]
+    rows = np.arange(T)
+    ix_max, ix_min, iy_max, iy_min = x0.argmax(1), x0.argmin(1), y0.argmax(1), y0.argmin(1)
+    hx_, lx_ = x0[rows, ix_max], x0[rows, ix_min]
+    hy_, ly_ = y0[rows, iy_max], y0[rows, iy_min]
+    cx, cy = 0.5 * hx_ + 0.5 * lx_, 0.5 * hy_ + 0.5 * ly_
+    half = np.maximum(0.5 * hx_ - 0.5 * lx_, 0.5 * hy_ - 0.5 * ly_)
+    scale = np.where(half > 0, np.ldexp(1.0, -np.frexp(half)[1]), 1.0)
+    x = (x0 - cx[:, None]) * scale[:, None]
+    y = (y0 - cy[:, None]) * scale[:, None]
     s, d = x + y, x - y
     # Extreme vertex in the directions 0, 45, ..., 315 degrees (CCW order).
-    ext = np.stack([x.argmax(1), s.argmax(1), y.argmax(1), (-d).argmax(1),
-                    x.argmin(1), s.argmin(1), y.argmin(1), d.argmax(1)], axis=1)
+    ext = np.stack([ix_max, s.argmax(1), iy_max, (-d).argmax(1),
+                    ix_min, s.argmin(1), iy_min, d.argmax(1)], axis=1)
     del s, d
-    V = np.take_along_axis(P, ext[:, :, None], axis=1)  # (T, 8, 2), CCW
+    V = np.stack([np.take_along_axis(x, ext, axis=1), np.take_along_axis(y, ext, axis=1)], axis=-1)
     # 1a. Radial filter: with c the bounding box centre, R the largest |p - c| and
     # D_lo <= D the widest pair of extreme vertices, an end p of the diameter
     # satisfies D <= |p - c| + R, so |p - c| >= D_lo - R.
@@ -151,12 +163,9 @@ def _diameters(P: np.ndarray) -> np.ndarray:
     del side, tmp, inside
     np.put_along_axis(keep, ext, True, axis=1)
     f_id, v_id = np.nonzero(keep)
-    X = P[f_id, v_id, 0]
-    Y = P[f_id, v_id, 1]
-    # Centre each frame on its first survivor: turn tests on the frame's own scale.
-    first_of = np.searchsorted(f_id, np.arange(T))
-    X = X - X[np.minimum(first_of, X.size - 1)][f_id]
-    Y = Y - Y[np.minimum(first_of, Y.size - 1)][f_id]
+    X = x[f_id, v_id]
+    Y = y[f_id, v_id]
+    del x, y
     # 2. Monotone chain: sort by (frame, x, y); chains run from each frame's first
     # sorted vertex to its last.
     # One float sort: x scaled into [0, 1] per frame plus 2 * frame (monotone, so
@@ -200,7 +209,7 @@ def _diameters(P: np.ndarray) -> np.ndarray:
         # (every hull vertex of the frame is among them).
         pts = np.concatenate([lower[f_id[lower] == f], upper[f_id[upper] == f]])
         out[f] = _qhull_diameter(np.stack([X[pts], Y[pts]], axis=1))
-    return out
+    return out / scale  # back from the scaled coordinates (exact: a power of two)
 
 
 def _chain(X, Y, ends, f_id, T, sign):

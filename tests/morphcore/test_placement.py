@@ -20,7 +20,7 @@ def brute(F: np.ndarray) -> float:
     if len(F) == 0:
         return 0.0
     D = F[:, None, :] - F[None, :, :]
-    return float(np.sqrt((D**2).sum(-1)).max())
+    return float(np.hypot(D[..., 0], D[..., 1]).max())  # hypot: no under- or overflow
 
 
 def _sets():
@@ -45,6 +45,8 @@ def _sets():
         "figure eight": FIGURE_EIGHT,
         "far from origin": rng.normal(size=(50, 2)) * 1e-3 + 1e6,
         "thin sliver": np.c_[rng.uniform(0, 1, 80), rng.uniform(0, 1e-12, 80)],
+        "tiny (squares underflow)": rng.normal(size=(30, 2)) * 1e-200,
+        "huge (squares overflow)": rng.normal(size=(30, 2)) * 1e200,
         "negative zero": np.array([[-1.5, -1.0], [0.0, 1.5], [0.5, -0.0], [-1.5, -0.0], [-0.0, 1.5]]),
     }
     return out
