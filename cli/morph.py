@@ -9,9 +9,12 @@ import time
 import click
 import numpy as np
 
-from morphcore.errors import InputError, RegmorphError
+from morphcore.errors import InputError, LimitError, RegmorphError
 
 from .common import read_input
+from .methods import allow_flips_option, extra_notes, method_option
+from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
+from .report import build_report
 
 __all__ = ["morph"]
 
@@ -24,13 +27,13 @@ def _frames_pattern(out: str) -> bool:
 
 
 @click.command("morph")
-@click.argument("source", type=click.Path(dir_okay=False, allow_dash=True))
-@click.argument("target", type=click.Path(dir_okay=False, allow_dash=True))
+@click.argument("source", type=click.Path(allow_dash=True))
+@click.argument("target", type=click.Path(allow_dash=True))
 @click.option("-o", "--output", "output", required=True, metavar="OUT",
               help="Output: an .svg file (animated), a frame pattern like "
                    "'frames/frame_%04d.svg', or - for standard output.")
-@click.option("--frames", type=click.IntRange(2, MAX_FRAMES), default=60, show_default=True,
-              help="Number of frames, source and target included.")
+@click.option("--frames", type=click.IntRange(2, None), default=60, show_default=True,
+              help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
 @click.option("--samples", type=click.IntRange(3, None), default=None,
               help="Uniform samples per curve (corners of both curves are always added).")
 @click.option("--duration", type=click.FloatRange(0, None, min_open=True), default=2.0,
@@ -52,8 +55,17 @@ def _frames_pattern(out: str) -> bool:
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")
+@click.option("--diagonal", "diagonal", multiple=True, metavar="A:B",
+              help="Join anchors A and B by a diagonal (repeatable); the faces morph as a network (8.1).")
+@click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
+@click.option("--bspline", type=click.IntRange(2, 3), default=None, metavar="D",
+              help="Read the nodes as control polygons of closed uniform B-splines of degree D (2 or 3).")
+@method_option
+@allow_flips_option
+@animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, subpath, unpaired, report, quiet):
+          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
+          **animation):
     """Morph the closed shape of SOURCE into that of TARGET; every frame is regular.
 
     \b
@@ -66,42 +78,131 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         raise click.UsageError("only one of SOURCE and TARGET can be - (standard input)")
     if output == "-" and report == "-":
         raise click.UsageError("the output and the report cannot both go to standard output")
+    # Animation options (cli/outputs.py): --fps may replace --frames or --duration.
+    anim = resolve_animation(click.get_current_context(), output, frames, duration, animation,
+                             max_frames=MAX_FRAMES)
+    frames, duration = anim.frames, anim.duration
+    check_filmstrip_path(animation["filmstrip"])
     from io_svg.inputs import prepare_inputs
+    from io_svg.sample import MAX_SAMPLES
 
+    if frames > MAX_FRAMES:
+        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
+    if samples is not None and samples > MAX_SAMPLES:
+        raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
     clock = {"start": time.perf_counter()}
     src = read_input(source)
     tgt = read_input(target)
+    from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
+
+    if extended_morph(src, tgt, output=output, frames=frames, times=anim.times, samples=samples,
+                      duration=duration, solver=solver, correspondence=correspondence, align=align,
+                      select=select, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
+                      show_diagonals=show_diagonals, bspline=bspline, animation=animation):
+        return
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
     clock["read_sample"] = time.perf_counter()
     if not quiet:
         for note in inputs.notes:
             click.echo(f"Note: {note}", err=True)
-    times = np.linspace(0.0, 1.0, frames)
-    results = run_pairs(inputs, times, solver=solver)
+    times = anim.times
+    from .progress import Progress
+    from .stream import stream_morph, streamable
+
+    check_job_limit(inputs, frames)
+    bar = Progress(enabled=not quiet)
+    if streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
+                  filmstrip=animation["filmstrip"]):
+        # A big job: frames computed and written block by block (cli/stream.py).
+        from io_svg.sample import DEFAULT_SAMPLES
+
+        stream_morph(inputs, anim, output, shapes_for=lambda rs: build_shapes(inputs, rs, times),
+                     clock=clock, report=report, progress=bar,
+                     report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
+                                      samples_used=DEFAULT_SAMPLES if samples is None else samples))
+        return
+    check_frame_limit(inputs, frames)
+    results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
     clock["morph"] = time.perf_counter()
+    if not quiet:
+        for m in results:
+            for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
+                click.echo(f"Note: {note}", err=True)
     shapes = build_shapes(inputs, results, times)
-    write_output(output, shapes, times, duration=duration)
-    clock["write"] = time.perf_counter()
-    if report is not None:
-        from io_svg.atomic import atomic_write
+    from io_svg.atomic import AtomicGroup, atomic_write
 
-        data = build_report(inputs, results, times, solver=solver, clock=clock, output=output)
-        atomic_write(report, json.dumps(data, indent=2) + "\n")
+    with AtomicGroup():  # every file of the run lands together, or none does
+        write_output(output, shapes, anim, progress=bar)
+        clock["write"] = time.perf_counter()
+        if animation["filmstrip"]:
+            from .outputs import write_morph_filmstrip
+
+            write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
+                                  results, times, lambda ts: run_pairs(inputs, ts, solver=solver, method=method,
+                                                                  allow_flips=allow_flips),
+                                  precision=anim.precision)
+            clock["filmstrip"] = time.perf_counter()
+        if report is not None:
+            from io_svg.sample import DEFAULT_SAMPLES
+
+            data = build_report(inputs, results, times, solver=solver, clock=clock, output=output,
+                                options=anim.as_report(), sources=(src, tgt),
+                                samples_used=DEFAULT_SAMPLES if samples is None else samples)
+            atomic_write(report, json.dumps(data, indent=2) + "\n")
 
 
-def run_pairs(inputs, times, *, solver="newton"):
-    """Morph every pair of ``inputs``; returns a list of ``morphcore.Morph``."""
-    from morphcore.morph import morph as morph_pair
+#: Most frames x vertices of one job, streamed or not: the animation would hold
+#: about 20 bytes per vertex, so this keeps an output near 2 GB at most.
+MAX_JOB_VERTICES = 100_000_000
 
+
+def check_job_limit(inputs, frames):
+    """Refuse jobs whose output would be absurdly large (LimitError, with the limit)."""
+    total = frames * sum(len(pair.P0) for pair in inputs.pairs)
+    if total > MAX_JOB_VERTICES:
+        raise LimitError(
+            f"{frames} frames of {total // frames} vertices is {total} vertices, above the limit "
+            f"of {MAX_JOB_VERTICES} for one job; use fewer --frames or --samples",
+            source=inputs.source_name,
+        )
+
+
+def check_frame_limit(inputs, frames):
+    """Refuse jobs whose frames would not fit in memory (LimitError, with the limit)."""
+    from morphcore.morph import MAX_FRAME_VERTICES
+
+    total = frames * sum(len(pair.P0) for pair in inputs.pairs)
+    if total > MAX_FRAME_VERTICES:
+        raise LimitError(
+            f"{frames} frames of {total // frames} vertices is {total} vertices, above the limit "
+            f"of {MAX_FRAME_VERTICES}; use fewer --frames or --samples",
+            source=inputs.source_name,
+        )
+
+
+def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False):
+    """Morph every pair of ``inputs``; returns a list of ``morphcore.Morph``.
+
+    With a ``cli.progress.Progress`` the work is split into chunks (the same
+    split with or without a visible bar) and the bar advances per chunk.
+    """
+    from .methods import morph_with
+
+    from .progress import morph_chunks, run_chunked
+
+    if progress is not None:
+        progress.stage("morph", sum(len(morph_chunks(len(p.P0), times, solver)) for p in inputs.pairs))
     results = []
     for pair in inputs.pairs:
         name = inputs.target_name if pair.kind != "shrink" else inputs.source_name
         try:
-            m = morph_pair(pair.P0, pair.P1, times, solver=solver)
+            m = run_chunked(lambda ts: morph_with(method, pair.P0, pair.P1, ts, solver=solver,
+                                                  allow_flips=allow_flips), times,
+                            n=len(pair.P0), solver=solver, progress=progress)
         except RegmorphError as exc:
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)
-        if not m.certificates.all_regular:
+        if method == "regmorph" and not m.certificates.all_regular:  # baselines may fail: they show it
             bad = int(np.flatnonzero(~m.certificates.regular)[0])
             raise RegmorphError(
                 f"frame at t = {times[bad]:.4g} failed its regularity certificate "
@@ -160,64 +261,3 @@ def _rgb(colour):
         except ValueError:
             return None
     return None
-
-
-def write_output(output, shapes, times, *, duration):
-    """Write the animation, or one static SVG per frame for a printf pattern."""
-    from io_svg.atomic import AtomicGroup, atomic_write
-    from io_svg.write import animated_svg, static_svg, view_box
-
-    if _frames_pattern(output):
-        try:
-            names = [output % f for f in range(len(times))]
-        except (TypeError, ValueError):
-            raise InputError(
-                "a frame pattern needs exactly one integer field such as %04d", source=output
-            ) from None
-        if len(set(names)) != len(names):
-            raise InputError("the frame pattern gives every frame the same name; use %04d",
-                             source=output)
-        box = view_box(shapes)
-        with AtomicGroup() as group:
-            for f, name in enumerate(names):
-                group.write(name, static_svg(shapes, f, box=box))
-        return
-    lower = output.lower()
-    if output != "-" and not lower.endswith(".svg"):
-        raise InputError("the output should be an .svg file, a frame pattern such as "
-                         "'frames/f_%04d.svg', or -", source=output)
-    atomic_write(output, animated_svg(shapes, times, duration=duration))
-
-
-def build_report(inputs, results, times, *, solver, clock, output):
-    """The JSON report: inputs, sampling, turning numbers, certificates, timings."""
-    pairs = []
-    for pair, m in zip(inputs.pairs, results):
-        cert = m.certificates
-        pairs.append({
-            "label": pair.label,
-            "kind": pair.kind,
-            "vertices": int(m.setup.n),
-            "start_shift": float(pair.shift),
-            "target_reversed": bool(pair.reversed),
-            "k": int(m.setup.k),
-            "turning_number": int(m.setup.tau),
-            "iterations": [int(i) for i in m.iterations],
-            "certificates": [dict(t=float(t), **cert.frame(f)) for f, t in enumerate(times)],
-            "all_regular": cert.all_regular,
-        })
-    return {
-        "source": inputs.source_name,
-        "target": inputs.target_name,
-        "output": output,
-        "correspondence": inputs.correspondence,
-        "align": inputs.align,
-        "solver": solver,
-        "frames": len(times),
-        "pairs": pairs,
-        "timings_s": {
-            "read_and_sample": clock["read_sample"] - clock["start"],
-            "morph": clock["morph"] - clock["read_sample"],
-            "write": clock["write"] - clock["morph"],
-        },
-    }

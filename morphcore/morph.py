@@ -15,8 +15,8 @@ import numpy as np
 
 from .angles import aligned_angles
 from .certificate import Certificate, certify
-from .closing import close_interpolated
-from .errors import InfeasibleError, InputError, TurningNumberError
+from .closing import close_interpolated, newton_close
+from .errors import InfeasibleError, InputError, LimitError, SolverError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
 from .polygon import (
     as_polygon,
@@ -27,11 +27,16 @@ from .polygon import (
     remove_common_duplicates,
 )
 
-__all__ = ["MorphSetup", "Morph", "prepare", "morph", "ideal_curve", "FEASIBILITY_MARGIN"]
+__all__ = ["MorphSetup", "Morph", "prepare", "morph", "ideal_curve", "FEASIBILITY_MARGIN",
+           "MAX_FRAME_VERTICES"]
 
 #: For turning number 0 the ideal angles must spread over more than pi + this
 #: (Theorem A.1) for the closing problem to have a strictly positive solution.
 FEASIBILITY_MARGIN = 1e-9
+#: Largest frames x vertices of one morph: every frame is held in memory (about
+#: 120 bytes per vertex and frame at the peak, measured), so this bounds the
+#: morph's memory near 600 MB.
+MAX_FRAME_VERTICES = 5_000_000
 
 
 @dataclass(frozen=True)
@@ -74,6 +79,9 @@ class Morph:
     iterations : (T,) int array of Newton iterations (zeros for ECOS)
     setup : :class:`MorphSetup`
     solver : str
+    fallback : tuple of dict
+        Frames the Newton solver could not close and the ECOS reference closed
+        instead: ``{"t": ..., "newton": "<why Newton failed>"}`` each.
     """
 
     frames: np.ndarray
@@ -83,6 +91,7 @@ class Morph:
     setup: MorphSetup
     solver: str
     notes: list = field(default_factory=list)
+    fallback: tuple = ()
 
 
 def prepare(P0, P1, *, check_turning: bool = True) -> MorphSetup:
@@ -189,11 +198,31 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
     if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
         raise InputError("times must be a list of numbers between 0 and 1")
+    if len(times) * setup.n > MAX_FRAME_VERTICES:
+        raise LimitError(
+            f"{len(times)} frames of {setup.n} vertices is {len(times) * setup.n} vertices, "
+            f"above the limit of {MAX_FRAME_VERTICES}; use fewer frames or samples"
+        )
     _check_feasible(setup, times)
+    fallback: tuple = ()
+    if solver == "newton" and not setup.flips:
+        from .frames import solve_frames  # closing, rebuild, placement chunk by chunk
+
+        try:
+            frames, cert, iters = solve_frames(setup, times, warm_start=warm_start)
+        except SolverError:
+            pass  # the frame-by-frame path below, with its ECOS fallback
+        else:
+            return Morph(frames=frames, times=times, certificates=cert, iterations=iters,
+                         setup=setup, solver=solver)
     if solver == "newton":
-        res = close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, times,
-                                 warm_start=warm_start, edges=True)
-        E, iters = res.edges, res.iterations
+        try:
+            res = close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, times,
+                                     warm_start=warm_start, edges=True)
+            E, iters = res.edges, res.iterations
+        except SolverError:
+            # Never an unconverged frame: close frame by frame, with ECOS where Newton fails.
+            E, iters, fallback = _close_with_fallback(setup, times)
     elif solver == "ecos":
         from .reference import ecos_close  # cvxpy is imported only here
 
@@ -221,8 +250,75 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
     else:
         expected = setup.tau
     cert = certify(frames, expected, closure=closure * frames_perimeter(frames))
+    notes = []
+    if fallback:
+        notes.append(f"the Newton solver did not converge for {len(fallback)} frame(s) "
+                     f"(first at t = {fallback[0]['t']:.6g}); those frames were closed by "
+                     f"the ECOS reference solver")
     return Morph(frames=frames, times=times, certificates=cert, iterations=iters,
-                 setup=setup, solver=solver)
+                 setup=setup, solver=solver, notes=notes, fallback=fallback)
+
+
+def _close_with_fallback(setup: MorphSetup, times: np.ndarray):
+    """Close each frame alone with Newton from the ideal curve; ECOS where it fails.
+
+    Returns edge vectors (T, n, 2), Newton iterations (T,) and the fallback
+    records. Raises :class:`SolverError` naming t when ECOS fails as well.
+    """
+    E = np.empty((len(times), setup.n, 2))
+    iters = np.zeros(len(times), dtype=np.int64)
+    fallback = []
+    for f, t in enumerate(times):
+        a, phi = ideal_curve(setup, t)
+        a = a / a.sum()
+        try:
+            res = newton_close(a[None], phi[None], times=np.array([t]), warm_start=False)
+            L, iters[f] = res.lengths[0], res.iterations[0]
+        except SolverError as exc:
+            from .reference import ecos_close  # cvxpy is imported only here
+
+            try:
+                # A triangle has one closed polygon with these angles: solve A L = b.
+                L = _triangle(phi) if setup.n == 3 else _exactly_closed(ecos_close(a, phi), phi)
+            except SolverError as exc2:
+                raise SolverError(f"{exc}; the ECOS reference failed too ({exc2})") from None
+            fallback.append({"t": float(t), "newton": str(exc)})
+        E[f, :, 0] = L * np.cos(phi)
+        E[f, :, 1] = L * np.sin(phi)
+    return E, iters, tuple(fallback)
+
+
+def _triangle(phi: np.ndarray) -> np.ndarray:
+    """The only lengths closing a triangle with edge angles ``phi`` (sum 1)."""
+    A = np.vstack([np.cos(phi), np.sin(phi), np.ones(3)])
+    try:
+        L = np.linalg.solve(A, np.array([0.0, 0.0, 1.0]))
+    except np.linalg.LinAlgError:
+        raise SolverError("no triangle has these edge angles") from None
+    if not np.all(L > 0):
+        raise SolverError("no triangle has these edge angles (a length would be negative)")
+    return L
+
+
+def _exactly_closed(L: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """ECOS's lengths moved onto the constraints sum L e^{i phi} = 0, sum L = 1.
+
+    ECOS is accurate to about 1e-7, looser than the certificate's closure
+    tolerance. The constraints are linear (A L = b, rows cos phi, sin phi, 1),
+    so one correction weighted by L^2, L - W A^T (A W A^T)^{-1} (A L - b) with
+    W = diag(L^2), lands on them exactly while changing each L_j relative to
+    itself only by the (tiny) constraint error.
+    """
+    A = np.vstack([np.cos(phi), np.sin(phi), np.ones_like(phi)])
+    r = A @ L - np.array([0.0, 0.0, 1.0])
+    W = L * L
+    try:
+        Lc = L - W * (A.T @ np.linalg.solve((A * W) @ A.T, r))
+    except np.linalg.LinAlgError:
+        raise SolverError("the ECOS solution cannot be closed (degenerate angles)") from None
+    if not np.all(Lc > 0):
+        raise SolverError("closing the ECOS solution made a length non-positive")
+    return Lc
 
 
 def frames_perimeter(frames: np.ndarray) -> np.ndarray:
