@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import sys
 import time
 
 import click
 import numpy as np
 
-from morphcore.errors import InputError, LimitError, RegmorphError
+from morphcore.errors import LimitError, RegmorphError
 
 from .common import read_input
 from .methods import allow_flips_option, extra_notes, method_option
@@ -20,10 +19,6 @@ __all__ = ["morph"]
 
 #: Most frames a morph may have (memory and file size stay sensible).
 MAX_FRAMES = 100_000
-
-
-def _frames_pattern(out: str) -> bool:
-    return "%" in out
 
 
 @click.command("morph")
@@ -197,8 +192,8 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     for pair in inputs.pairs:
         name = inputs.target_name if pair.kind != "shrink" else inputs.source_name
         try:
-            m = run_chunked(lambda ts: morph_with(method, pair.P0, pair.P1, ts, solver=solver,
-                                                  allow_flips=allow_flips), times,
+            m = run_chunked(lambda ts, P0=pair.P0, P1=pair.P1: morph_with(
+                                method, P0, P1, ts, solver=solver, allow_flips=allow_flips), times,
                             n=len(pair.P0), solver=solver, progress=progress)
         except RegmorphError as exc:
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)

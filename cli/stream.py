@@ -86,7 +86,7 @@ def stream_morph(inputs, anim, output: str, *, shapes_for, clock: dict, report=N
             if firsts[k] is None:
                 firsts[k] = blk.frames[:1].copy()
     results = []
-    for k, (pair, setup) in enumerate(zip(inputs.pairs, setups)):
+    for k, setup in enumerate(setups):
         cert = concat_certificates(certs[k])
         if not cert.all_regular:
             bad = int(np.flatnonzero(~cert.regular)[0])

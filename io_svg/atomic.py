@@ -22,9 +22,9 @@ from __future__ import annotations
 
 import contextlib
 import os
+import secrets
 import signal
 import sys
-import tempfile
 import threading
 
 from morphcore.errors import InputError
@@ -36,19 +36,36 @@ TEMP_PREFIX = ".regmorph-"
 TEMP_SUFFIX = ".tmp"
 
 
-def _open_temp(path: str) -> tuple[int, str]:
+def _temp_folder(path: str) -> str:
+    """The folder a temporary file for ``path`` goes in, checked to be usable."""
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise InputError(f"the output folder {folder} does not exist; create it first", source=path)
     if os.path.isdir(path):
         raise InputError("is a folder; give a file name for the output", source=path)
-    try:
-        return tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
-    except OSError as err:
-        raise InputError(
-            f"cannot create a file in {folder} ({err.strerror or err}); check its permissions",
-            source=path,
-        ) from None
+    return folder
+
+
+def _create_temp(folder: str, path: str, register) -> tuple[int, str]:
+    """Create a new temporary file in ``folder``, registering its name *first*.
+
+    The name is passed to ``register`` before the file exists, so an interrupt
+    at any moment leaves either no file or a file the group knows to remove
+    (a name registered in vain is simply not found at clean-up).
+    """
+    for _ in range(100):
+        tmp = os.path.join(folder, f"{TEMP_PREFIX}{secrets.token_hex(6)}{TEMP_SUFFIX}")
+        register(tmp)
+        try:
+            return os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600), tmp
+        except FileExistsError:
+            continue
+        except OSError as err:
+            raise InputError(
+                f"cannot create a file in {folder} ({err.strerror or err}); check its permissions",
+                source=path,
+            ) from None
+    raise InputError(f"cannot find a free temporary name in {folder}", source=path)
 
 
 def atomic_write(path: str, data: str | bytes) -> None:
@@ -138,10 +155,15 @@ class AtomicGroup:
     @contextlib.contextmanager
     def open(self, path: str):
         """A binary file object standing in for ``path`` until the group ends."""
-        with _signals_deferred():  # a temporary file is never created without being registered
-            fd, tmp = _open_temp(path)
-            (self._outer or self)._pending.append((tmp, path))
+        folder = _temp_folder(path)
+        owner = self._outer or self
+
+        def register(tmp: str) -> None:
+            owner._pending.append((tmp, path))
             self._mine.append(tmp)
+
+        with _signals_deferred():
+            fd, tmp = _create_temp(folder, path, register)
         try:
             with os.fdopen(fd, "wb") as fh:
                 yield fh

@@ -18,7 +18,7 @@ from morphcore.polygon import check_regular
 
 from .pairing import UNPAIRED_MODES, pair_subpaths
 from .read import Document, Shape, read_shape
-from .sample import ALIGN_MODES, Sampled, sample_pair
+from .sample import ALIGN_MODES, sample_pair
 
 __all__ = [
     "CORRESPONDENCE_MODES",

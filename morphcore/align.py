@@ -140,7 +140,6 @@ def best_cyclic_shift_position(P0, P1) -> tuple[int, float]:
     P1 = np.asarray(P1, dtype=np.float64)
     if P0.shape != P1.shape:
         raise ValueError(f"P0 and P1 should have the same shape, not {P0.shape} and {P1.shape}")
-    n = len(P0)
     z0 = (P0[:, 0] - P0[:, 0].mean()) + 1j * (P0[:, 1] - P0[:, 1].mean())
     z1 = (P1[:, 0] - P1[:, 0].mean()) + 1j * (P1[:, 1] - P1[:, 1].mean())
     # sum_j |z1_{j+d} - z0_j|^2 = |z0|^2 + |z1|^2 - 2 Re sum_j conj(z0_j) z1_{j+d}

@@ -25,7 +25,7 @@ from math import comb
 
 import numpy as np
 
-from .errors import InputError, LimitError, NotRegularError, TurningNumberError
+from .errors import InputError, LimitError, TurningNumberError
 from .polygon import as_polygon, check_regular, edge_angles, external_angles
 
 __all__ = [

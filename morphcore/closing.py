@@ -402,7 +402,6 @@ def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
     Returns (x, v, iterations, relative residual); ``x`` is a view into ``w``.
     """
     a = w.a
-    n = a.shape[1]
     c, s, cc, cs, ss = w.c[:m], w.s[:m], w.cc[:m], w.cs[:m], w.ss[:m]
     inv, inv2, rho, tmp = w.inv[:m], w.inv2[:m], w.rho[:m], w.tmp[:m]
     gpp, h, dx = w.gpp[:m], w.h[:m], w.dx[:m]

@@ -242,7 +242,7 @@ def zero_alternatives(P0, P1, *, limit: int = 3) -> list[Alternative]:
     P1 = np.asarray(P1, dtype=np.float64)
     n = len(P0)
     phi0 = edge_angles(P0)
-    l0, l1 = edge_lengths(P0), edge_lengths(P1)
+    l0 = edge_lengths(P0)
     found: list[Alternative] = []
     for rev in (False, True):
         Q = P1[::-1] if rev else P1

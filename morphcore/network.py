@@ -320,7 +320,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
     _check_geometry(net, P0, names[0])
     _check_geometry(net, P1, names[1])
     # Edge vectors of every mesh edge in its reference direction.
-    lens, angs = [], []
+    lens = []
     face_phi = [[None, None] for _ in range(F)]
     face_tau = np.zeros(F, dtype=np.int64)
     for m, P in enumerate((P0, P1)):

@@ -12,7 +12,6 @@ import pytest
 from click.testing import CliRunner
 
 from cli.main import main
-from morphcore.bspline import check_monotone
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 SNAKE_A, SNAKE_B = SAMPLES / "snake-a.svg", SAMPLES / "snake-b.svg"

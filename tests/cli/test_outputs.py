@@ -387,7 +387,7 @@ def test_progress_bar_only_on_a_terminal_and_not_quiet(enabled, tty, shown):
     stream, clock = FakeTTY(tty), FakeClock()
     bar = Progress(enabled=enabled, stream=stream, clock=clock)
     with bar.stage("morph", 10):
-        for k in range(10):
+        for _ in range(10):
             clock.now += 0.3
             bar.advance()
     text = stream.getvalue()
@@ -402,7 +402,7 @@ def test_progress_bar_waits_a_second():
     stream, clock = FakeTTY(), FakeClock()
     bar = Progress(stream=stream, clock=clock)
     with bar.stage("morph", 4):
-        for k in range(4):
+        for _ in range(4):
             clock.now += 0.2
             bar.advance()
     assert stream.getvalue() == ""

@@ -1,6 +1,5 @@
 """Reading shapes: every path command, every shape element, styles, errors."""
 
-import math
 
 import numpy as np
 import pytest
