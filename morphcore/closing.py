@@ -183,6 +183,7 @@ def newton_close(
         hi = min(T, lo + chunk)
         m = work.load(a[lo:hi], phi[lo:hi])
         x, v, it, r = _newton_chunk(work, m, x_start, v_start, tol, max_iter)
+        _rescue(work, m, x, v, it, r, tol)
         _raise_unconverged(r, it, None if times is None else times[lo:hi], tol)
         np.multiply(a[lo:hi], x, out=L[lo:hi])
         iters[lo:hi] = it
@@ -307,9 +308,36 @@ def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
             # A poor extrapolation: retry those frames from the ideal curve.
             x, v, it2, r = _newton_chunk(work, rows, None, None, tol, max_iter)
             it = it + it2
+        _rescue(work, rows, x, v, it, r, tol)
         _raise_unconverged(r, it, times[idx], tol)
         yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v)
         prev2, prev = prev, (x.copy(), v)
+
+
+def _rescue(work, rows, x, v, it, r, tol):
+    """Frames the primal-dual iteration left unconverged, solved again on the dual.
+
+    The primal-dual method can stall when the closed lengths are far from the
+    ideal ones (thin triangles, turns near pi); Newton on the three-variable
+    dual (:mod:`morphcore.dual_closing`) converges from any start. Updates
+    ``x``, ``v``, ``it`` and ``r`` in place; frames it cannot close stay
+    unconverged for :func:`_raise_unconverged`.
+    """
+    bad = np.flatnonzero(~(r[:rows] <= tol))
+    if not bad.size:
+        return
+    from .dual_closing import dual_close
+
+    for f in bad:
+        a = work.a[f]
+        try:
+            L, it_dual, resid, v_dual = dual_close(a, cos=work.c[f], sin=work.s[f], tol=tol)
+        except SolverError:
+            continue
+        x[f] = L / a
+        v[f] = v_dual
+        it[f] += it_dual
+        r[f] = resid
 
 
 def _raise_unconverged(r, it, times, tol):

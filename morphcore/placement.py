@@ -117,7 +117,8 @@ def _diameters(P: np.ndarray) -> np.ndarray:
     hy_, ly_ = y0[rows, iy_max], y0[rows, iy_min]
     cx, cy = 0.5 * hx_ + 0.5 * lx_, 0.5 * hy_ + 0.5 * ly_
     half = np.maximum(0.5 * hx_ - 0.5 * lx_, 0.5 * hy_ - 0.5 * ly_)
-    scale = np.where(half > 0, np.ldexp(1.0, -np.frexp(half)[1]), 1.0)
+    # Clipped so that a subnormal extent (below 2^-1022) still gets a finite scale.
+    scale = np.where(half > 0, np.ldexp(1.0, np.minimum(-np.frexp(half)[1], 1000)), 1.0)
     x = (x0 - cx[:, None]) * scale[:, None]
     y = (y0 - cy[:, None]) * scale[:, None]
     s, d = x + y, x - y

@@ -159,9 +159,17 @@ def test_frames_times_vertices_limit():
 # ------------------------------------------------------------------ never unconverged
 
 
-def test_newton_raises_rather_than_returning_an_unconverged_frame():
+def test_newton_raises_rather_than_returning_an_unconverged_frame(monkeypatch):
     a = np.array([[0.5, 0.1, 0.1, 0.1, 0.1, 0.1]] * 2)  # far from closed
     phi = np.tile(np.linspace(0, 2 * np.pi, 6, endpoint=False), (2, 1))
+    # One primal-dual iteration is not enough; the dual rescue closes the frames.
+    rescued = newton_close(a, phi, max_iter=1, times=np.array([0.25, 0.75]))
+    assert np.all(rescued.residual <= 1e-12) and np.all(rescued.lengths > 0)
+
+    def dual_fails(*args, **kwargs):
+        raise SolverError("the dual closing solver did not converge (test)")
+
+    monkeypatch.setattr("morphcore.dual_closing.dual_close", dual_fails)
     with pytest.raises(SolverError, match=r"did not converge at t = 0\.25: relative KKT residual"):
         newton_close(a, phi, max_iter=1, times=np.array([0.25, 0.75]))
     res = newton_close(a, phi, times=np.array([0.25, 0.75]))
@@ -221,9 +229,9 @@ def test_fallback_failing_too_raises_naming_t(monkeypatch):
         morph(ellipse(30), ellipse(30, 2.0), TIMES)
 
 
-# Found by the fuzz tests: thin triangles on which Newton stalls. The fallback
-# closes them (a triangle's lengths are fixed by its angles) and every frame is
-# certified.
+# Found by the fuzz tests: thin triangles on which the primal-dual Newton
+# iteration stalls. Newton on the dual (morphcore.dual_closing) closes them, so
+# no frame needs the ECOS fallback any more, and every frame is certified.
 THIN_TRIANGLES = [
     ([[0.00170859, 0.00266096], [-0.72958954, 0.46658504], [0.72788096, -0.46924601]],
      [[758.26381776, 0.0], [-578.3175598, 1.0016754], [-603.18889432, -1.04475381]], 8),
@@ -233,10 +241,10 @@ THIN_TRIANGLES = [
 
 
 @pytest.mark.parametrize("P0, P1, T", THIN_TRIANGLES, ids=["needle-to-wide", "wide-to-needle"])
-def test_thin_triangles_fall_back_and_are_certified(P0, P1, T):
+def test_thin_triangles_are_closed_by_the_dual_rescue_and_certified(P0, P1, T):
     P0, P1 = np.array(P0), np.array(P1)
     m = morph(P0, P1, np.linspace(0, 1, T))
-    assert m.fallback, "Newton closed these; the regression case no longer exercises the fallback"
+    assert m.fallback == ()
     assert_certified(m, P0, P1)
     assert m.certificates.closure.max() <= 1e-12
 

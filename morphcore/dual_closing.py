@@ -1,0 +1,124 @@
+"""A globally convergent solver for one closing problem: Newton on the dual.
+
+The primal-dual Newton method of :mod:`morphcore.closing` is fast but, like any
+infeasible-start method globalised on a residual norm, it can stall when the
+closed lengths are far from the ideal ones (a needle-thin triangle whose ideal
+edges are nowhere near closing). This module is the robust second stage.
+
+The objective is separable and the constraints are only three, so the dual is
+a smooth concave function of three multipliers v. With u_j = q_j . v,
+q_j = (cos phi_j, sin phi_j, 1) and b = (0, 0, 1),
+
+    d(v) = sum_j a_j h(u_j) - b . v,     h(u) = min_{x > 0} g(x) + x u,
+
+where g(x) = 1/2 (x^2 - x - 1 + 1/x) as in :mod:`morphcore.closing`. The inner
+minimiser x(u) is the one positive root of g'(x) + u = 0, that is
+2 x^3 + (2u - 1) x^2 - 1 = 0, found per edge by Newton's method from a point
+left of the root: g' + u is increasing and concave, so those iterates rise
+monotonically to the root without overshooting. Then
+
+    grad d = sum_j a_j x_j q_j - b          (the primal closure residual),
+    hess d = -sum_j (a_j / g''(x_j)) q_j q_j^T,
+
+and Newton's method on d with a backtracking line search on d itself converges
+from any start whenever the primal problem is strictly feasible (turning number
+not 0, Theorem 5.1): d is then bounded above and strictly concave.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import SolverError
+
+__all__ = ["dual_close", "DUAL_MAX_ITER"]
+
+#: Outer (dual) Newton iterations allowed.
+DUAL_MAX_ITER = 200
+#: Inner per-edge Newton iterations allowed for x(u).
+_INNER_MAX_ITER = 100
+#: Armijo parameter of the dual line search.
+_ARMIJO = 1e-4
+
+
+def _x_of_u(u: np.ndarray) -> np.ndarray:
+    """The positive root x of x - 1/2 - 1/(2 x^2) + u = 0, for every entry of u."""
+    # Start left of the root: at x = 1/sqrt(2(|u| + 2)) <= 1/2 the function is
+    # <= x - 5/2 < 0; and x = 1/2 - u is also left of it when positive.
+    x = np.maximum(1.0 / np.sqrt(2.0 * (np.abs(u) + 2.0)), 0.5 - u)
+    for _ in range(_INNER_MAX_ITER):
+        inv = 1.0 / x
+        inv2 = inv * inv
+        F = x - 0.5 - 0.5 * inv2 + u
+        step = F / (1.0 + inv2 * inv)
+        x = x - step
+        if np.all(np.abs(step) <= 1e-15 * x):
+            break
+    return x
+
+
+def _g(x: np.ndarray) -> np.ndarray:
+    return 0.5 * (x * x - x - 1.0 + 1.0 / x)
+
+
+def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=None,
+               tol: float = 1e-12, v0: np.ndarray | None = None, max_iter: int = DUAL_MAX_ITER):
+    """Close one polygon: ideal lengths ``a`` (sum 1) and angles ``phi``, shape (n,).
+
+    The directions may be given as ``cos``/``sin`` arrays instead of ``phi``.
+    Returns ``(L, iterations, residual, v)`` with ``residual`` the closure error
+    |sum a x q - b| (the dual residual is zero by construction up to the inner
+    solve's rounding). Raises :class:`SolverError` if it does not reach ``tol``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> L, it, r, v = dual_close(np.array([0.4, 0.2, 0.2, 0.2]), np.pi / 2 * np.arange(4))
+    >>> bool(abs(L[0] - L[2]) < 1e-13 and r < 1e-12)
+    True
+    """
+    c = np.cos(phi) if cos is None else cos
+    s = np.sin(phi) if sin is None else sin
+    Q = np.vstack([c, s, np.ones_like(c)])  # (3, n)
+    b = np.array([0.0, 0.0, 1.0])
+    v = np.zeros(3) if v0 is None else np.asarray(v0, dtype=np.float64).copy()
+
+    def evaluate(v):
+        u = v @ Q
+        x = _x_of_u(u)
+        value = float(a @ (_g(x) + x * u) - b @ v)
+        return x, value
+
+    x, value = evaluate(v)
+    for it in range(max_iter + 1):
+        grad = Q @ (a * x) - b
+        resid = float(np.sqrt(grad @ grad))
+        if resid <= tol:
+            return a * x, it, resid, v
+        if it == max_iter:
+            break
+        inv = 1.0 / x
+        h = a / (1.0 + inv * inv * inv)
+        S = (Q * h) @ Q.T
+        try:
+            dv = np.linalg.solve(S, grad)
+        except np.linalg.LinAlgError:
+            break
+        slope = float(grad @ dv)  # > 0: an ascent direction
+        alpha = 1.0
+        while alpha > 1e-12:
+            x_t, value_t = evaluate(v + alpha * dv)
+            if value_t >= value + _ARMIJO * alpha * slope:
+                break
+            # Near the optimum the gain in d drowns in its rounding; a step that
+            # halves the closure residual is then the better test.
+            g_t = Q @ (a * x_t) - b
+            if alpha == 1.0 and float(np.sqrt(g_t @ g_t)) <= 0.5 * resid:
+                break
+            alpha *= 0.5
+        v = v + alpha * dv
+        x, value = x_t, value_t
+    raise SolverError(
+        f"the dual closing solver did not converge: closure residual {resid:.3g} "
+        f"after {it} iterations (tolerance {tol:g})"
+    )
