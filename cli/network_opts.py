@@ -34,26 +34,34 @@ def _read(src, select, subpath):
     return read_shape(src, select=select, subpath=subpath)
 
 
-def _diagonal_names(options: tuple, shape0, shape1) -> list[tuple[str, str]]:
-    """Diagonals from --diagonal and both files' data-diagonals, each once, in order."""
+def _diagonal_names(options: tuple, shape0, shape1) -> tuple[list[tuple[str, str]], str | None]:
+    """Diagonals from --diagonal and both files' data-diagonals, each once, in order.
+
+    Also returns where they came from, for error messages: ``--diagonal`` or a
+    file name when they all came from one place, else None.
+    """
     from io_svg.nodes import parse_diagonals
 
-    pairs = []
+    pairs, origins = [], []
     for text in options:
-        pairs += parse_diagonals(text, where=f"--diagonal {text}")
+        found = parse_diagonals(text, where=f"--diagonal {text}")
+        pairs += found
+        origins += ["--diagonal"] * len(found)
     for shape in (shape0, shape1):
         if shape.diagonals:
             try:
-                pairs += parse_diagonals(shape.diagonals, where=f"{shape.element} data-diagonals")
+                found = parse_diagonals(shape.diagonals, where=f"{shape.element} data-diagonals")
             except RegmorphError as exc:
                 raise exc.with_source(shape.source)
+            pairs += found
+            origins += [shape.source] * len(found)
     seen, out = set(), []
     for a, b in pairs:
         key = frozenset((a, b))
         if key not in seen:
             seen.add(key)
             out.append((a, b))
-    return out
+    return out, (origins[0] if len(set(origins)) == 1 else None)
 
 
 def extended_morph(src, tgt, *, output, frames, times=None, samples=None, duration=2.0, solver="newton",
@@ -78,11 +86,11 @@ def extended_morph(src, tgt, *, output, frames, times=None, samples=None, durati
                        f"--correspondence anchors", err=True)
         return False
     shape1 = _read(tgt, select, subpath)
-    names = _diagonal_names(diagonals, shape0, shape1)
+    names, origin = _diagonal_names(diagonals, shape0, shape1)
     if not names:
         raise InputError("--show-diagonals needs diagonals: add --diagonal NAME:NAME or a data-diagonals "
                          "attribute naming two anchors", source=shape0.source)
-    run_network(src, tgt, names, show_diagonals=show_diagonals, **opts)
+    run_network(src, tgt, names, show_diagonals=show_diagonals, diagonal_source=origin, **opts)
     return True
 
 
@@ -95,7 +103,7 @@ def _check_frames(frames: int, vertices: int, source: str) -> None:
                          f"vertices; use fewer --frames or --samples", source=source)
 
 
-def run_network(src, tgt, names, *, output, frames, times=None, samples, duration, solver, correspondence, align,
+def run_network(src, tgt, names, *, diagonal_source=None, output, frames, times=None, samples, duration, solver, correspondence, align,
                 select, subpath, report, quiet, animation=None, show_diagonals=False):
     """Morph a shape cut by diagonals between anchors (8.1) and write it."""
     from io_svg.inputs import prepare_inputs
@@ -137,7 +145,9 @@ def run_network(src, tgt, names, *, output, frames, times=None, samples, duratio
     try:
         m = morph_network(pair.P0, pair.P1, diags, times, labels=labels, solver=solver)
     except RegmorphError as exc:
-        raise exc.with_source(n1)
+        # Diagonals that cross or lie on the boundary: name where they were given.
+        about_diagonals = "diagonal" in exc.message and diagonal_source is not None
+        raise exc.with_source(diagonal_source if about_diagonals else n1)
     if not m.certificates.all_regular:
         bad = int(np.flatnonzero(~m.certificates.regular)[0])
         raise RegmorphError(f"frame at t = {times[bad]:.4g} failed its regularity certificate "

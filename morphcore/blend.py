@@ -25,7 +25,7 @@ import numpy as np
 from .angles import aligned_angles
 from .certificate import Certificate, certify
 from .closing import newton_close
-from .errors import InfeasibleError, InputError, TurningNumberError
+from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, external_angles
 
@@ -114,7 +114,10 @@ def prepare_blend(polygons, names=None) -> BlendSetup:
                 f"all polygons of a blend need the same number of vertices (vertex j of one corresponds "
                 f"to vertex j of the others); {names[0]} has {n} and {names[l]} has {p.shape[0]}"
             )
-        check_regular(p, names[l])
+        try:
+            check_regular(p, "the shape")
+        except RegmorphError as exc:
+            raise exc.with_source(names[l])  # name the file that is not regular
     taus = [int(np.rint(external_angles(p).sum() / (2 * np.pi))) for p in P]
     for l in range(1, m):
         if taus[l] != taus[0]:

@@ -116,7 +116,7 @@ def test_frame_pattern(tmp_path):
         (["--diagonal", "belly:tail"],
          "Error: {a}: diagonal belly:tail names anchor 'tail', which this file does not have (its anchors: back, belly)"),
         (["--diagonal", "belly"], "Error: --diagonal belly has 'belly'; a diagonal is written NAME:NAME, naming two anchors"),
-        (["--diagonal", "belly:belly"], "Error: {b}: diagonal belly:belly joins a point to itself; a diagonal needs two different points"),
+        (["--diagonal", "belly:belly"], "Error: --diagonal: diagonal belly:belly joins a point to itself; a diagonal needs two different points"),
         (["--show-diagonals"], "Error: {a}: --show-diagonals needs diagonals: add --diagonal NAME:NAME or a data-diagonals attribute naming two anchors"),
     ],
 )
@@ -139,7 +139,7 @@ def test_crossing_diagonals(tmp_path):
     tgt.write_text(doc.replace("H10 V10 H0", "H20 V10 H0").replace('cx="10"', 'cx="20"'))
     r = run("morph", src, tgt, "--diagonal", "a:c", "--diagonal", "b:d", "-o", tmp_path / "o.svg")
     assert r.exit_code == 1
-    assert r.stderr.strip() == f"Error: {tgt}: diagonals a:c and b:d cross; diagonals must not cross each other"
+    assert r.stderr.strip() == "Error: --diagonal: diagonals a:c and b:d cross; diagonals must not cross each other"
     r = run("morph", src, tgt, "--diagonal", "a:b", "-o", tmp_path / "o.svg")
     assert r.exit_code == 1
     assert "diagonal a:b runs along the boundary of the source (the face between them is flat)" in r.stderr
