@@ -154,24 +154,22 @@ MAX_JOB_VERTICES = 100_000_000
 
 def check_job_limit(inputs, frames):
     """Refuse jobs whose output would be absurdly large (LimitError, with the limit)."""
-    total = frames * sum(len(pair.P0) for pair in inputs.pairs)
-    if total > MAX_JOB_VERTICES:
-        raise LimitError(
-            f"{frames} frames of {total // frames} vertices is {total} vertices, above the limit "
-            f"of {MAX_JOB_VERTICES} for one job; use fewer --frames or --samples",
-            source=inputs.source_name,
-        )
+    _check_vertices(inputs, frames, MAX_JOB_VERTICES, " for one job")
 
 
 def check_frame_limit(inputs, frames):
     """Refuse jobs whose frames would not fit in memory (LimitError, with the limit)."""
     from morphcore.morph import MAX_FRAME_VERTICES
 
+    _check_vertices(inputs, frames, MAX_FRAME_VERTICES, "")
+
+
+def _check_vertices(inputs, frames, limit, what):
     total = frames * sum(len(pair.P0) for pair in inputs.pairs)
-    if total > MAX_FRAME_VERTICES:
+    if total > limit:
         raise LimitError(
             f"{frames} frames of {total // frames} vertices is {total} vertices, above the limit "
-            f"of {MAX_FRAME_VERTICES}; use fewer --frames or --samples",
+            f"of {limit}{what}; use fewer --frames or --samples",
             source=inputs.source_name,
         )
 

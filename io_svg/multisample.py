@@ -21,11 +21,11 @@ import numpy as np
 from svgpathtools import Path
 
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
-from morphcore.errors import InputError, LimitError, RegmorphError
+from morphcore.errors import InputError, RegmorphError
 from morphcore.polygon import edge_angles, external_angles
 
 from .pairing import pair_subpaths
-from .sample import ALIGN_MODES, DEFAULT_SAMPLES, MAX_SAMPLES, Curve, _merge, uniform_polygon
+from .sample import Curve, _merge, sample_count, uniform_polygon
 
 __all__ = ["MULTI_CORRESPONDENCE_MODES", "SampledGroup", "sample_many", "sample_shapes"]
 
@@ -65,13 +65,7 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
     """
     m = len(paths)
     labels = labels or [f"input {l}" for l in range(m)]
-    N = DEFAULT_SAMPLES if samples is None else int(samples)
-    if N < 3:
-        raise InputError(f"samples should be at least 3, not {N}")
-    if N > MAX_SAMPLES:
-        raise LimitError(f"samples={N} is above the limit of {MAX_SAMPLES}")
-    if align not in ALIGN_MODES:
-        raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
+    N = sample_count(samples, align)
     if correspondence not in MULTI_CORRESPONDENCE_MODES:
         raise InputError(f"{correspondence!r} is not a valid correspondence for a blend, must be one of "
                          f"{', '.join(MULTI_CORRESPONDENCE_MODES)}")

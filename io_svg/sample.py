@@ -274,6 +274,18 @@ def _mapped(c0: Curve, c1: Curve, knots_u, knots_r0, knots_r1, off0: float, off1
     return c0.points(off0 + r0), c1.points(off1 + r1), u
 
 
+def sample_count(samples: int | None, align: str) -> int:
+    """The number of uniform samples to use, with ``samples`` and ``align`` checked."""
+    N = DEFAULT_SAMPLES if samples is None else int(samples)
+    if N < 3:
+        raise InputError(f"samples should be at least 3, not {N}")
+    if N > MAX_SAMPLES:
+        raise LimitError(f"samples={N} is above the limit of {MAX_SAMPLES}")
+    if align not in ALIGN_MODES:
+        raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
+    return N
+
+
 def sample_pair(
     path0: Path,
     path1: Path,
@@ -305,13 +317,7 @@ def sample_pair(
     -------
     Sampled
     """
-    N = DEFAULT_SAMPLES if samples is None else int(samples)
-    if N < 3:
-        raise InputError(f"samples should be at least 3, not {N}")
-    if N > MAX_SAMPLES:
-        raise LimitError(f"samples={N} is above the limit of {MAX_SAMPLES}")
-    if align not in ALIGN_MODES:
-        raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
+    N = sample_count(samples, align)
     notes: list[str] = []
     c0 = Curve(path0)
     c1 = Curve(path1)
