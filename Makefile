@@ -15,8 +15,8 @@ $(STAMP): pyproject.toml
 
 demo: install
 	mkdir -p out
-	$(VENV)/bin/regmorph morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -o out/demo.svg
-	@echo "wrote out/demo.svg (open it in a browser)"
+	$(VENV)/bin/regmorph morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -o out/demo.svg --filmstrip out/demo-filmstrip.svg
+	@echo "wrote out/demo.svg (open it in a browser) and its filmstrip out/demo-filmstrip.svg"
 
 test: install
 	$(PY) -m pytest -q
