@@ -78,16 +78,16 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
+    if frames > MAX_FRAMES:
+        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
+    clock = {"start": time.perf_counter()}
+    src = read_input(source)  # small files are checked for XML safety here, before the heavy imports
+    tgt = read_input(target)
     from io_svg.inputs import prepare_inputs
     from io_svg.sample import MAX_SAMPLES
 
-    if frames > MAX_FRAMES:
-        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
     if samples is not None and samples > MAX_SAMPLES:
         raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
-    clock = {"start": time.perf_counter()}
-    src = read_input(source)
-    tgt = read_input(target)
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
 
     if extended_morph(src, tgt, output=output, frames=frames, times=anim.times, samples=samples,

@@ -7,11 +7,28 @@ compound shapes (:mod:`io_svg.pairing`) and the CLI's entry point
 this package; everything it hands out is numpy arrays.
 """
 
-from .inputs import CORRESPONDENCE_MODES, InputStyle, MorphInputs, Pair, prepare_inputs
-from .pairing import UNPAIRED_MODES, pair_subpaths
-from .read import Anchor, Document, Shape, Style, read_shape
-from .sample import ALIGN_MODES, DEFAULT_SAMPLES, Curve, sample_pair
-from .xmlsafe import MAX_FILE_BYTES, parse_xml
+import importlib
+
+#: Public name -> submodule. Loaded on first use (PEP 562), so that importing
+#: one light submodule (``io_svg.xmlsafe``, ``io_svg.atomic``) does not pull in
+#: svgpathtools, scipy and svgwrite: the CLI can refuse a bad file before it
+#: pays for them.
+_EXPORTS = {
+    "CORRESPONDENCE_MODES": "inputs", "InputStyle": "inputs", "MorphInputs": "inputs",
+    "Pair": "inputs", "prepare_inputs": "inputs",
+    "UNPAIRED_MODES": "pairing", "pair_subpaths": "pairing",
+    "Anchor": "read", "Document": "read", "Shape": "read", "Style": "read", "read_shape": "read",
+    "ALIGN_MODES": "sample", "DEFAULT_SAMPLES": "sample", "Curve": "sample", "sample_pair": "sample",
+    "MAX_FILE_BYTES": "xmlsafe", "parse_xml": "xmlsafe",
+}
+
+
+def __getattr__(name):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'io_svg' has no attribute {name!r}")
+    return getattr(importlib.import_module(f".{module}", __name__), name)
+
 
 __all__ = [
     "ALIGN_MODES",
