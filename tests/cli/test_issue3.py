@@ -16,7 +16,6 @@ per subpath, and ``turning_number`` raises on a frame that is not regular).
 
 from __future__ import annotations
 
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -26,6 +25,8 @@ from click.testing import CliRunner
 
 from cli.main import main
 from morphcore import turning_number
+
+from .svg_output import polygons_of
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = ROOT / "samples"
@@ -73,15 +74,6 @@ def error_line(*args: str) -> str:
 
 
 # ---------------------------------------------------------------- reading the output
-
-
-def polygons_of(d: str) -> list[np.ndarray]:
-    """The closed polygons of a ``d`` written by regmorph (M x y L x y ... Z)."""
-    out = []
-    for sub in re.findall(r"M([^Z]*)Z", d):
-        nums = np.array(re.split(r"[\s,L]+", sub.strip()), dtype=float)
-        out.append(nums.reshape(-1, 2))
-    return out
 
 
 def output_path(out: Path) -> ET.Element:

@@ -1,7 +1,6 @@
 """`regmorph morph` on the bundled samples, through click's CliRunner."""
 
 import json
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -13,6 +12,8 @@ from cli import __version__
 from cli.main import COMMANDS, main
 from morphcore import turning_number
 
+from .svg_output import SVG, animation_frames, polygons_of
+
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 PAIRS = [
     ("bootstrap-star-fill.svg", "bootstrap-pentagon-fill.svg"),
@@ -20,25 +21,6 @@ PAIRS = [
     ("bootstrap-caret-up-fill.svg", "bootstrap-lightning-charge-fill.svg"),
     ("dejavusans-O.svg", "dejavuserif-O.svg"),
 ]
-SVG = "{http://www.w3.org/2000/svg}"
-
-
-def polygons_of(d: str) -> list[np.ndarray]:
-    """The closed polygons of a ``d`` written by regmorph (M x y L x y ... Z)."""
-    out = []
-    for sub in re.findall(r"M([^Z]*)Z", d):
-        nums = np.array(re.split(r"[\s,L]+", sub.strip()), dtype=float)
-        out.append(nums.reshape(-1, 2))
-    return out
-
-
-def animation_frames(svg_text: str) -> list[list[np.ndarray]]:
-    root = ET.fromstring(svg_text)
-    anim = root.find(f".//{SVG}path/{SVG}animate[@attributeName='d']")
-    assert anim is not None
-    return [polygons_of(d) for d in anim.get("values").split(";")]
-
-
 def run(args, **kw):
     return CliRunner().invoke(main, args, catch_exceptions=False, **kw)
 

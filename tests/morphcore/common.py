@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 from hypothesis import strategies as st
+
+from morphcore.errors import SolverError
 
 #: Frames and reference data agree to this, relative to the shape's diameter.
 REL_TOL = 1e-9
@@ -75,3 +79,28 @@ def convex_pairs(draw, n_min=5, n_max=80):
         P = np.c_[a * np.cos(ang), b * np.sin(ang)]
         out.append(P)
     return out[0], out[1]
+
+
+def break_newton(monkeypatch, bad_times):
+    """Make Newton fail for a whole batch, and alone for the frames at ``bad_times``.
+
+    ``morph`` then retries each frame alone and falls back to ECOS for those
+    frames: the way to exercise the fallback without a problem that really
+    defeats both Newton stages.
+    """
+    morph_module = importlib.import_module("morphcore.morph")
+    frames_module = importlib.import_module("morphcore.frames")
+    real = morph_module.newton_close
+
+    def batch(*args, **kwargs):
+        raise SolverError("the closing solver did not converge at t = 0.5 (test)")
+
+    def single(a, phi, *, times=None, **kwargs):
+        if times is not None and any(np.isclose(times[0], t) for t in bad_times):
+            raise SolverError(f"the closing solver did not converge at t = {times[0]:.6g} (test)")
+        return real(a, phi, times=times, **kwargs)
+
+    monkeypatch.setattr(morph_module, "close_interpolated", batch)
+    monkeypatch.setattr(frames_module, "solve_frames", batch)
+    monkeypatch.setattr(frames_module, "interpolated_chunks", batch)
+    monkeypatch.setattr(morph_module, "newton_close", single)

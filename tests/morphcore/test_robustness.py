@@ -18,6 +18,8 @@ from morphcore.errors import LimitError, NotRegularError, SolverError
 from morphcore.morph import MAX_FRAME_VERTICES, morph
 from morphcore.polygon import COORDINATE_LIMIT, CUSP_MARGIN, MIN_EDGE_RATIO, external_angles
 
+from .common import break_newton
+
 TIMES = np.linspace(0.0, 1.0, 11)
 # The package exports the function ``morph``, which hides the module of that name.
 morph_module = importlib.import_module("morphcore.morph")
@@ -176,33 +178,10 @@ def test_newton_raises_rather_than_returning_an_unconverged_frame(monkeypatch):
     assert np.all(res.residual <= 1e-12) and np.all(res.lengths > 0)
 
 
-def _break_newton(monkeypatch, bad_times):
-    """Newton fails for the whole batch, and alone for the frames at ``bad_times``."""
-    def batch(*args, **kwargs):
-        raise SolverError("the closing solver did not converge at t = 0.5 (test)")
-
-    real = morph_module.newton_close
-
-    def single(a, phi, *, times=None, **kwargs):
-        if times is not None and any(np.isclose(times[0], t) for t in bad_times):
-            raise SolverError(f"the closing solver did not converge at t = {times[0]:.6g} (test)")
-        return real(a, phi, times=times, **kwargs)
-
-    monkeypatch.setattr(morph_module, "close_interpolated", batch)
-    try:  # the chunked fast path, when present, fails the same way
-        frames_module = importlib.import_module("morphcore.frames")
-        monkeypatch.setattr(frames_module, "solve_frames", batch)
-    except ImportError:
-        pass
-    # The chunked pipeline (morphcore.frames) closes through interpolated_chunks.
-    monkeypatch.setattr(importlib.import_module("morphcore.frames"), "interpolated_chunks", batch)
-    monkeypatch.setattr(morph_module, "newton_close", single)
-
-
 def test_fallback_to_ecos_for_the_frames_newton_cannot_close(monkeypatch):
     P0, P1 = ellipse(60), ellipse(60, 2.0, 0.7)
     expected = morph(P0, P1, TIMES)
-    _break_newton(monkeypatch, [0.3, 0.5])
+    break_newton(monkeypatch, [0.3, 0.5])
     m = morph(P0, P1, TIMES)
     assert [rec["t"] for rec in m.fallback] == pytest.approx([0.3, 0.5])
     assert all("did not converge" in rec["newton"] for rec in m.fallback)
@@ -218,7 +197,7 @@ def test_no_fallback_record_when_newton_converges():
 
 
 def test_fallback_failing_too_raises_naming_t(monkeypatch):
-    _break_newton(monkeypatch, [0.5])
+    break_newton(monkeypatch, [0.5])
     import morphcore.reference as reference
 
     def ecos_fails(a, phi):
@@ -252,7 +231,7 @@ def test_thin_triangles_are_closed_by_the_dual_rescue_and_certified(P0, P1, T):
 def test_fallback_closes_ecos_exactly(monkeypatch):
     """ECOS is accurate to ~1e-7; its frames are moved onto the closing constraints."""
     P0, P1 = ellipse(40), ellipse(40, 3.0, 0.2)
-    _break_newton(monkeypatch, [float(t) for t in TIMES])
+    break_newton(monkeypatch, [float(t) for t in TIMES])
     m = morph(P0, P1, TIMES)
     assert len(m.fallback) == len(TIMES)
     assert m.certificates.all_regular
