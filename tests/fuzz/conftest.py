@@ -1,36 +1,5 @@
-"""Hypothesis profiles for the fuzz tests.
+"""The fuzz tests share the project-wide Hypothesis profiles of :mod:`tests.profiles`."""
 
-``default``-sized runs (``make test``): each property sets its own example
-count, hundreds per property, so the fuzz share of ``make test`` stays within
-about a minute on two cores. ``HYPOTHESIS_PROFILE=fuzz`` (``make fuzz``) loads
-the ``fuzz`` profile and multiplies every property's count (thousands each);
-see :func:`examples`.
-"""
+from ..profiles import FUZZ_FACTOR, PROFILE, examples
 
-from __future__ import annotations
-
-import os
-
-from hypothesis import HealthCheck, settings
-
-#: Selected by ``HYPOTHESIS_PROFILE=fuzz``.
-PROFILE = os.environ.get("HYPOTHESIS_PROFILE", "")
-#: Each property's default example count is multiplied by this under ``fuzz``.
-FUZZ_FACTOR = 15
-
-_COMMON = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
-               print_blob=True)
-settings.register_profile("fuzz", max_examples=3000, **_COMMON)
-settings.register_profile("fuzz-quick", max_examples=20, **_COMMON)
-
-if PROFILE in ("fuzz", "fuzz-quick"):
-    settings.load_profile(PROFILE)
-
-
-def examples(n: int) -> settings:
-    """Settings for a property run ``n`` times by default (x FUZZ_FACTOR under ``fuzz``)."""
-    if PROFILE == "fuzz":
-        n *= FUZZ_FACTOR
-    elif PROFILE == "fuzz-quick":
-        n = min(n, 20)
-    return settings(max_examples=n, **_COMMON)
+__all__ = ["FUZZ_FACTOR", "PROFILE", "examples"]

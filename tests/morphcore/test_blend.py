@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore import morph
 from morphcore.blend import blend, check_weights, grid_weights, prepare_blend
 from morphcore.errors import InputError, NotRegularError, TurningNumberError
 
+from ..profiles import examples
 from .common import CUSP, DOUBLE_LOOP, SQUARE_CCW, curve_pairs, wound_curve
 
 PARAMS = (np.arange(48) + 0.5) / 48
@@ -133,7 +134,7 @@ def test_different_turning_numbers_named():
         blend([loop, one], [0.5, 0.5])
 
 
-@settings(max_examples=25, deadline=None)
+@examples(25)
 @given(curve_pairs(n_min=10, n_max=60), st.floats(0, 1), st.floats(0, 1))
 def test_property_every_blend_is_regular(pair, u, v):
     P0, P1, _ = pair

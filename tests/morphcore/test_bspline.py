@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore import morph
@@ -20,6 +20,7 @@ from morphcore.bspline import (
 )
 from morphcore.errors import InputError, NotRegularError, TurningNumberError
 
+from ..profiles import examples
 from .common import CUSP, SQUARE_CCW
 
 # Two control polygons that fail Lemma 8.1 for cubics (the plus sign turns by
@@ -135,7 +136,7 @@ def test_round_limit_is_reported():
         subdivide_until_monotone(PLUS, BLOB, 3, max_rounds=0)
 
 
-@settings(max_examples=20, deadline=None)
+@examples(20)
 @given(st.integers(0, 2**32 - 1), st.sampled_from([2, 3]))
 def test_property_random_star_shaped_controls(seed, degree):
     rng = np.random.default_rng(seed)

@@ -2,11 +2,13 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore.closing import KKT_TOL, newton_close
 from morphcore.dual_closing import _x_of_u, dual_close
+
+from ..profiles import examples
 
 #: The two solvers' lengths agree to this, relative to the largest length.
 AGREEMENT = 1e-10
@@ -25,18 +27,18 @@ def test_dual_agrees_with_primal_dual(n, seed):
     assert np.all(L > 0) and L.sum() == pytest.approx(1.0, abs=KKT_TOL)
 
 
-@settings(max_examples=200, deadline=None)
+@examples(200)
 @given(st.floats(-1e6, 1e6, allow_nan=False))
-def test_inner_root_solves_the_cubic(u):
+def test_property_inner_root_solves_the_cubic(u):
     x = _x_of_u(np.array([u]))[0]
     assert x > 0
     # g'(x) + u = x - 1/2 - 1/(2 x^2) + u = 0, relative to the terms' size
     assert abs(x - 0.5 - 0.5 / x**2 + u) <= 1e-12 * max(1.0, abs(u), 0.5 / x**2)
 
 
-@settings(max_examples=150, deadline=None)
+@examples(150)
 @given(st.integers(3, 12), st.integers(0, 2**32 - 1), st.floats(1.0, 1e3))
-def test_dual_closes_far_from_closed_ideal_curves(n, seed, spread):
+def test_property_dual_closes_far_from_closed_ideal_curves(n, seed, spread):
     # Convex directions (one turn) and wildly uneven ideal lengths: strictly
     # feasible (Theorem 5.1) but far from closed, where primal-dual may stall.
     rng = np.random.default_rng(seed)

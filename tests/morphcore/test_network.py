@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore import morph
@@ -17,6 +17,8 @@ from morphcore.network import (
     network_ideal,
     prepare_network,
 )
+
+from ..profiles import examples
 
 T = np.linspace(0, 1, 21)
 
@@ -244,7 +246,7 @@ def test_figure_11_snake_keeps_its_body():
 # ----------------------------------------------------------------------------- properties
 
 
-@settings(max_examples=20, deadline=None)
+@examples(20)
 @given(st.integers(0, 2**32 - 1), st.integers(1, 4))
 def test_property_fan_of_diagonals(seed, count):
     """Random smooth convex-ish pairs with a fan of diagonals: every frame regular, ends exact."""

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import morphcore.placement as placement
 from morphcore.placement import centre_of_mass, diameter, place
 
+from ..profiles import examples
 from .common import SQUARE_CCW, FIGURE_EIGHT
 
 
@@ -109,14 +110,14 @@ def test_bad_shape_is_refused():
         diameter(np.zeros((4, 3)))
 
 
-@settings(max_examples=150, deadline=None)
+@examples(150)
 @given(arrays(np.float64, st.tuples(st.integers(1, 4), st.integers(1, 40), st.just(2)),
               elements=st.integers(-6, 6).map(float)))
 def test_property_integer_points_with_many_ties(P):
     np.testing.assert_allclose(diameter(P), [brute(F) for F in P], rtol=1e-12)
 
 
-@settings(max_examples=100, deadline=None)
+@examples(100)
 @given(arrays(np.float64, st.tuples(st.integers(1, 3), st.integers(2, 60), st.just(2)),
               elements=st.floats(-1e3, 1e3, allow_nan=False, width=64)))
 def test_property_random_floats(P):

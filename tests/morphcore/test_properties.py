@@ -1,16 +1,17 @@
 """The paper's guarantees (section 6) as property tests over random regular polygons."""
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore import morph, turning_number
 from morphcore.polygon import external_angles
 
+from ..profiles import examples
 from .common import REL_TOL, convex_pairs, curve_pairs
 
 TIMES = np.linspace(0.0, 1.0, 9)
-PROPERTY = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+PROPERTY = examples(60)
 
 
 def _scale(*Ps):
