@@ -137,6 +137,18 @@ class Shape:
 # ----------------------------------------------------------------------------- helpers
 
 
+
+def _arc(*args) -> Arc:
+    """svgpathtools' Arc, without the numpy warnings it prints for extreme radii.
+
+    Its constructor divides and multiplies radii freely; for absurd values that
+    overflows and only warns. The shape is validated afterwards (non-finite
+    coordinates are an InputError), so the warnings would only add noise to
+    the one-line error on stderr.
+    """
+    with np.errstate(all="ignore"):
+        return Arc(*args)
+
 def _local(tag: object) -> tuple[str, bool]:
     """(local name, is in the SVG namespace or none)."""
     if not isinstance(tag, str):  # comments, processing instructions
@@ -473,7 +485,7 @@ def _affine_arc(M: np.ndarray, p0: complex, rx: float, ry: float, rot: float, la
     new_rot = math.degrees(math.atan2(U[1, 0], U[0, 0]))
     det = np.linalg.det(M[:2, :2])
     new_sweep = sweep if det > 0 else not sweep
-    return Arc(q0, complex(S[0], S[1]), new_rot, bool(large), bool(new_sweep), q1)
+    return _arc(q0, complex(S[0], S[1]), new_rot, bool(large), bool(new_sweep), q1)
 
 
 def _segments(raw: RawSubpath, M: np.ndarray, where: str) -> list:
@@ -516,7 +528,7 @@ def _move_end(seg, end: complex):
         return CubicBezier(seg.start, seg.control1, seg.control2 + delta, end)
     if seg.start == end:
         return None
-    return Arc(seg.start, seg.radius, seg.rotation, seg.large_arc, seg.sweep, end)
+    return _arc(seg.start, seg.radius, seg.rotation, seg.large_arc, seg.sweep, end)
 
 
 def _points_of(seg) -> list[complex]:

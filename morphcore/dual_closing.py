@@ -37,6 +37,9 @@ __all__ = ["dual_close", "DUAL_MAX_ITER"]
 DUAL_MAX_ITER = 200
 #: Inner per-edge Newton iterations allowed for x(u).
 _INNER_MAX_ITER = 100
+#: Below this closure residual a stalled iteration is finished by one
+#: correction onto the constraints (see :func:`dual_close`).
+_POLISH_BELOW = 1e-9
 #: Armijo parameter of the dual line search.
 _ARMIJO = 1e-4
 
@@ -55,6 +58,14 @@ def _x_of_u(u: np.ndarray) -> np.ndarray:
         if np.all(np.abs(step) <= 1e-15 * x):
             break
     return x
+
+
+def _onto_constraints(L: np.ndarray, Q: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """L - W Q^T (Q W Q^T)^{-1} (Q L - b) with W = diag(L^2): the nearest point
+    of the constraints in the relative metric."""
+    W = L * L
+    M = (Q * W) @ Q.T
+    return L - W * (Q.T @ np.linalg.solve(M, Q @ L - b))
 
 
 def _g(x: np.ndarray) -> np.ndarray:
@@ -90,11 +101,24 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
         return x, value
 
     x, value = evaluate(v)
+    prev = np.inf
     for it in range(max_iter + 1):
         grad = Q @ (a * x) - b
         resid = float(np.sqrt(grad @ grad))
         if resid <= tol:
             return a * x, it, resid, v
+        stalled = resid > 0.5 * prev or it == max_iter
+        prev = resid
+        if resid <= _POLISH_BELOW and stalled:
+            # Newton has stopped gaining: rounding in u = q . v (|v| can be
+            # large when lengths differ by orders of magnitude) can leave a
+            # floor just above tol. One
+            # correction onto the linear constraints, weighted by L^2, removes
+            # it while moving each length relative to itself by ~resid.
+            L = _onto_constraints(a * x, Q, b)
+            r = Q @ L - b
+            if np.all(L > 0) and float(np.sqrt(r @ r)) <= tol:
+                return L, it, float(np.sqrt(r @ r)), v
         if it == max_iter:
             break
         inv = 1.0 / x
