@@ -16,11 +16,12 @@ EARLY_CHECK_BYTES = 1 << 20
 
 
 def read_input(path: str):
-    """A file path as given, or ``("<stdin>", bytes)`` for ``-``.
+    """``(name, bytes)`` for ``-`` and for small files, else the path as given.
 
-    A small input is also parsed once by the safe XML parser right away: an
-    entity bomb, an external entity or malformed XML is refused here, before
-    svgpathtools and scipy are imported (the full read parses it again).
+    A small input is read here and parsed once by the safe XML parser: an
+    entity bomb, an external entity or malformed XML is refused at once, before
+    svgpathtools and scipy are imported. The reader then takes those bytes
+    (and parses them again into its own tree; the parse is cheap at this size).
     """
     if path == "-":
         data = sys.stdin.buffer.read()
@@ -35,6 +36,7 @@ def read_input(path: str):
         except OSError:
             return path  # the reader reports it with its own message
         _early_check(data, path)
+        return (path, data)  # the reader takes the bytes read here: one read per file
     return path
 
 
