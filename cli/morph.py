@@ -88,14 +88,19 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
     if samples is not None and samples > MAX_SAMPLES:
         raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
+    from io_svg.inputs import read_input_shape
+
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
 
-    if extended_morph(src, tgt, output=output, frames=frames, times=anim.times, samples=samples,
+    # Read the source once: extended_morph looks at it for data-diagonals, and
+    # the ordinary morph below samples the same Shape.
+    shape0 = read_input_shape(src, select=select, subpath=subpath)
+    if extended_morph(shape0, tgt, output=output, frames=frames, times=anim.times, samples=samples,
                       duration=duration, solver=solver, correspondence=correspondence, align=align,
                       select=select, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
                       show_diagonals=show_diagonals, bspline=bspline, animation=animation):
         return
-    inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
+    inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
     clock["read_sample"] = time.perf_counter()
     if not quiet:

@@ -26,12 +26,9 @@ DIAGONAL_COLOUR = "#d62728"
 
 
 def _read(src, select, subpath):
-    from io_svg.read import read_shape
+    from io_svg.inputs import read_input_shape
 
-    if isinstance(src, tuple):
-        name, data = src
-        return read_shape(data, select=select, subpath=subpath, name=name)
-    return read_shape(src, select=select, subpath=subpath)
+    return read_input_shape(src, select=select, subpath=subpath)
 
 
 def _diagonal_names(options: tuple, shape0, shape1) -> tuple[list[tuple[str, str]], str | None]:
@@ -302,13 +299,9 @@ def _finish(output, layers, times, box, duration, report, data, clock, notes, qu
             click.echo(f"Note: {note}", err=True)
     with AtomicGroup() as group:
         if "%" in output:
-            try:
-                names = [output % f for f in range(len(times))]
-            except (TypeError, ValueError):
-                raise InputError("a frame pattern needs exactly one integer field such as %04d",
-                                 source=output) from None
-            if len(set(names)) != len(names):
-                raise InputError("the frame pattern gives every frame the same name; use %04d", source=output)
+            from .outputs import frame_names
+
+            names = frame_names(output, len(times))
             if not all(name.lower().endswith(".svg") for name in names[:1]):
                 raise InputError("with --diagonal or --bspline, frames are written as .svg files", source=output)
             for f, name in enumerate(names):

@@ -222,6 +222,18 @@ def animated_document(shapes, anim: Animation) -> str:
                         precision=anim.precision, key_splines=splines)
 
 
+def frame_names(pattern: str, count: int) -> list[str]:
+    """The file names a printf frame pattern gives ``count`` frames, checked distinct."""
+    try:
+        names = [pattern % i for i in range(count)]
+    except (TypeError, ValueError):
+        raise InputError("a frame pattern needs exactly one integer field such as %04d",
+                         source=pattern) from None
+    if len(set(names)) != len(names):
+        raise InputError("the frame pattern gives every frame the same name; use %04d", source=pattern)
+    return names
+
+
 def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None:
     """Write ``shapes`` (frames at ``anim.times``) as the kind of output ``-o`` names."""
     from io_svg.atomic import AtomicGroup, atomic_write
@@ -249,13 +261,7 @@ def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None
                 bar.close()
         atomic_write(output, data)
         return
-    try:
-        names = [output % i for i in range(len(order))]
-    except (TypeError, ValueError):
-        raise InputError("a frame pattern needs exactly one integer field such as %04d",
-                         source=output) from None
-    if len(set(names)) != len(names):
-        raise InputError("the frame pattern gives every frame the same name; use %04d", source=output)
+    names = frame_names(output, len(order))
     bar = progress.stage("write", len(order)) if progress is not None else None
     try:
         with AtomicGroup() as group:

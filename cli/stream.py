@@ -26,7 +26,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from morphcore.errors import InputError, RegmorphError
+from morphcore.errors import RegmorphError
 
 __all__ = ["streamable", "stream_morph"]
 
@@ -137,13 +137,9 @@ def _write_frames(pattern: str, shapes, blocks_of, box, anim, T: int) -> None:
     from io_svg.atomic import AtomicGroup
     from io_svg.write import ShapeFrames, static_svg
 
-    try:
-        names = [pattern % i for i in range(T)]
-    except (TypeError, ValueError):
-        raise InputError("a frame pattern needs exactly one integer field such as %04d",
-                         source=pattern) from None
-    if len(set(names)) != len(names):
-        raise InputError("the frame pattern gives every frame the same name; use %04d", source=pattern)
+    from .outputs import frame_names
+
+    names = frame_names(pattern, T)
     shape = shapes[0]
     f0 = 0
     with AtomicGroup() as group:

@@ -67,22 +67,24 @@ def ease(tau, easing: str = "ease-in-out") -> np.ndarray:
     >>> float(ease(0.1)) < 0.1 < float(ease(0.9, "linear")) + 0.1
     True
     """
-    _check(easing)
-    tau = np.clip(np.asarray(tau, dtype=np.float64), 0.0, 1.0)
-    if easing == "linear":
-        return tau
-    x1, y1, x2, y2 = EASE_IN_OUT
-    return _bezier(y1, y2, _solve(x1, x2, tau))
+    return _through(tau, easing, inverse=False)
 
 
 def inverse_ease(t, easing: str = "ease-in-out") -> np.ndarray:
     """Animation fraction tau with E(tau) = t (the inverse of :func:`ease`)."""
+    return _through(t, easing, inverse=True)
+
+
+def _through(values, easing: str, *, inverse: bool) -> np.ndarray:
+    """E(values), or its inverse: the inverse swaps the curve's x and y components."""
     _check(easing)
-    t = np.clip(np.asarray(t, dtype=np.float64), 0.0, 1.0)
+    values = np.clip(np.asarray(values, dtype=np.float64), 0.0, 1.0)
     if easing == "linear":
-        return t
+        return values
     x1, y1, x2, y2 = EASE_IN_OUT
-    return _bezier(x1, x2, _solve(y1, y2, t))
+    if inverse:
+        x1, y1, x2, y2 = y1, x1, y2, x2
+    return _bezier(y1, y2, _solve(x1, x2, values))
 
 
 def sequence_times(count: int, easing: str = "linear") -> np.ndarray:

@@ -27,6 +27,7 @@ __all__ = [
     "InputStyle",
     "MorphInputs",
     "prepare_inputs",
+    "read_input_shape",
 ]
 
 CORRESPONDENCE_MODES = ("arclength", "nodes", "anchors")
@@ -103,7 +104,14 @@ class MorphInputs:
     align: str = "angle"
 
 
+def read_input_shape(src, *, select=None, subpath=None, name: str | None = None) -> Shape:
+    """The shape of one input: a path, bytes, ``(name, bytes)``, or a Shape already read."""
+    return _read(src, name, select, subpath)
+
+
 def _read(src, name: str | None, select, subpath) -> Shape:
+    if isinstance(src, Shape):  # read once by the caller (e.g. to look for data-diagonals)
+        return src
     if isinstance(src, tuple):  # (display name, bytes)
         name, src = src
     if isinstance(src, (bytes, bytearray)):
@@ -144,7 +152,7 @@ def prepare_inputs(
 
     Parameters
     ----------
-    source, target : str, os.PathLike, bytes or (name, bytes)
+    source, target : str, os.PathLike, bytes, (name, bytes) or Shape
         File paths, or document bytes (e.g. stdin for ``-``) with an optional
         display name as a ``(name, bytes)`` tuple or ``source_name``/``target_name``.
     samples : int, optional

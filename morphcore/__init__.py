@@ -27,7 +27,7 @@ from .frames import iter_morph, solve_frames
 from .intersections import self_intersections
 from .morph import Morph, MorphSetup, ideal_curve, morph, prepare
 from .network import morph_network
-from .placement import centre_of_mass, diameter, place, reconstruct
+from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import (
     check_regular,
     edge_angles,
@@ -77,7 +77,7 @@ __all__ = [
     "centre_of_mass",
     "diameter",
     "place",
-    "reconstruct",
+    "rebuild",
     "check_regular",
     "edge_angles",
     "edge_lengths",

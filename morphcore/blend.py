@@ -26,7 +26,7 @@ from .angles import aligned_angles
 from .certificate import Certificate, certify
 from .closing import newton_close
 from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
-from .placement import centre_of_mass, diameter, place
+from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, external_angles
 
 __all__ = [
@@ -238,11 +238,8 @@ def blend(polygons, weights, *, setup: BlendSetup | None = None, names=None) -> 
     res = newton_close(a, phi, warm_start=False)
     L = res.lengths
     E = np.stack([L * np.cos(phi), L * np.sin(phi)], axis=-1)
-    unit = np.zeros_like(E)
-    np.cumsum(E[:, :-1], axis=1, out=unit[:, 1:])
-    gap = unit[:, -1] + E[:, -1]
-    closure = np.hypot(gap[:, 0], gap[:, 1])  # unit perimeter: already relative
-    frames = place(unit, W @ setup.diam, W @ setup.centre)
+    unit, closure = rebuild(E)  # (5.3); unit perimeter, so the closure is relative
+    frames = place(unit, W @ setup.diam, W @ setup.centre, inplace=True)
     perimeter = edge_lengths(frames).sum(axis=-1)
     cert = certify(frames, setup.tau, closure=closure * perimeter)
     return Blend(frames=frames, weights=W, certificates=cert, iterations=res.iterations, setup=setup)

@@ -20,7 +20,7 @@ import numpy as np
 
 from .certificate import Certificate, certify
 from .closing import interpolated_chunks
-from .placement import centre_of_mass, diameter
+from .placement import place, rebuild
 from .polygon import edge_lengths
 
 __all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "concat_certificates"]
@@ -57,29 +57,22 @@ def solve_frames(setup, times: np.ndarray, *, warm_start: bool = True,
     max_turn = np.zeros(T)
     tau = np.zeros(T, dtype=np.int64)
     expected = setup.tau1 if setup.flips else setup.tau
-    buf = None
+    buf = ebuf = None
     for ch in interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times,
                                   warm_start=warm_start):
         idx = ch.index
         m = idx.size
         if buf is None:
-            buf = np.empty((m, n, 2))
-        F = buf[:m]
-        # (5.3): p_{j+1} - p_j = L_j e^{i phi_j}; p_0 = 0; the sum of all n edges
-        # is the closure gap (zero up to rounding).
-        F[:, 0, :] = 0.0
-        np.multiply(ch.lengths[:, :-1], ch.cos[:, :-1], out=F[:, 1:, 0])
-        np.multiply(ch.lengths[:, :-1], ch.sin[:, :-1], out=F[:, 1:, 1])
-        np.cumsum(F[:, 1:], axis=1, out=F[:, 1:])
-        gx = F[:, -1, 0] + ch.lengths[:, -1] * ch.cos[:, -1]
-        gy = F[:, -1, 1] + ch.lengths[:, -1] * ch.sin[:, -1]
-        gap = np.hypot(gx, gy)  # unit perimeter: already relative
+            buf, ebuf = np.empty((m, n, 2)), np.empty((m, n, 2))
+        E = ebuf[:m]  # edge vectors L_j (cos phi_j, sin phi_j)
+        np.multiply(ch.lengths, ch.cos, out=E[:, :, 0])
+        np.multiply(ch.lengths, ch.sin, out=E[:, :, 1])
+        F, gap = rebuild(E, out=buf[:m])  # (5.3); unit perimeter: the gap is relative
         # (5.5) and (5.4): interpolated diameter and centre of mass.
         t = times[idx]
         diam = (1 - t) * setup.diam0 + t * setup.diam1
         centre = (1 - t)[:, None] * setup.centre0 + t[:, None] * setup.centre1
-        F *= (diam / diameter(F))[:, None, None]
-        F += (centre - centre_of_mass(F))[:, None, :]
+        place(F, diam, centre, inplace=True)
         frames[idx] = F
         cert = certify(F, expected, closure=gap * edge_lengths(F).sum(axis=-1))
         closure[idx] = cert.closure

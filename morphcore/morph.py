@@ -17,7 +17,7 @@ from .angles import aligned_angles
 from .certificate import Certificate, certify
 from .closing import close_interpolated, newton_close
 from .errors import InfeasibleError, InputError, LimitError, SolverError, TurningNumberError
-from .placement import centre_of_mass, diameter, place
+from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import (
     as_polygon,
     check_regular,
@@ -205,18 +205,14 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
         )
     _check_feasible(setup, times)
     fallback: tuple = ()
-    if solver == "newton" and not setup.flips:
-        from .frames import solve_frames  # closing, rebuild, placement chunk by chunk
-
-        try:
-            frames, cert, iters = solve_frames(setup, times, warm_start=warm_start)
-        except SolverError:
-            pass  # the frame-by-frame path below, with its ECOS fallback
-        else:
-            return Morph(frames=frames, times=times, certificates=cert, iterations=iters,
-                         setup=setup, solver=solver)
     if solver == "newton":
         try:
+            if not setup.flips:
+                from .frames import solve_frames  # closing, rebuild, placement chunk by chunk
+
+                frames, cert, iters = solve_frames(setup, times, warm_start=warm_start)
+                return Morph(frames=frames, times=times, certificates=cert, iterations=iters,
+                             setup=setup, solver=solver)
             res = close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, times,
                                      warm_start=warm_start, edges=True)
             E, iters = res.edges, res.iterations
@@ -235,14 +231,10 @@ def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
         iters = np.zeros(len(times), dtype=np.int64)
     else:
         raise InputError(f"{solver!r} is not a valid solver, must be one of 'newton', 'ecos'")
-    # (5.3): p_{j+1} - p_j = L_j e^{i phi_j}; the sum of all n edges is the closure gap.
-    unit = np.zeros((len(times), setup.n, 2))
-    np.cumsum(E[:, :-1], axis=1, out=unit[:, 1:])
-    gap = unit[:, -1] + E[:, -1]
-    closure = np.hypot(gap[:, 0], gap[:, 1])  # unit perimeter: already relative
+    unit, closure = rebuild(E)  # (5.3); unit perimeter, so the closure is relative
     diam = (1 - times) * setup.diam0 + times * setup.diam1
     centre = (1 - times)[:, None] * setup.centre0 + times[:, None] * setup.centre1
-    frames = place(unit, diam, centre)
+    frames = place(unit, diam, centre, inplace=True)
     if setup.flips:  # the turning number steps at each flip (morphcore.flips)
         from .flips import expected_turning_numbers
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["reconstruct", "diameter", "centre_of_mass", "place"]
+__all__ = ["rebuild", "diameter", "centre_of_mass", "place"]
 
 #: Rounds of the vectorised monotone chain before the frames left go to qhull.
 _MAX_ROUNDS = 400
@@ -41,19 +41,20 @@ _OFFSETS = (1, 8, 64)
 _BLOCK_VALUES = 1 << 17
 
 
-def reconstruct(L: np.ndarray, cos_phi: np.ndarray, sin_phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices from edge lengths and directions: p_{j+1} - p_j = L_j e^{i phi_j} (5.3).
+def rebuild(E: np.ndarray, out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices from edge vectors: p_0 = 0, p_{j+1} - p_j = E_j (5.3).
 
-    Works on ``(T, n)`` inputs; returns ``(frames (T, n, 2), closure (T,))`` where
-    ``closure`` is |p_n - p_0|, the amount by which the edge sum fails to close
-    (zero up to rounding for solved lengths); p_0 is the origin.
+    ``E`` is ``(T, n, 2)``, edge j being L_j (cos phi_j, sin phi_j). Returns
+    ``(frames (T, n, 2), closure (T,))`` where ``closure`` is |sum_j E_j|, the
+    amount by which the edges fail to close (zero up to rounding for solved
+    lengths; relative to the perimeter when that is one). ``out`` optionally
+    receives the frames.
     """
-    T, n = L.shape
-    P = np.zeros((T, n + 1, 2))
-    np.cumsum(L * cos_phi, axis=1, out=P[:, 1:, 0])
-    np.cumsum(L * sin_phi, axis=1, out=P[:, 1:, 1])
-    closure = np.hypot(P[:, n, 0], P[:, n, 1])
-    return P[:, :n], closure
+    F = np.empty_like(E) if out is None else out
+    F[:, 0, :] = 0.0
+    np.cumsum(E[:, :-1], axis=1, out=F[:, 1:])
+    gap = F[:, -1] + E[:, -1]
+    return F, np.hypot(gap[:, 0], gap[:, 1])
 
 
 def centre_of_mass(P: np.ndarray) -> np.ndarray:
@@ -318,12 +319,15 @@ def place(
     unit_frames: np.ndarray,
     target_diameter: np.ndarray,
     target_centre: np.ndarray,
+    *,
+    inplace: bool = False,
 ) -> np.ndarray:
     """Scale each frame to ``target_diameter`` and move its centre to ``target_centre``.
 
     ``unit_frames`` (T, n, 2); ``target_diameter`` (T,); ``target_centre`` (T, 2).
+    With ``inplace`` the frames are moved in their own array (no copy).
     """
-    scale = target_diameter / diameter(unit_frames)
-    F = unit_frames * scale[:, None, None]
+    F = unit_frames if inplace else unit_frames.copy()
+    F *= (target_diameter / diameter(F))[:, None, None]
     F += (target_centre - centre_of_mass(F))[:, None, :]
     return F
