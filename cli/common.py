@@ -5,9 +5,9 @@ from __future__ import annotations
 import os
 import sys
 
-from morphcore.errors import InputError
+from morphcore.errors import InputError, LimitError
 
-__all__ = ["read_input"]
+__all__ = ["read_input", "check_vertex_limit"]
 
 
 #: Inputs up to this size are checked for XML safety as soon as they are read,
@@ -47,3 +47,14 @@ def _early_check(data: bytes, name: str) -> None:
         parse_xml(data, name)
 
 
+
+
+def check_vertex_limit(frames: int, vertices: int, limit: int, source: str, what: str = "") -> None:
+    """Refuse ``frames`` frames of ``vertices`` vertices above ``limit`` (LimitError, with the limit)."""
+    total = frames * vertices
+    if total > limit:
+        raise LimitError(
+            f"{frames} frames of {vertices} vertices is {total} vertices, above the limit "
+            f"of {limit}{what}; use fewer --frames or --samples",
+            source=source,
+        )

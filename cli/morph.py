@@ -10,7 +10,7 @@ import numpy as np
 
 from morphcore.errors import LimitError, RegmorphError
 
-from .common import read_input
+from .common import check_vertex_limit, read_input
 from .methods import allow_flips_option, extra_notes, method_option
 from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
 from .report import build_report
@@ -170,13 +170,8 @@ def check_frame_limit(inputs, frames):
 
 
 def _check_vertices(inputs, frames, limit, what):
-    total = frames * sum(len(pair.P0) for pair in inputs.pairs)
-    if total > limit:
-        raise LimitError(
-            f"{frames} frames of {total // frames} vertices is {total} vertices, above the limit "
-            f"of {limit}{what}; use fewer --frames or --samples",
-            source=inputs.source_name,
-        )
+    vertices = sum(len(pair.P0) for pair in inputs.pairs)
+    check_vertex_limit(frames, vertices, limit, inputs.source_name, what)
 
 
 def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False):

@@ -17,7 +17,7 @@ import time
 import click
 import numpy as np
 
-from morphcore.errors import InputError, LimitError, RegmorphError
+from morphcore.errors import InputError, RegmorphError
 
 __all__ = ["extended_morph", "run_network", "run_bspline", "DIAGONAL_COLOUR"]
 
@@ -92,12 +92,11 @@ def extended_morph(src, tgt, *, output, frames, times=None, samples=None, durati
 
 
 def _check_frames(frames: int, vertices: int, source: str) -> None:
-    from morphcore import morph as morph_module
+    from morphcore.morph import MAX_FRAME_VERTICES
 
-    limit = getattr(morph_module, "MAX_FRAME_VERTICES", 5_000_000)
-    if frames * vertices > limit:
-        raise LimitError(f"{frames} frames of {vertices} vertices is above the limit of {limit} "
-                         f"vertices; use fewer --frames or --samples", source=source)
+    from .common import check_vertex_limit
+
+    check_vertex_limit(frames, vertices, MAX_FRAME_VERTICES, source)
 
 
 def run_network(src, tgt, names, *, diagonal_source=None, output, frames, times=None, samples, duration, solver, correspondence, align,
