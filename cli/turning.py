@@ -1,8 +1,16 @@
 """``regmorph turning FILE...``: turning number, orientation and regularity of each shape.
 
-The turning number is counted in the document's own coordinates (x right, y
-down, as every other regmorph message counts it): +1 for a simple curve drawn
-clockwise on screen, -1 counter-clockwise, 0 for a figure-eight.
+The turning number is computed exactly from the path (io_svg.curve_turning:
+tangent sweeps of the segments plus corner turns), so it does not depend on
+``--samples``; the sampled polygon is reported beside it (its vertex count) and
+has the same turning number by construction (io_svg.sample). It is counted in
+the document's own coordinates (x right, y down, as every other regmorph
+message counts it): +1 for a simple curve drawn clockwise on screen, -1
+counter-clockwise, 0 for a figure-eight.
+
+Over many files every file is reported; a file that cannot be read gets one
+``Error: FILE: ...`` line on stderr, the scan carries on, and the exit status
+is 1 if any file failed.
 """
 
 from __future__ import annotations
@@ -10,7 +18,6 @@ from __future__ import annotations
 import json
 
 import click
-import numpy as np
 
 from .common import read_input
 
@@ -27,70 +34,101 @@ def orientation(tau: int | None) -> str:
 
 
 def describe_subpath(path, samples: int | None = None) -> dict:
-    """Turning number, orientation and regularity of one closed svgpathtools path."""
-    from io_svg.sample import sample_pair
+    """Exact turning number, orientation and regularity of one closed svgpathtools path,
+    and the vertex count of its sampled polygon (``samples``: as ``morph --samples``)."""
+    from io_svg.sample import Curve, sample_pair
     from morphcore.errors import NotRegularError
-    from morphcore.polygon import check_regular, external_angles
 
-    P = sample_pair(path, path, samples=samples, align="none").P0
     try:
-        check_regular(P, "subpath")
-        problem = None
-        tau = int(np.rint(external_angles(P).sum() / (2 * np.pi)))
+        tau = Curve(path).turning.turning_number
     except NotRegularError as exc:
-        problem, tau = str(exc), None
-    return {"turning_number": tau, "orientation": orientation(tau), "regular": problem is None,
-            "problem": problem, "vertices": int(len(P))}
+        return {"turning_number": None, "orientation": orientation(None), "regular": False,
+                "problem": exc.message, "vertices": None}
+    P = sample_pair(path, path, samples=samples, align="none").P0
+    return {"turning_number": tau, "orientation": orientation(tau), "regular": True,
+            "problem": None, "vertices": int(len(P))}
+
+
+def _describe_file(f: str, select, samples) -> dict:
+    from io_svg.read import read_shape
+    from morphcore.errors import RegmorphError
+
+    src = read_input(f)
+    if isinstance(src, tuple):
+        shape = read_shape(src[1], select=select, name=src[0])
+    else:
+        shape = read_shape(src, select=select)
+    subs = []
+    for k, path in enumerate(shape.subpaths):
+        try:
+            d = describe_subpath(path, samples)
+        except RegmorphError as exc:  # from sampling: name the file
+            raise exc.with_source(shape.source)
+        subs.append({"subpath": k, **d})
+    return {"file": shape.source, "element": shape.element, "subpaths": subs}
+
+
+def _text(entry: dict) -> list[str]:
+    subs = entry["subpaths"]
+    lines = []
+    for d in subs:
+        where = entry["file"] + (f" subpath {d['subpath']}" if len(subs) > 1 else "")
+        if d["regular"]:
+            lines.append(f"{where}: turning number {d['turning_number']}, {d['orientation']}, regular")
+        else:
+            lines.append(f"{where}: not regular ({' '.join(d['problem'].split())})")
+    return lines
 
 
 @click.command("turning")
 @click.argument("files", nargs=-1, required=True, type=click.Path(allow_dash=True))
 @click.option("--select", metavar="ID", default=None, help="Read the element with this id.")
 @click.option("--samples", type=click.IntRange(3, None), default=None,
-              help="Uniform samples per curve used to count the turning (corners are always added).")
-@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
-def turning(files, select, samples, as_json):
+              help="Sample as morph --samples would (the turning number is exact and does not depend on it; "
+                   "the vertex count in --json does).")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON (one object, or a list for several files).")
+@click.option("--json-lines", "as_lines", is_flag=True,
+              help="Print one JSON object per file and line, as each file is done (for scans).")
+def turning(files, select, samples, as_json, as_lines):
     """Print the turning number of each shape (and each subpath of a compound shape),
     its orientation and whether it is regular.
 
-    Turning numbers are counted in the document's coordinates (y down): a simple
-    shape drawn clockwise on screen has +1, counter-clockwise -1; a figure-eight 0.
+    Turning numbers are exact (from the path's segments, not from samples) and
+    counted in the document's coordinates (y down): a simple shape drawn
+    clockwise on screen has +1, counter-clockwise -1; a figure-eight 0.
     Shapes with the same turning number can be morphed into each other without
-    a cusp.
+    a cusp. Every file is reported; a file that cannot be read gets one error
+    line on stderr and the others go on (exit status 1 if any failed).
 
     \b
     Examples:
       regmorph turning icon.svg
       regmorph turning a.svg b.svg --json
+      regmorph turning icons/*.svg --json-lines > scan.jsonl
     """
-    from io_svg.read import read_shape
     from morphcore.errors import RegmorphError
 
     if list(files).count("-") > 1:
         raise click.UsageError("standard input (-) can be read only once")
+    if as_json and as_lines:
+        raise click.UsageError("--json and --json-lines cannot be combined")
     out = []
+    failed = 0
     for f in files:
-        src = read_input(f)
-        if isinstance(src, tuple):
-            shape = read_shape(src[1], select=select, name=src[0])
+        try:
+            entry = _describe_file(f, select, samples)
+        except RegmorphError as exc:
+            failed += 1
+            click.echo(f"Error: {exc.with_source(f)}", err=True)
+            continue
+        if as_lines:
+            click.echo(json.dumps(entry))
+        elif as_json:
+            out.append(entry)
         else:
-            shape = read_shape(src, select=select)
-        subs = []
-        for k, path in enumerate(shape.subpaths):
-            try:
-                d = describe_subpath(path, samples)
-            except RegmorphError as exc:  # from sampling: name the file
-                raise exc.with_source(shape.source)
-            subs.append({"subpath": k, **d})
-        out.append({"file": shape.source, "element": shape.element, "subpaths": subs})
-    if as_json:
-        click.echo(json.dumps(out if len(out) > 1 else out[0], indent=2))
-        return
-    for entry in out:
-        subs = entry["subpaths"]
-        for d in subs:
-            where = entry["file"] + (f" subpath {d['subpath']}" if len(subs) > 1 else "")
-            if d["regular"]:
-                click.echo(f"{where}: turning number {d['turning_number']}, {d['orientation']}, regular")
-            else:
-                click.echo(f"{where}: not regular ({' '.join(d['problem'].split())})")
+            for line in _text(entry):
+                click.echo(line)
+    if as_json and out:
+        click.echo(json.dumps(out if len(files) > 1 else out[0], indent=2))
+    if failed:
+        raise SystemExit(1)

@@ -210,8 +210,8 @@ def prepare_inputs(
                 smp = sample_pair(shape0.subpaths[i], shape1.subpaths[j], samples=samples,
                                   correspondence=correspondence, align=align, anchors0=a0, anchors1=a1,
                                   label=tlabel)
-            except RegmorphError as exc:
-                raise exc.with_source(n1)
+            except RegmorphError as exc:  # the source's own problems name the source
+                raise exc.with_source(n0 if exc.message.startswith("source ") else n1)
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0)
             _check(smp.P1, tlabel, n1)
             notes.extend(f"{n1}: {m}" for m in smp.notes)

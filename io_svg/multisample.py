@@ -5,8 +5,10 @@ every polygon is the point at the same common parameter u_j. This generalises
 :func:`io_svg.sample.sample_pair` from two curves to m, with curve 0 as the
 reference: every other curve is reversed when drawn the other way round, and
 (with ``align="angle"`` or ``"position"``) its start point is the cyclic shift
-that best matches curve 0. The parameters are N uniform values of u plus every
-corner of every curve, so each polygon keeps its own corners.
+that best matches curve 0. The parameters are every corner of every curve, N
+uniform values of u (``samples``) or a few, and the refinement of
+:func:`io_svg.sample.refine`, so each polygon keeps its corners, its turning
+number and (by default) stays within the tolerance of its curve.
 
 Compound shapes are handled by pairing every input's subpaths with those of
 input 0 (:func:`io_svg.pairing.pair_subpaths`); each group of paired subpaths is
@@ -22,10 +24,11 @@ from svgpathtools import Path
 
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
 from morphcore.errors import InputError, RegmorphError
-from morphcore.polygon import edge_angles, external_angles
+from morphcore.polygon import edge_angles
 
 from .pairing import pair_subpaths
-from .sample import Curve, _merge, sample_count, uniform_polygon
+from .sample import (ALIGN_SAMPLES, BASE_SAMPLES, Curve, Track, _tolerances, initial_parameters, refine,
+                     sample_count, uniform_polygon)
 
 __all__ = ["MULTI_CORRESPONDENCE_MODES", "SampledGroup", "sample_many", "sample_shapes"]
 
@@ -42,10 +45,6 @@ class SampledGroup:
     shifts: list
     reversed: list
     notes: list
-
-
-def _turning(P: np.ndarray) -> int:
-    return int(np.rint(external_angles(P).sum() / (2 * np.pi)))
 
 
 def sample_many(paths: list[Path], *, samples: int | None = None, correspondence: str = "arclength",
@@ -65,28 +64,28 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
     """
     m = len(paths)
     labels = labels or [f"input {l}" for l in range(m)]
-    N = sample_count(samples, align)
+    N = sample_count(samples, align) if samples is not None else BASE_SAMPLES
+    sample_count(None, align)
     if correspondence not in MULTI_CORRESPONDENCE_MODES:
         raise InputError(f"{correspondence!r} is not a valid correspondence for a blend, must be one of "
                          f"{', '.join(MULTI_CORRESPONDENCE_MODES)}")
     notes: list[str] = []
     curves = [Curve(p) for p in paths]
-    n_pre = max(N, 64)
-    Q = [uniform_polygon(c, n_pre) for c in curves]
-    tau0 = _turning(Q[0])
+    n_pre = ALIGN_SAMPLES
+    tau0 = curves[0].turning.turning_number
     rev = [False] * m
     for l in range(1, m):
-        if tau0 * _turning(Q[l]) < 0:
+        if tau0 * curves[l].turning.turning_number < 0:
             curves[l] = Curve(paths[l].reversed())
-            Q[l] = uniform_polygon(curves[l], n_pre)
             rev[l] = True
             notes.append(f"{labels[l]} is drawn in the opposite direction to {labels[0]}; reversed it to match")
     offs = [0.0] * m
     if correspondence == "arclength":
+        Q = [uniform_polygon(c, n_pre) for c in curves]
         phi0 = edge_angles(Q[0])
         for l in range(1, m):
             if align == "angle":
-                d, _, _ = best_cyclic_shift(phi0, edge_angles(Q[l]), _turning(Q[l]))
+                d, _, _ = best_cyclic_shift(phi0, edge_angles(Q[l]), curves[l].turning.turning_number)
                 offs[l] = d / n_pre
             elif align == "position":
                 d, _ = best_cyclic_shift_position(Q[0], Q[l])
@@ -102,14 +101,10 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
         knots = [c.joint_s for c in curves]
         knots_u = np.mean(knots, axis=0)
     ku = np.append(knots_u, 1.0)
-    kr = [np.append(k, 1.0) for k in knots]
-    # Every curve's corners, expressed in the common parameter u.
-    corners = [np.interp(np.mod(c.corners() - offs[l], 1.0), kr[l], ku) for l, c in enumerate(curves)]
-    uni = np.arange(N) / N
-    u = np.concatenate([ku[:-1], *corners, uni])
-    prio = np.concatenate([np.zeros(len(ku) - 1), np.ones(sum(len(c) for c in corners)), np.full(N, 2)])
-    u = _merge(u, prio.astype(np.int64))
-    polys = np.stack([c.points(offs[l] + np.interp(u, ku, kr[l])) for l, c in enumerate(curves)])
+    eps = _tolerances(curves, samples, None, None)
+    tracks = [Track(c, ku, np.append(knots[l], 1.0), offs[l], eps[l]) for l, c in enumerate(curves)]
+    u = refine(tracks, initial_parameters(tracks, N))
+    polys = np.stack([tr.curve.points(tr.s(u)) for tr in tracks])
     return SampledGroup(polys, u, offs, rev, notes)
 
 

@@ -28,11 +28,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from svgpathtools import Arc, CubicBezier, Line, Path, QuadraticBezier
+from svgpathtools import Path
 
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
-from morphcore.errors import InputError, LimitError
+from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphError
 from morphcore.polygon import edge_angles, external_angles
+
+from .chord_bounds import chord_deviation, hausdorff_bound
+from .curve_turning import CurveTurning, curve_turning, direction_hodograph, end_directions, segment_arrays
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -46,8 +49,28 @@ __all__ = [
     "uniform_polygon",
 ]
 
-#: Uniform samples per curve by default: smooth to the eye at icon sizes.
+#: Uniform samples per curve for the start-point search (--align), whatever --samples
+#: is, so that the correspondence does not depend on the sampling (SPEC 3); sampling
+#: itself is adaptive by default (:data:`DEFAULT_TOLERANCE`).
 DEFAULT_SAMPLES = 400
+ALIGN_SAMPLES = 1024
+#: Default Hausdorff tolerance between each curve and its polygon, relative to the
+#: drawing's size: a pixel at four times the default display size
+#: (io_svg.write.DISPLAY_SIZE, 400 px), so invisible even when zoomed in.
+DEFAULT_TOLERANCE = 1 / (4 * 400)
+#: Uniform values of u the adaptive sampling starts from besides the knots and corners
+#: (none: refinement adds what the curves need, and nothing on straight runs).
+BASE_SAMPLES = 0
+#: Largest angle between an edge and the tangents it replaces: polygon turns away from
+#: corners stay below pi/4, far from wrapping.
+MAX_CHORD_ANGLE = math.pi / 8
+#: The edges on either side of a corner may each deviate from its tangents by this share
+#: of min(|theta|, pi - |theta|): together less than either, so the turn keeps its sign
+#: and stays away from +-pi.
+CORNER_SHARE = 0.45
+#: Refinement rounds (each halves the failing edges) and vertices per polygon at most.
+MAX_ROUNDS = 80
+MAX_VERTICES = 1_000_000
 #: Most uniform samples accepted (memory stays small, morphs stay fast).
 MAX_SAMPLES = 200_000
 #: A joint is a corner when the tangent direction jumps by more than this (radians).
@@ -56,8 +79,10 @@ CORNER_TOL = 1e-3
 MERGE_TOL = 1e-6
 #: Fine-table resolution: points per segment for the arc-length table.
 TABLE_POINTS = 64
+#: A global parameter this close to a joint is the joint (rounding in the arc-length table).
+SNAP_TOL = 1e-11
 ALIGN_MODES = ("angle", "position", "none")
-_KIND_CUBIC, _KIND_ARC = 0, 1
+_KIND_CUBIC = 0
 
 
 class Curve:
@@ -70,32 +95,13 @@ class Curve:
     """
 
     def __init__(self, path: Path) -> None:
-        segs = [s for s in path]
-        m = len(segs)
-        if m == 0:
-            raise InputError("empty path: expected at least one segment")
+        S = segment_arrays(path)
+        m = S.m
+        self.segments = S
         self.m = m
-        self.kind = np.zeros(m, dtype=np.int8)
-        self.ctrl = np.zeros((m, 4), dtype=np.complex128)
-        self.arc = np.zeros((m, 6))  # cx, cy, rx, ry, rotation, theta; delta in arc_delta
-        self.arc_delta = np.zeros(m)
-        for i, s in enumerate(segs):
-            if isinstance(s, Arc):
-                self.kind[i] = _KIND_ARC
-                c = s.center
-                self.arc[i] = (c.real, c.imag, s.radius.real, s.radius.imag, math.radians(s.rotation),
-                               math.radians(s.theta))
-                self.arc_delta[i] = math.radians(s.delta)
-            elif isinstance(s, CubicBezier):
-                self.ctrl[i] = (s.start, s.control1, s.control2, s.end)
-            elif isinstance(s, QuadraticBezier):
-                p0, c, p1 = s.start, s.control, s.end
-                self.ctrl[i] = (p0, p0 + 2 / 3 * (c - p0), p1 + 2 / 3 * (c - p1), p1)
-            elif isinstance(s, Line):
-                p0, p1 = s.start, s.end
-                self.ctrl[i] = (p0, p0 + (p1 - p0) / 3, p0 + 2 * (p1 - p0) / 3, p1)
-            else:  # pragma: no cover - svgpathtools has no other segment types
-                raise InputError(f"unsupported segment type {type(s).__name__}")
+        self.kind, self.ctrl, self.arc, self.arc_delta = S.kind, S.ctrl, S.arc, S.arc_delta
+        self._turning: CurveTurning | None = None
+        self._G: np.ndarray | None = None
         K = int(max(8, min(TABLE_POINTS, 2_000_000 // m)))
         t = np.linspace(0.0, 1.0, K + 1)
         seg = np.repeat(np.arange(m), K)
@@ -112,6 +118,22 @@ class Curve:
             raise InputError("the path has zero length (a single point)")
         self.joint_s = F[::K][: m] / self.length  # normalised arc length of joint i (start of segment i)
         self.seg_s = np.append(self.joint_s, 1.0)
+        pts = np.concatenate([S.ctrl.reshape(-1), self.table_points])
+        self.size = float(max(np.ptp(pts.real), np.ptp(pts.imag)))
+
+    @property
+    def turning(self) -> CurveTurning:
+        """The exact turning number and its parts (:func:`io_svg.curve_turning.curve_turning`)."""
+        if self._turning is None:
+            self._turning = curve_turning(self.segments)
+        return self._turning
+
+    @property
+    def hodograph(self) -> np.ndarray:
+        """Direction hodograph of every segment (:func:`io_svg.curve_turning.direction_hodograph`)."""
+        if self._G is None:
+            self._G = direction_hodograph(self.segments)
+        return self._G
 
     # -- evaluation ------------------------------------------------------------------
 
@@ -135,46 +157,34 @@ class Curve:
         return out
 
     def tangents(self) -> tuple[np.ndarray, np.ndarray]:
-        """Unit tangent directions (complex) at the start and end of every segment."""
-        start = np.empty(self.m, dtype=np.complex128)
-        end = np.empty(self.m, dtype=np.complex128)
-        P = self.ctrl
-        cub = self.kind == _KIND_CUBIC
-        # A Bezier whose first control point coincides with its end point starts in
-        # the direction of the next distinct control point.
-        d0 = P[:, 1] - P[:, 0]
-        d0 = np.where(np.abs(d0) > 0, d0, P[:, 2] - P[:, 0])
-        d0 = np.where(np.abs(d0) > 0, d0, P[:, 3] - P[:, 0])
-        d1 = P[:, 3] - P[:, 2]
-        d1 = np.where(np.abs(d1) > 0, d1, P[:, 3] - P[:, 1])
-        d1 = np.where(np.abs(d1) > 0, d1, P[:, 3] - P[:, 0])
-        start[cub], end[cub] = d0[cub], d1[cub]
-        arc = ~cub
-        if np.any(arc):
-            a = self.arc[arc]
-            sgn = np.sign(self.arc_delta[arc])
-            rot = np.exp(1j * a[:, 4])
-            for th, dst in ((a[:, 5], start), (a[:, 5] + self.arc_delta[arc], end)):
-                dst[arc] = sgn * rot * (-a[:, 2] * np.sin(th) + 1j * a[:, 3] * np.cos(th))
-        return start / np.abs(start), end / np.abs(end)
+        """Unit tangent directions (complex) at the start and end of every segment (limit
+        directions where control points coincide)."""
+        return end_directions(self.segments)
 
     def corners(self) -> np.ndarray:
-        """Normalised arc length of every joint where the tangent jumps by > CORNER_TOL."""
-        start, end = self.tangents()
-        incoming = np.roll(end, 1)  # segment i-1 arrives at joint i
-        turn = np.abs(np.angle(start / incoming))
-        return self.joint_s[turn > CORNER_TOL]
+        """Normalised arc length of every joint where the tangent turns by more than CORNER_TOL."""
+        return self.joint_s[np.abs(self.turning.turns) > CORNER_TOL]
+
+    def global_params(self, s: np.ndarray) -> np.ndarray:
+        """Global parameters g = segment + t of normalised arc lengths ``s``, unwrapped:
+        s in [k, k + 1) gives g in [k m, (k + 1) m). Within :data:`SNAP_TOL` of a joint, g
+        is the joint exactly (corners are hit despite rounding)."""
+        s = np.asarray(s, dtype=np.float64)
+        laps = np.floor(s)
+        g = np.interp((s - laps) * self.length, self.F, self.G)
+        gr = np.rint(g)
+        g = np.where(np.abs(g - gr) < SNAP_TOL, gr, g)
+        return g + laps * self.m
+
+    def at(self, g: np.ndarray) -> np.ndarray:
+        """Complex points at (unwrapped) global parameters ``g``."""
+        g = np.mod(np.asarray(g, dtype=np.float64), self.m)
+        seg = np.minimum(np.floor(g).astype(np.int64), self.m - 1)
+        return self.eval(seg, np.clip(g - seg, 0.0, 1.0))
 
     def points(self, s: np.ndarray) -> np.ndarray:
         """Points at normalised arc lengths ``s`` (taken mod 1) as an (n, 2) array."""
-        s = np.mod(np.asarray(s, dtype=np.float64), 1.0)
-        g = np.interp(s * self.length, self.F, self.G)
-        # Snap onto joints so corners are hit exactly despite rounding.
-        gr = np.rint(g)
-        g = np.where(np.abs(g - gr) < 1e-9, gr, g)
-        seg = np.minimum(np.floor(g).astype(np.int64), self.m - 1)
-        t = np.clip(g - seg, 0.0, 1.0)
-        z = self.eval(seg, t)
+        z = self.at(self.global_params(np.mod(np.asarray(s, dtype=np.float64), 1.0)))
         return np.column_stack([z.real, z.imag])
 
     def nearest_s(self, p: np.ndarray) -> float:
@@ -257,21 +267,119 @@ def _merge(u: np.ndarray, priority: np.ndarray, tol: float = MERGE_TOL) -> np.nd
     return kept_arr
 
 
+@dataclass
+class Track:
+    """One curve and its piecewise-linear map from the common parameter u to its own
+    normalised arc length: s(u) = off + interp(u, ku, kr) (knots end at u = 1, kr = 1).
+    ``eps`` is the absolute Hausdorff tolerance (``inf``: none, only the turning
+    number and the corner signs are kept)."""
+
+    curve: Curve
+    ku: np.ndarray
+    kr: np.ndarray
+    off: float
+    eps: float
+
+    def s(self, u: np.ndarray) -> np.ndarray:
+        return self.off + np.interp(u, self.ku, self.kr)
+
+
+def _bad_pieces(track: Track, u: np.ndarray) -> np.ndarray:
+    """Which edges [u_i, u_i+1] of the track's polygon miss a guarantee (see chord_bounds)."""
+    c = track.curve
+    g = c.global_params(track.s(u))
+    g_next = np.append(g[1:], g[0] + c.m)
+    z = c.at(g)
+    chord = np.roll(z, -1) - z
+    D = chord_deviation(c.segments, c.hodograph, g, g_next, chord)
+    bad = D > MAX_CHORD_ANGLE
+    if math.isfinite(track.eps):
+        bad |= hausdorff_bound(c.segments, g, g_next, z, chord, D) > track.eps
+    # Both edges at a corner stay close enough to its tangents to keep the corner's sign
+    # and to keep its turn away from +-pi.
+    gm = np.mod(g, c.m)
+    joint = np.flatnonzero(gm == np.rint(gm))
+    theta = c.turning.turns[np.rint(gm[joint]).astype(np.int64) % c.m]
+    corner = np.abs(theta) > CORNER_TOL
+    v = joint[corner]
+    limit = CORNER_SHARE * np.minimum(np.abs(theta[corner]), np.pi - np.abs(theta[corner]))
+    bad[v] |= D[v] > limit
+    bad[v - 1] |= D[v - 1] > limit
+    return bad
+
+
+def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
+    """Split edges (at their midpoint in u, on every curve at once) until every curve's
+    polygon keeps its turning number and corner signs and stays within its tolerance.
+
+    Each edge's bound shrinks when it is split (io_svg.chord_bounds), so the loop ends;
+    it is bounded by :data:`MAX_ROUNDS` rounds and :data:`MAX_VERTICES` vertices.
+    """
+    u = np.asarray(u, dtype=np.float64)
+    for _ in range(MAX_ROUNDS):
+        bad = np.zeros(len(u), dtype=bool)
+        for tr in tracks:
+            bad |= _bad_pieces(tr, u)
+        if not bad.any():
+            return u
+        if len(u) + int(bad.sum()) > MAX_VERTICES:
+            raise LimitError(f"sampling within the tolerance needs more than {MAX_VERTICES} vertices; "
+                             f"give a coarser tolerance or --samples")
+        nxt = np.append(u[1:], 1.0)
+        u = np.sort(np.concatenate([u, (u[bad] + nxt[bad]) / 2]))
+    raise InputError(f"the curve could not be sampled in {MAX_ROUNDS} rounds of refinement "
+                     f"(a corner or a bend too sharp to resolve); smooth it")
+
+
 def _mapped(c0: Curve, c1: Curve, knots_u, knots_r0, knots_r1, off0: float, off1: float,
-            samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            samples: int, eps0: float = math.inf, eps1: float = math.inf
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sample both curves through piecewise-linear maps u -> own arc length."""
     ku = np.append(np.asarray(knots_u, float), 1.0)
-    k0 = np.append(np.asarray(knots_r0, float), 1.0)
-    k1 = np.append(np.asarray(knots_r1, float), 1.0)
-    corner0 = np.interp(np.mod(c0.corners() - off0, 1.0), k0, ku)
-    corner1 = np.interp(np.mod(c1.corners() - off1, 1.0), k1, ku)
+    tracks = [Track(c0, ku, np.append(np.asarray(knots_r0, float), 1.0), off0, eps0),
+              Track(c1, ku, np.append(np.asarray(knots_r1, float), 1.0), off1, eps1)]
+    u = refine(tracks, initial_parameters(tracks, samples))
+    P0, P1 = (tr.curve.points(tr.s(u)) for tr in tracks)
+    _check_kept(tracks, (P0, P1))
+    return P0, P1, u
+
+
+def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
+    """The knots, every curve's corners (mapped into u) and ``samples`` uniform values of u."""
+    ku = tracks[0].ku
+    corners = [np.interp(np.mod(tr.curve.corners() - tr.off, 1.0), tr.kr, ku) for tr in tracks]
     uni = np.arange(samples) / samples
-    u = np.concatenate([ku[:-1], corner0, corner1, uni])
-    prio = np.concatenate([np.zeros(len(ku) - 1), np.ones(len(corner0) + len(corner1)), np.full(samples, 2)])
-    u = _merge(u, prio.astype(np.int64))
-    r0 = np.interp(u, ku, k0)
-    r1 = np.interp(u, ku, k1)
-    return c0.points(off0 + r0), c1.points(off1 + r1), u
+    u = np.concatenate([ku[:-1], *corners, uni])
+    prio = np.concatenate([np.zeros(len(ku) - 1), np.ones(sum(len(c) for c in corners)), np.full(samples, 2)])
+    return _merge(u, prio.astype(np.int64))
+
+
+def _check_kept(tracks: list[Track], polygons) -> None:
+    """The polygons' turning numbers are the curves' (refine guarantees it; this says so)."""
+    for tr, P in zip(tracks, polygons):
+        tau = _turning(P)
+        if tau != tr.curve.turning.turning_number:  # pragma: no cover - a bug, never bad input
+            raise RegmorphError(f"sampling changed a turning number from {tr.curve.turning.turning_number} "
+                                f"to {tau}; please report this with the file")
+
+
+def exact_turning(curve: Curve, name: str) -> int:
+    """The curve's exact turning number; a cusp is a NotRegularError saying which curve."""
+    try:
+        return curve.turning.turning_number
+    except NotRegularError as exc:
+        raise NotRegularError(f"{name} is not regular: {exc.message}") from None
+
+
+def _tolerances(curves, samples, tolerance, sizes) -> list[float]:
+    """Absolute Hausdorff tolerance per curve: ``inf`` for a fixed count (``samples``)."""
+    if samples is not None:
+        return [math.inf] * len(curves)
+    tol = DEFAULT_TOLERANCE if tolerance is None else float(tolerance)
+    if not (tol > 0 and math.isfinite(tol)):
+        raise InputError(f"tolerance should be a positive number, not {tolerance!r}")
+    sizes = [c.size for c in curves] if sizes is None else sizes
+    return [tol * float(z) for z in sizes]
 
 
 def sample_count(samples: int | None, align: str) -> int:
@@ -296,15 +404,29 @@ def sample_pair(
     anchors0: list | None = None,
     anchors1: list | None = None,
     label: str = "target",
+    tolerance: float | None = None,
+    sizes: tuple[float, float] | None = None,
 ) -> Sampled:
     """Corresponding polygons for a source and a target closed path.
+
+    Both polygons have their curve's exact turning number and keep the sign of
+    every corner's turn (:func:`refine`), whatever ``samples`` is.
 
     Parameters
     ----------
     path0, path1 : svgpathtools.Path
         Closed paths (document coordinates).
     samples : int, optional
-        Uniform samples N (default :data:`DEFAULT_SAMPLES`); corners come on top.
+        A fixed count: N uniform values of the common parameter, the corners of both
+        curves and the vertices that the turning number and the corner signs need.
+        By default (None) the sampling is adaptive instead: each polygon stays within
+        ``tolerance`` of its curve, with vertices where the curves bend and few on
+        straight runs.
+    tolerance : float, optional
+        Hausdorff tolerance relative to the drawing's size (default
+        :data:`DEFAULT_TOLERANCE`); used when ``samples`` is None.
+    sizes : (float, float), optional
+        Sizes of the source's and the target's drawings (default: each curve's own).
     correspondence : {"arclength", "nodes", "anchors"}
     align : {"angle", "position", "none"}
         Start point search for ``arclength``.
@@ -317,31 +439,32 @@ def sample_pair(
     -------
     Sampled
     """
-    N = sample_count(samples, align)
+    N = sample_count(samples, align) if samples is not None else BASE_SAMPLES
+    sample_count(None, align)
     notes: list[str] = []
     c0 = Curve(path0)
     c1 = Curve(path1)
-    n_pre = max(N, 64)
-    Q0 = uniform_polygon(c0, n_pre)
-    Q1 = uniform_polygon(c1, n_pre)
-    tau0, tau1 = _turning(Q0), _turning(Q1)
+    tau0, tau1 = exact_turning(c0, "source"), exact_turning(c1, label)
     rev = False
     if tau0 * tau1 < 0:
         path1 = path1.reversed()
         c1 = Curve(path1)
-        Q1 = uniform_polygon(c1, n_pre)
-        tau1 = _turning(Q1)
+        tau1 = c1.turning.turning_number
         rev = True
         notes.append(f"{label} is drawn in the opposite direction to the source; reversed it to match")
+    eps0, eps1 = _tolerances((c0, c1), samples, tolerance, sizes)
     if correspondence == "arclength":
         shift, k = 0.0, 0
+        n_pre = ALIGN_SAMPLES
+        if align != "none":
+            Q0, Q1 = uniform_polygon(c0, n_pre), uniform_polygon(c1, n_pre)
         if align == "angle":
             d, k, _ = best_cyclic_shift(edge_angles(Q0), edge_angles(Q1), tau1)
             shift = d / n_pre
         elif align == "position":
             d, _ = best_cyclic_shift_position(Q0, Q1)
             shift = d / n_pre
-        P0, P1, u = _mapped(c0, c1, [0.0], [0.0], [0.0], 0.0, shift, N)
+        P0, P1, u = _mapped(c0, c1, [0.0], [0.0], [0.0], 0.0, shift, N, eps0, eps1)
         return Sampled(P0, P1, u, shift, rev, int(k), notes)
     if correspondence == "nodes":
         if c0.m != c1.m:
@@ -352,11 +475,11 @@ def sample_pair(
         if rev:
             notes.append(f"with {label} reversed, source segment i corresponds to its segment {c1.m}-1-i")
         ku = (c0.joint_s + c1.joint_s) / 2
-        P0, P1, u = _mapped(c0, c1, ku, c0.joint_s, c1.joint_s, 0.0, 0.0, N)
+        P0, P1, u = _mapped(c0, c1, ku, c0.joint_s, c1.joint_s, 0.0, 0.0, N, eps0, eps1)
         return Sampled(P0, P1, u, 0.0, rev, 0, notes)
     if correspondence == "anchors":
         ku, k0, k1, off0, off1 = _anchor_knots(c0, c1, anchors0 or [], anchors1 or [], label)
-        P0, P1, u = _mapped(c0, c1, ku, k0, k1, off0, off1, N)
+        P0, P1, u = _mapped(c0, c1, ku, k0, k1, off0, off1, N, eps0, eps1)
         return Sampled(P0, P1, u, off1, rev, 0, notes)
     raise InputError(
         f"{correspondence!r} is not a valid correspondence option, must be one of arclength, nodes, anchors"

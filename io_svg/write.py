@@ -28,6 +28,9 @@ __all__ = [
 
 #: Significant digits of the drawing's size kept in every coordinate.
 DEFAULT_PRECISION = 6
+#: A polygon this many rounding steps across is written with the drawing's decimals
+#: even if neighbouring vertices round together (only tiny, shrunk ones get more).
+_FAITHFUL_STEPS = 100
 #: Displayed size (px) of the longer side of the drawing; the viewBox keeps the
 #: input's coordinates.
 DISPLAY_SIZE = 400
@@ -71,7 +74,10 @@ def path_d(polygons, decimals: int) -> str:
         # --unpaired shrink) can have neighbours that round onto each other: a
         # zero-length edge in the file. Write that polygon with more decimals.
         dec = decimals
-        while dec < decimals + 9:
+        # A polygon spanning many rounding steps is drawn faithfully even where two
+        # neighbours (a corner's fine sampling) round together: no extra decimals.
+        span = float(np.ptp(P, axis=0).max()) if len(P) else 0.0
+        while dec < decimals + 9 and span < _FAITHFUL_STEPS * 10.0 ** -dec:
             R = np.round(P, dec)
             if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
                 break

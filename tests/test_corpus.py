@@ -17,7 +17,7 @@ import pytest
 
 from io_svg import prepare_inputs, read_shape
 from io_svg.pairing import describe
-from io_svg.sample import Curve, _turning, uniform_polygon
+from io_svg.sample import Curve
 from morphcore import morph
 
 CORPUS = Path(__file__).resolve().parent / "data" / "corpus"
@@ -37,7 +37,7 @@ def _kind(path: Path) -> tuple:
         depths = [0]
     else:
         depths = [d.depth for d in describe(shape.subpaths)]
-    taus = [abs(_turning(uniform_polygon(Curve(p), 400))) for p in shape.subpaths]
+    taus = [abs(Curve(p).turning.turning_number) for p in shape.subpaths]
     return (folder, tuple(sorted(zip(depths, taus))))
 
 

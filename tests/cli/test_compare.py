@@ -26,7 +26,8 @@ def table(output):
     return rows
 
 
-@pytest.mark.parametrize("args", [QUAD + ["--correspondence", "nodes"], SAMPLED])
+# angle-length fails on smooth pairs once each edge is resampled into many (--samples 1000)
+@pytest.mark.parametrize("args", [QUAD + ["--correspondence", "nodes"], SAMPLED + ["--samples", "1000"]])
 def test_figure8_angle_length_irregular_regmorph_not(args):
     r = run(*args, "--frames", "30")
     assert r.exit_code == 0, r.output

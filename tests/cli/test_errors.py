@@ -117,7 +117,7 @@ CASES = [
     ("zero-radius", lambda tmp: [_bad("zero-radius.svg"), str(OK)], lambda tmp: _bad("zero-radius.svg"),
      r"r='0'; expected a positive radius"),
     ("cusp", lambda tmp: [_bad("cusp.svg"), str(OK)], lambda tmp: _bad("cusp.svg"),
-     r"cusp at vertex \d+ \(18, 18\)"),
+     r"cusp at the start of segment \d+ \(18, 18\)"),
     ("turning-zero-infeasible",
      lambda tmp: [_bad("figure-eight.svg"), _bad("figure-eight-mirror.svg"), "--align", "none"],
      lambda tmp: _bad("figure-eight-mirror.svg"), r"turning number 0.*infeasible for t in \[.*Theorem A\.1"),

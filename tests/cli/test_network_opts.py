@@ -142,7 +142,9 @@ def test_crossing_diagonals(tmp_path):
     assert r.stderr.strip() == "Error: --diagonal: diagonals a:c and b:d cross; diagonals must not cross each other"
     r = run("morph", src, tgt, "--diagonal", "a:b", "-o", tmp_path / "o.svg")
     assert r.exit_code == 1
-    assert "diagonal a:b runs along the boundary of the source (the face between them is flat)" in r.stderr
+    # the adaptive sampling keeps the square's four corners only: a:b is then one of its edges
+    assert r.stderr.strip() == ("Error: --diagonal: diagonal a:b coincides with a boundary edge; "
+                                "a diagonal must cut across the shape")
     r = run("morph", src, tgt, "--diagonal", "a:c", "--show-diagonals", "-o", tmp_path / "o.svg")
     assert r.exit_code == 0, r.output
 

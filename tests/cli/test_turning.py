@@ -54,7 +54,8 @@ def test_several_files_json():
 def test_not_regular():
     r = run("turning", "-", input=CUSP_SVG)
     assert r.exit_code == 0
-    assert r.output.startswith("<stdin>: not regular (subpath is not regular: cusp at vertex")
+    assert r.output == ("<stdin>: not regular (cusp at the start of segment 1 (10, 0): segment 0 arrives there in "
+                        "the opposite direction (turn within 1e-06 rad of pi); remove the spike)\n")
 
 
 def test_missing_file():
@@ -63,7 +64,60 @@ def test_missing_file():
     assert r.output.strip().splitlines()[-1] == "Error: nope.svg: no such file; check the path"
 
 
+ICONS = Path(__file__).resolve().parents[1] / "data" / "icons"
+POOP = ICONS / "fontawesome" / "solid-poop.svg"
+
+
+@pytest.mark.parametrize("samples", ["3", "10", "400", "20000"])
+def test_poop_is_simple_at_every_sample_count(samples):
+    r = run("turning", str(POOP), "--samples", samples)
+    assert r.exit_code == 0
+    assert r.output == f"{POOP}: turning number 1, clockwise, regular\n"
+
+
+def _runner():
+    try:
+        return CliRunner(mix_stderr=False)
+    except TypeError:  # click >= 8.2 keeps stderr apart already
+        return CliRunner()
+
+
+def test_scan_reports_every_file_and_fails_at_the_end(tmp_path):
+    bad = tmp_path / "bad.svg"
+    bad.write_bytes(b"<svg")
+    good = str(FIX / "fig8-quad-a.svg")
+    r = _runner().invoke(main, ["turning", good, str(bad), "nope.svg", str(POOP)])
+    assert r.exit_code == 1
+    assert r.stdout.splitlines() == [f"{good}: turning number -1, counter-clockwise, regular",
+                                     f"{POOP}: turning number 1, clockwise, regular"]
+    errors = r.stderr.splitlines()
+    assert len(errors) == 2
+    assert errors[0].startswith(f"Error: {bad}: malformed XML")
+    assert errors[1] == "Error: nope.svg: no such file; check the path"
+
+
+def test_scan_json_lines(tmp_path):
+    bad = tmp_path / "bad.svg"
+    bad.write_bytes(b'<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0 L10 0"/></svg>')
+    good = str(FIX / "appA-eight-a.svg")
+    r = _runner().invoke(main, ["turning", "--json-lines", str(bad), good, "-"], input=HOLE_SVG)
+    assert r.exit_code == 1
+    lines = [json.loads(line) for line in r.stdout.splitlines()]
+    assert [e["file"] for e in lines] == [good, "<stdin>"]
+    assert [[d["turning_number"] for d in e["subpaths"]] for e in lines] == [[0], [1, -1]]
+    assert r.stderr.splitlines()[0].startswith(f"Error: {bad}: ")
+    assert len(r.stderr.splitlines()) == 1
+
+
+def test_scan_all_good_exits_zero():
+    files = sorted(str(f) for f in (ICONS / "mdi").glob("arrow*.svg"))
+    r = run("turning", "--json-lines", *files)
+    assert r.exit_code == 0, r.output
+    assert [json.loads(line)["file"] for line in r.output.splitlines()] == files
+
+
 def test_usage():
+    assert run("turning", "a.svg", "--json", "--json-lines").exit_code == 2
     assert run("turning").exit_code == 2
     assert run("turning", "-", "-").exit_code == 2
     assert "turning number of each shape" in run("turning", "-h").output

@@ -32,11 +32,19 @@ def test_corners_of_both_curves_are_vertices():
     assert len(res.P0) == len(res.P1) == len(res.s)
 
 
-@pytest.mark.parametrize("samples", [3, 10, 97, 400])
+@pytest.mark.parametrize("samples", [16, 97, 400])
 def test_vertex_count_is_samples_plus_unmatched_corners(samples):
     res = sample_pair(_path(body=CIRCLE), _path(body=CIRCLE), samples=samples, align="none")
-    assert len(res.s) == samples  # a circle has no corners
+    assert len(res.s) == samples  # a circle has no corners, and 16 chords keep its turning
     np.testing.assert_allclose(res.s, np.arange(samples) / samples, atol=1e-12)
+
+
+def test_too_few_samples_get_the_vertices_the_turning_number_needs():
+    # 3 uniform points on a circle are a triangle; chords within MAX_CHORD_ANGLE (22.5
+    # degrees) of the tangents they replace need 30-degree arcs: each third halved twice
+    res = sample_pair(_path(body=CIRCLE), _path(body=CIRCLE), samples=3, align="none")
+    assert len(res.s) == 12
+    assert turning_number(res.P0) == 1
 
 
 def test_s_parameters_are_normalised_arc_length():
@@ -46,9 +54,15 @@ def test_s_parameters_are_normalised_arc_length():
     assert np.all(np.diff(res.s) > MERGE_TOL)
 
 
-def test_default_samples():
+def test_default_sampling_is_adaptive():
+    # a circle of radius 5 within DEFAULT_TOLERANCE * 10 needs 64 chords; a square needs
+    # only its corners; both curves share one set of parameters
     res = sample_pair(_path(body=CIRCLE), _path(body=CIRCLE), align="none")
-    assert len(res.s) == DEFAULT_SAMPLES
+    assert len(res.s) == 64
+    assert sample_pair(_path(SQUARE), _path(SQUARE), align="none").s.size == 4
+    res = sample_pair(_path(SQUARE), _path(body=CIRCLE), align="none")
+    assert len(res.P0) == len(res.P1) == 64
+    assert DEFAULT_SAMPLES == 400  # the start-point search's resolution
 
 
 def test_points_lie_on_the_curve():

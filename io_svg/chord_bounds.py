@@ -1,0 +1,166 @@
+"""How far a polygon's edges stray from the curve they replace: rigorous bounds per edge.
+
+An edge (a *chord*) joins the points at global parameters g_a < g_b of a curve
+(g = segment index + local t, unwrapped past the end of a closed curve). Let c
+be its direction and D the largest angle between c and any tangent of the curve
+between g_a and g_b. When D < pi/2:
+
+- the curve's projection onto the chord runs monotonically, so the piece and
+  the chord are within (|c| / 2) tan D of each other (Hausdorff): the offset from
+  the chord's line grows at most like sin D per unit length from the nearer end,
+  over at most |c| / (2 cos D) of length;
+- the polygon's turn at a vertex differs from the curve's (lifted) tangent turn
+  there by at most D_left + D_right; if that is below pi - |theta| for every corner
+  theta and below pi overall, every polygon turn is the curve's turn between the
+  two chords, so the polygon's turning number is the curve's, and if it is below
+  |theta| the corner keeps its sign.
+
+D is bounded without sampling: a Bezier piece's tangents lie in the convex hull
+of its direction hodograph restricted to the piece (three control points), so
+the largest angle from c to those points bounds D when they all lie within
+pi/2 of c (the cone of half-angle D around c is convex); an arc piece's tangent
+turns monotonically, so its extreme deviations are at the piece's ends. Both
+bounds shrink when a piece is split, so refinement always makes progress.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
+
+__all__ = ["chord_deviation", "hausdorff_bound"]
+
+
+def _sub_pieces(m: int, ga: np.ndarray, gb: np.ndarray):
+    """Split each piece [ga, gb] at the joints: (piece index, segment, ta, tb) per sub-piece."""
+    ka = np.floor(ga).astype(np.int64)
+    kb = np.maximum(np.ceil(gb).astype(np.int64) - 1, ka)
+    counts = kb - ka + 1
+    piece = np.repeat(np.arange(len(ga)), counts)
+    first = np.repeat(np.cumsum(counts) - counts, counts)
+    k = ka[piece] + (np.arange(len(piece)) - first)
+    ta = np.clip(ga[piece] - k, 0.0, 1.0)
+    tb = np.clip(gb[piece] - k, 0.0, 1.0)
+    return piece, np.mod(k, m), ta, tb
+
+
+def _cubic_restrict(P: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
+    """(k, 4) control points of cubics ``P`` restricted to [ta, tb] (blossoms)."""
+    def blossom(x, y, z):
+        u = (1 - x, x)
+        v = (1 - y, y)
+        w = (1 - z, z)
+        out = 0
+        # B(x, y, z) = sum over choices of the products; the control index counts the "t" factors
+        for i in (0, 1):
+            for j in (0, 1):
+                for k in (0, 1):
+                    out = out + u[i] * v[j] * w[k] * P[:, i + j + k]
+        return out
+
+    return np.column_stack([blossom(ta, ta, ta), blossom(ta, ta, tb), blossom(ta, tb, tb),
+                            blossom(tb, tb, tb)])
+
+
+def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
+                    chord: np.ndarray) -> np.ndarray:
+    """Upper bound of the angle between each chord and the curve's tangents under it.
+
+    Parameters
+    ----------
+    S : Segments
+        The curve's segments; ``G`` its direction hodograph
+        (:func:`io_svg.curve_turning.direction_hodograph`).
+    ga, gb : (k,) arrays
+        Unwrapped global parameters of each chord's ends, ``ga < gb``.
+    chord : (k,) complex array
+        The chord vectors (end point minus start point).
+
+    Returns
+    -------
+    (k,) array
+        D per chord, in [0, pi/2), or ``inf`` where no bound below pi/2 holds
+        (the piece must be split).
+    """
+    ga = np.asarray(ga, dtype=np.float64)
+    gb = np.asarray(gb, dtype=np.float64)
+    piece, seg, ta, tb = _sub_pieces(S.m, ga, gb)
+    c = chord[piece]
+    dev = np.full(len(piece), np.inf)
+    arc = S.kind[seg] == KIND_ARC
+    cub = ~arc
+    if np.any(cub):
+        C = restrict(G[seg[cub]], ta[cub], tb[cub])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ang = np.abs(np.angle(C / c[cub, None]))
+        ok = np.all(C != 0, axis=1) & (c[cub] != 0)
+        dev[cub] = np.where(ok, ang.max(axis=1), np.inf)
+    if np.any(arc):
+        s = seg[arc]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            d0 = np.angle(arc_direction(S, s, ta[arc]) / c[arc])
+        d1 = d0 + arc_sweep(S, s, ta[arc], tb[arc])
+        dev[arc] = np.where(c[arc] != 0, np.maximum(np.abs(d0), np.abs(d1)), np.inf)
+    D = np.zeros(len(ga))
+    np.maximum.at(D, piece, np.where(np.isfinite(dev), dev, np.inf))
+    return np.where(D < np.pi / 2, D, np.inf)
+
+
+def _arc_offset(S: Segments, seg, ta, tb, a, c) -> np.ndarray:
+    """Largest distance from the line through ``a`` along ``c`` of each arc sub-piece.
+
+    In the ellipse's own frame (rotation removed) the tangent (-rx sin th, ry cos th)
+    is parallel to c' = (cx, cy) where tan th = -ry cx / (rx cy): the extremes of the
+    offset are there (every pi) or at the sub-piece's ends.
+    """
+    e = S.arc[seg]
+    cx, cy, rx, ry, rot, th0 = e.T
+    d = S.arc_delta[seg]
+    cr = c * np.exp(-1j * rot)
+    star = np.arctan2(-ry * cr.real, rx * cr.imag)
+    lo = np.minimum(th0 + ta * d, th0 + tb * d)
+    hi = np.maximum(th0 + ta * d, th0 + tb * d)
+    k = np.ceil((lo - star) / np.pi)
+    centre = cx + 1j * cy
+    turn = np.exp(1j * rot)
+    out = np.zeros(len(seg))
+    for extra in (0, 1, 2):
+        th = star + (k + extra) * np.pi
+        inside = th <= hi
+        th = np.where(inside, th, lo)
+        z = centre + turn * (rx * np.cos(th) + 1j * ry * np.sin(th))
+        off = np.abs(((z - a) * np.conj(c)).imag) / np.abs(c)
+        out = np.maximum(out, np.where(inside, off, 0.0))
+    for th in (lo, hi):
+        z = centre + turn * (rx * np.cos(th) + 1j * ry * np.sin(th))
+        out = np.maximum(out, np.abs(((z - a) * np.conj(c)).imag) / np.abs(c))
+    return out
+
+
+def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarray, chord: np.ndarray,
+                    D: np.ndarray) -> np.ndarray:
+    """How far each chord and its piece of curve can be apart (Hausdorff), for D < pi/2.
+
+    The projection onto the chord is monotone, so the distance is the largest
+    distance from the chord's line: for a Bezier sub-piece at most that of its
+    control points (convex hull), for an arc sub-piece that of its point whose
+    tangent is parallel to the chord (or of its ends).
+    ``start`` are the chords' start points (complex).
+    """
+    piece, seg, ta, tb = _sub_pieces(S.m, np.asarray(ga, float), np.asarray(gb, float))
+    c = chord[piece]
+    norm = np.abs(chord)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        tent = norm / 2 * np.tan(np.minimum(D, np.pi / 2 - 1e-12))
+        dist = np.zeros(len(piece))
+        arc = np.flatnonzero(S.kind[seg] == KIND_ARC)
+        if arc.size:
+            dist[arc] = _arc_offset(S, seg[arc], ta[arc], tb[arc], start[piece[arc]], c[arc])
+        cub = np.flatnonzero(S.kind[seg] != KIND_ARC)
+        C = _cubic_restrict(S.ctrl[seg[cub]], ta[cub], tb[cub])
+        off = np.abs(((C - start[piece[cub], None]) * np.conj(c[cub, None])).imag) / norm[piece[cub], None]
+        dist[cub] = off.max(axis=1)
+    out = np.zeros(len(chord))
+    np.maximum.at(out, piece, np.where(np.isnan(dist), np.inf, dist))
+    return np.where(np.isfinite(D) & (norm > 0), np.minimum(out, tent), np.inf)
