@@ -29,6 +29,10 @@ __all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "crossing_
 #: An orientation (a cross product) smaller than this fraction of the squared
 #: frame size counts as zero: the point is on the line.
 ORIENTATION_TOL = 1e-12
+#: A frame whose edges' x-intervals overlap more than this many times per edge
+#: gets its candidates from the R-tree instead of the sweep (see
+#: :func:`self_intersections`); sampled curves have about 5.
+SWEEP_PAIRS_PER_EDGE = 32
 #: Relative padding of the candidate boxes: the R-tree's envelopes are float
 #: boxes like ours, the padding only guards against any rounding in between
 #: (a candidate too many is removed by the exact test, one too few never happens).
@@ -79,15 +83,6 @@ def _meet(A, B, C, D, ii, jj, tol):
     return box & (s1 * s2 <= 0) & (s3 * s4 <= 0)
 
 
-def _candidates(P: np.ndarray):
-    """Box-overlapping pairs of non-adjacent edges of P, and the frame's tolerance."""
-    n = len(P)
-    i, j, size = _box_pairs(P, np.roll(P, -1, axis=0))
-    # Non-adjacent pairs only: j >= i + 2, and not (0, n-1).
-    keep = (j >= i + 2) & ~((i == 0) & (j == n - 1))
-    return i[keep], j[keep], ORIENTATION_TOL * size * size
-
-
 def _sorted(i, j):
     out = np.stack([i, j], axis=1)
     return out[np.lexsort((out[:, 1], out[:, 0]))]
@@ -112,18 +107,85 @@ def crossing_pairs(P: np.ndarray) -> np.ndarray:
     [[0, 2]]
     """
     P = np.asarray(P, dtype=np.float64)
-    if len(P) < 4:
+    if len(P) < 4 or not np.all(np.isfinite(P)):
         return np.empty((0, 2), dtype=np.int64)
-    i, j, tol = _candidates(P)
-    B = np.roll(P, -1, axis=0)
-    hit = _meet(P, B, P, B, i, j, tol)
-    return _sorted(i[hit], j[hit])
+    _, i, j = _meeting(P[None])
+    return _sorted(i, j)
+
+
+def _sweep_pairs(frames: np.ndarray):
+    """Sort-and-sweep over x for every frame at once: candidate pairs (flat edge
+    indices f * n + i, i < j within a frame) whose boxes overlap, and each
+    frame's number of x-overlapping pairs (before the y test).
+
+    The edges' x-intervals of all frames are put on one line (frame f's in
+    [3f, 3f + 1], so frames never overlap), sorted by their left ends; the
+    intervals overlapping interval p and starting after it are the next ones
+    up to the first left end beyond p's right end (a binary search). Cost:
+    the sort, O(Tn log(Tn)), plus the x-overlapping pairs.
+    """
+    T, n = frames.shape[:2]
+    B = np.roll(frames, -1, axis=1)
+    x0, x1 = np.minimum(frames[..., 0], B[..., 0]), np.maximum(frames[..., 0], B[..., 0])
+    lo = x0.min(axis=1, keepdims=True)
+    w = np.maximum(x1.max(axis=1, keepdims=True) - lo, 1e-300)
+    off = 3.0 * np.arange(T)[:, None]
+    k0 = ((x0 - lo) / w + off).ravel()  # monotone in x: touching intervals still touch
+    k1 = ((x1 - lo) / w + off).ravel()
+    order = np.argsort(k0, kind="stable")
+    pos = np.arange(T * n)
+    cnt = np.searchsorted(k0[order], k1[order], side="right") - pos - 1
+    per_frame = np.bincount(order // n, weights=cnt, minlength=T)
+    return order, cnt, per_frame
+
+
+def _frame_pairs(frames, order, cnt, frames_wanted):
+    """Materialise the sweep's candidates of the frames in ``frames_wanted``."""
+    T, n = frames.shape[:2]
+    cnt = np.where(frames_wanted[order // n], cnt, 0)
+    total = int(cnt.sum())
+    first = np.cumsum(cnt) - cnt
+    pos = np.repeat(np.arange(T * n) - first + 1, cnt)
+    a = order[np.repeat(np.arange(T * n), cnt)]
+    b = order[np.arange(total) + pos]
+    B = np.roll(frames, -1, axis=1)
+    y0 = np.minimum(frames[..., 1], B[..., 1]).ravel()
+    y1 = np.maximum(frames[..., 1], B[..., 1]).ravel()
+    keep = (y0[a] <= y1[b]) & (y0[b] <= y1[a])
+    a, b = a[keep], b[keep]
+    return np.minimum(a, b), np.maximum(a, b)
+
+
+def _meeting(work: np.ndarray):
+    """Meeting non-adjacent edge pairs of finite frames (T, n, 2): arrays
+    (frame, i, j) with i < j."""
+    T, n = work.shape[:2]
+    order, cnt, per_frame = _sweep_pairs(work)
+    dense = (per_frame > SWEEP_PAIRS_PER_EDGE * n)
+    i, j = _frame_pairs(work, order, cnt, ~dense)
+    for f in np.flatnonzero(dense):
+        fi, fj, _ = _box_pairs(work[f], np.roll(work[f], -1, axis=0))
+        i, j = np.concatenate([i, f * n + np.minimum(fi, fj)]), np.concatenate([j, f * n + np.maximum(fi, fj)])
+    ei, ej = i % n, j % n
+    keep = (ej >= ei + 2) & ~((ei == 0) & (ej == n - 1))  # non-adjacent pairs only
+    i, j = i[keep], j[keep]
+    size = np.maximum(np.ptp(work[..., 0], axis=1), np.ptp(work[..., 1], axis=1))
+    tol = ORIENTATION_TOL * np.maximum(size, 1e-300) ** 2
+    flat = work.reshape(-1, 2)
+    B = np.roll(work, -1, axis=1).reshape(-1, 2)
+    hit = _meet(flat, B, flat, B, i, j, tol[i // n])
+    i, j = i[hit], j[hit]
+    return i // n, i % n, j % n
 
 
 def self_intersections(frames: np.ndarray) -> np.ndarray:
     """Number of meeting pairs of non-adjacent edges in each frame.
 
-    The candidates are found frame by frame (one R-tree each); the exact test
+    Candidates come from one sort-and-sweep over the edges of all frames
+    (:func:`_sweep_pairs`); a frame where that would report more than
+    :data:`SWEEP_PAIRS_PER_EDGE` x-overlapping pairs per edge (long edges
+    stacked over each other) gets its candidates from an R-tree instead, so the
+    work stays O(n log n) plus the answers whatever the shape. The exact test
     runs once on the candidates of all frames together.
 
     Parameters
@@ -148,23 +210,11 @@ def self_intersections(frames: np.ndarray) -> np.ndarray:
     out = np.zeros(T, dtype=np.int64)
     finite = np.isfinite(frames).all(axis=(1, 2))
     out[~finite] = -1
-    if n < 4:
+    if n < 4 or not finite.any():
         return out
-    cand_f, cand_i, cand_j, cand_tol = [], [], [], []
-    for f in np.flatnonzero(finite):
-        i, j, tol = _candidates(frames[f])
-        cand_f.append(np.full(i.size, f * n, dtype=np.int64))
-        cand_i.append(i)
-        cand_j.append(j)
-        cand_tol.append(np.full(i.size, tol))
-    if not cand_f:
-        return out
-    base = np.concatenate(cand_f)
-    flat = frames.reshape(-1, 2)
-    B = np.roll(frames, -1, axis=1).reshape(-1, 2)
-    hit = _meet(flat, B, flat, B, base + np.concatenate(cand_i), base + np.concatenate(cand_j),
-                np.concatenate(cand_tol))
-    out += np.bincount(base[hit] // n, minlength=T).astype(np.int64)
+    work = np.where(finite[:, None, None], frames, 0.0)
+    f, _, _ = _meeting(work)
+    out[finite] = np.bincount(f, minlength=T)[finite]
     return out
 
 

@@ -119,3 +119,32 @@ def test_random_polygons_large():
         walk = np.cumsum(rng.normal(size=(n, 2)), axis=0)
         for P in (star, walk):
             assert [tuple(p) for p in crossing_pairs(P).tolist()] == _brute_pairs(P)
+
+
+@examples(60)
+@given(_grid_polygon)
+def test_property_rtree_path_matches_all_pairs(points):
+    """Frames too dense for the sweep go to the R-tree: force it for every frame."""
+    import morphcore.intersections as mi
+
+    P = np.array(points, float)
+    saved = mi.SWEEP_PAIRS_PER_EDGE
+    mi.SWEEP_PAIRS_PER_EDGE = -1
+    try:
+        got = [tuple(p) for p in crossing_pairs(P).tolist()]
+    finally:
+        mi.SWEEP_PAIRS_PER_EDGE = saved
+    assert got == _brute_pairs(P)
+
+
+def test_long_stacked_edges_use_the_rtree():
+    """A zigzag of long horizontal edges: every x-interval overlaps every other."""
+    import morphcore.intersections as mi
+
+    n = 4 * mi.SWEEP_PAIRS_PER_EDGE
+    ys = np.arange(n // 2)
+    P = np.concatenate([np.c_[np.where(ys % 2, 0.0, 100.0), ys], np.c_[np.where(ys % 2, 100.0, 0.0)[::-1] + 0.5,
+                                                                      ys[::-1] + 0.5]])
+    _, _, per_frame = mi._sweep_pairs(P[None])
+    assert per_frame[0] > mi.SWEEP_PAIRS_PER_EDGE * len(P)
+    assert [tuple(p) for p in crossing_pairs(P).tolist()] == _brute_pairs(P)
