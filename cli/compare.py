@@ -12,7 +12,7 @@ import json
 import click
 import numpy as np
 
-from morphcore.baselines import METHODS
+from morphcore.comparison import COMPARED as METHODS
 
 from .common import read_input
 from .methods import allow_flips_option, input_options
@@ -64,8 +64,9 @@ def format_table(rows) -> str:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of the table.")
 def compare(source, target, output, frames, filmstrip_frames, methods, samples, correspondence, align,
             select, subpath, unpaired, allow_flips, as_json):
-    """Compare regmorph with the angle-length method (Sederberg et al. 1993), the same
-    with uniform weights, and straight-line interpolation, on the same
+    """Compare regmorph, its crossing-free mode (regmorph-avoid, as morph
+    --crossings avoid), the angle-length method (Sederberg et al. 1993), the
+    same with uniform weights, and straight-line interpolation, on the same
     correspondence and frames.
 
     \b

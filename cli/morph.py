@@ -8,6 +8,7 @@ import time
 import click
 import numpy as np
 
+from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import LimitError, RegmorphError
 
 from .common import check_vertex_limit, read_input
@@ -55,12 +56,16 @@ MAX_FRAMES = 100_000
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
 @click.option("--bspline", type=click.IntRange(2, 3), default=None, metavar="D",
               help="Read the nodes as control polygons of closed uniform B-splines of degree D (2 or 3).")
+@click.option("--crossings", type=click.Choice(CROSSING_MODES), default="avoid", show_default=True,
+              help="avoid: when frames would cross themselves (and the ends do not), look for a start "
+                   "shift or automatic diagonals that keep every frame from crossing (docs/crossings.md); "
+                   "allow: the paper's morph as it is.")
 @method_option
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
-          **animation):
+          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, crossings, method,
+          allow_flips, **animation):
     """Morph the closed shape of SOURCE into that of TARGET; every frame is regular.
 
     \b
@@ -123,12 +128,15 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                                       samples_used=DEFAULT_SAMPLES if samples is None else samples))
         return
     check_frame_limit(inputs, frames)
-    results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
+    results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips,
+                        crossings=crossings)
     clock["morph"] = time.perf_counter()
     if not quiet:
         for m in results:
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
                 click.echo(f"Note: {note}", err=True)
+        for line in crossing_warnings(inputs, results):
+            click.echo(f"Warning: {line}", err=True)
     shapes = build_shapes(inputs, results, times)
     from io_svg.atomic import AtomicGroup, atomic_write
 
@@ -140,7 +148,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
             write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
                                   results, times, lambda ts: run_pairs(inputs, ts, solver=solver, method=method,
-                                                                  allow_flips=allow_flips),
+                                                                  allow_flips=allow_flips, plans=results),
                                   precision=anim.precision)
             clock["filmstrip"] = time.perf_counter()
         if report is not None:
@@ -174,11 +182,16 @@ def _check_vertices(inputs, frames, limit, what):
     check_vertex_limit(frames, vertices, limit, inputs.source_name, what)
 
 
-def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False):
+def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False,
+              crossings="allow", plans=None):
     """Morph every pair of ``inputs``; returns a list of ``morphcore.Morph``.
 
     With a ``cli.progress.Progress`` the work is split into chunks (the same
     split with or without a visible bar) and the bar advances per chunk.
+    ``crossings="avoid"`` runs the crossing-free mode on each pair
+    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph without flips);
+    ``plans``, earlier results of this run, makes every pair the homotopy
+    chosen then, evaluated at ``times`` (a filmstrip).
     """
     from .methods import morph_with
 
@@ -187,8 +200,14 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     if progress is not None:
         progress.stage("morph", sum(len(morph_chunks(len(p.P0), times, solver)) for p in inputs.pairs))
     results = []
-    for pair in inputs.pairs:
+    for k, pair in enumerate(inputs.pairs):
         name = inputs.target_name if pair.kind != "shrink" else inputs.source_name
+        plan = plans[k].crossings if plans is not None else None
+        if plan is not None and (plan.shift or plan.diagonals):
+            from morphcore.crossing_free import morph_as_planned
+
+            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver))
+            continue
         try:
             m = run_chunked(lambda ts, P0=pair.P0, P1=pair.P1: morph_with(
                                 method, P0, P1, ts, solver=solver, allow_flips=allow_flips), times,
@@ -202,8 +221,28 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
                 f"({json.dumps(m.certificates.frame(bad))}); this is a bug, please report it",
                 source=name,
             )
+        if crossings == "avoid" and method == "regmorph" and not m.setup.flips:
+            from morphcore.crossing_free import avoid_crossings
+
+            try:
+                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver)
+            except RegmorphError as exc:
+                raise exc.with_source(name)
         results.append(m)
     return results
+
+
+def crossing_warnings(inputs, results) -> list[str]:
+    """One line per pair whose frames still cross themselves (crossing-free mode)."""
+    out = []
+    for pair, m in zip(inputs.pairs, results):
+        rep = m.crossings
+        if rep is None or not rep.frames:
+            continue
+        where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
+        out.append(f"{where}{len(rep.frames)} of {len(m.times)} frames cross themselves (first at "
+                   f"t = {m.times[rep.frames[0]]:.4g}): {rep.reason}")
+    return out
 
 
 def build_shapes(inputs, results, times):

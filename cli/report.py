@@ -87,6 +87,7 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "max_closure_error": float(cert.closure.max()),
             "all_regular": cert.all_regular,
             "fallback": [_plain(dict(rec)) for rec in getattr(m, "fallback", ())],
+            "crossings": _crossings(m, times),
         })
     src = sources or (inputs.source_name, inputs.target_name)
     report = {
@@ -119,6 +120,29 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         "timings_s": _timings(clock),
     }
     return report
+
+
+def _crossings(m, times) -> dict:
+    """Self-crossings and narrowest widths of a pair's frames (docs/crossings.md)."""
+    import numpy as np
+
+    if len(m.frames) != len(times):  # a streamed job keeps only its first frame
+        return {"mode": "not checked: streamed job (frames are not held in memory)"}
+    from morphcore.crossing_free import new_crossings
+    from morphcore.intersections import self_intersections
+    from morphcore.width import width_ratio
+
+    rep = getattr(m, "crossings", None)
+    out = {"mode": "avoid" if rep is not None else "allow"}
+    if rep is not None:
+        out.update(rep.to_dict())
+    else:
+        ends = int(max(self_intersections(m.frames[0])[0], self_intersections(m.frames[-1])[0]))
+        out["frames_with_new_crossings"] = [int(f) for f in np.flatnonzero(new_crossings(m.frames, ends))]
+    ratio = width_ratio(m.frames, times)
+    out["narrowest_width_ratio"] = [round(float(r), 6) for r in ratio]
+    out["min_narrowest_width_ratio"] = float(ratio.min())
+    return out
 
 
 def _timings(clock: dict) -> dict:

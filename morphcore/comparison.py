@@ -32,7 +32,12 @@ from .intersections import self_intersections
 from .morph import morph, prepare
 from .polygon import MIN_EDGE_RATIO, edge_lengths
 
-__all__ = ["MethodStats", "compare_methods", "combine"]
+__all__ = ["MethodStats", "compare_methods", "combine", "CROSSING_FREE", "COMPARED"]
+
+#: regmorph's crossing-free mode (:mod:`morphcore.crossing_free`) as a row of the comparison.
+CROSSING_FREE = "regmorph-avoid"
+#: Every row compare can show: regmorph, its crossing-free mode, the baselines.
+COMPARED = ("regmorph", CROSSING_FREE) + METHODS[1:]
 
 
 @dataclass
@@ -102,7 +107,7 @@ def _stats(method, times, frames, lengths, expected, ideal, base_cross, seconds)
                        cross > base_cross, seconds)
 
 
-def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False) -> list[MethodStats]:
+def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = False) -> list[MethodStats]:
     """Run each method on one corresponding pair and judge every frame.
 
     Parameters
@@ -111,7 +116,8 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
         Corresponding source and target vertices.
     times : array_like of floats in [0, 1]
     methods : sequence of str
-        Names from :data:`morphcore.baselines.METHODS`.
+        Names from :data:`COMPARED`: regmorph, ``regmorph-avoid`` (the
+        crossing-free mode; as regmorph with flips) and the baselines.
     allow_flips : bool
         regmorph morphs different turning numbers of one sign with flips
         (the baselines always get the plain ideal curve, as in Figure 12).
@@ -127,8 +133,8 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
     [0, 0, 0, 0]
     """
     for m in methods:
-        if m not in METHODS:
-            raise InputError(f"{m!r} is not a valid method, must be one of {', '.join(repr(x) for x in METHODS)}")
+        if m not in COMPARED:
+            raise InputError(f"{m!r} is not a valid method, must be one of {', '.join(repr(x) for x in COMPARED)}")
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
     plain = prepare(P0, P1, check_turning=False)
     t = times[:, None]
@@ -138,13 +144,17 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
     for m in methods:
         start = time.perf_counter()
         try:
-            if m == "regmorph":
+            if m in ("regmorph", CROSSING_FREE):
                 if plain.tau != plain.tau1 and allow_flips:
                     from .flips import prepare_with_flips
 
                     res = morph(None, None, times, setup=prepare_with_flips(plain.P0, plain.P1))
                 else:
                     res = morph(None, None, times, setup=prepare(plain.P0, plain.P1))
+                    if m == CROSSING_FREE:
+                        from .crossing_free import avoid_crossings
+
+                        res, _ = avoid_crossings(plain.P0, plain.P1, times, first=res)
                 frames = res.frames
                 seconds = time.perf_counter() - start
                 ell = edge_lengths(frames)

@@ -82,6 +82,8 @@ class Morph:
     fallback : tuple of dict
         Frames the Newton solver could not close and the ECOS reference closed
         instead: ``{"t": ..., "newton": "<why Newton failed>"}`` each.
+    crossings : CrossingReport or None
+        What the crossing-free mode did (:mod:`morphcore.crossing_free`), when it ran.
     """
 
     frames: np.ndarray
@@ -92,6 +94,7 @@ class Morph:
     solver: str
     notes: list = field(default_factory=list)
     fallback: tuple = ()
+    crossings: object = None
 
 
 def prepare(P0, P1, *, check_turning: bool = True) -> MorphSetup:

@@ -31,7 +31,8 @@ def test_figure8_angle_length_irregular_regmorph_not(args):
     r = run(*args, "--frames", "30")
     assert r.exit_code == 0, r.output
     rows = table(r.output)
-    assert list(rows) == ["regmorph", "angle-length", "angle-length-uniform", "linear"]
+    assert list(rows) == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform", "linear"]
+    assert rows["regmorph-avoid"][:4] == ["0", "/", "30", "0"]  # the crossing-free mode is certified too
     assert rows["regmorph"][:4] == ["0", "/", "30", "0"]  # no irregular frame, no tau change
     assert int(rows["angle-length"][0]) > 0
     assert float(rows["angle-length"][4]) < 0  # an edge ran backwards

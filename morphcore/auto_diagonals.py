@@ -1,0 +1,167 @@
+"""Automatic diagonals for the network morph (section 8.1): keep thin parts from collapsing.
+
+The paper's networks let a user join corresponding vertices by diagonals; the
+morph then interpolates each diagonal's length like an edge's, so the part it
+spans keeps its width (Figure 11, the snake). Here the diagonals are chosen
+automatically, on a coarse polygon:
+
+1. Candidate endpoints are ``COARSE`` vertices spread evenly over the index
+   range (the correspondence is by arc length, so index i is the same place
+   on both curves).
+2. A candidate diagonal (i, j) must lie inside *both* polygons: it crosses no
+   edge and its midpoint is inside (non-zero winding).
+3. Its *thinness* in a polygon is its length over the shorter of the two
+   boundary arcs it cuts off; a diagonal is worth adding where that is small
+   in both polygons (the shaft of an arrow, the stem of a glyph): a neck that
+   the plain morph, which only controls edges, may squeeze.
+4. Candidates are taken thinnest first, greedily, while they do not cross the
+   ones already taken, and every face they make stays *fat* (isoperimetric
+   quotient 4 pi A / P^2 at least :data:`FAT_FACE`) in both polygons and has
+   matching turning numbers (checked by :func:`morphcore.network.prepare_network`).
+
+A greedy pass over the candidates sorted by thinness replaces the dynamic
+programme over all compatible diagonal sets: the sets wanted are small
+(at most :data:`MAX_DIAGONALS`), and the greedy choice of the thinnest necks
+first is what protects the parts that collapse.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import RegmorphError
+
+__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "candidate_diagonals", "auto_diagonals"]
+
+#: Candidate endpoints per polygon (evenly spread vertex indices).
+COARSE = 48
+#: A diagonal is a candidate when its length is at most this fraction of the
+#: shorter boundary arc it cuts off, in both polygons.
+MAX_THINNESS = 0.5
+#: Smallest isoperimetric quotient 4 pi A / P^2 of a face (1 for a disc, ~0.6
+#: for a 3:1 rectangle, ~0.2 for a 20:1 one).
+FAT_FACE = 0.15
+#: Most diagonals chosen.
+MAX_DIAGONALS = 8
+#: The second, relaxed choice: (max_thinness, fat_face). Between shapes of
+#: different designs few necks are thin in both; longer diagonals and thinner
+#: faces then still hold the shape together.
+RELAXED = (1.0, 0.08)
+
+
+def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    """(k,) bool: segment P_i P_j crosses no edge of P (except at its ends) and
+    its midpoint is inside P."""
+    n = len(P)
+    A, B = P, np.roll(P, -1, axis=0)
+    a, b = P[i][:, None, :], P[j][:, None, :]  # (k, 1, 2)
+    c, d = A[None], B[None]  # (1, n, 2)
+
+    def orient(p, q, r):
+        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
+
+    scale = float(np.ptp(P, axis=0).max()) ** 2 * 1e-12
+    o1, o2 = orient(a, b, c), orient(a, b, d)
+    o3, o4 = orient(c, d, a), orient(c, d, b)
+    hit = (o1 * o2 <= scale * scale) & (o3 * o4 <= scale * scale)
+    e = np.arange(n)[None, :]
+    touching = (e == i[:, None]) | (e == (i[:, None] - 1) % n) | (e == j[:, None]) | (e == (j[:, None] - 1) % n)
+    crosses = (hit & ~touching).any(axis=1)
+    mid = 0.5 * (P[i] + P[j])
+    return ~crosses & (np.abs(_winding(P, mid)) > 0)
+
+
+def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Winding numbers of polygon P around points q (k, 2)."""
+    d = P[None, :, :] - q[:, None, :]
+    ang = np.arctan2(d[..., 1], d[..., 0])
+    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
+    turn = (turn + np.pi) % (2 * np.pi) - np.pi
+    return np.rint(turn.sum(axis=1) / (2 * np.pi)).astype(np.int64)
+
+
+def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+    s = np.concatenate([[0.0], np.cumsum(e)])
+    arc = s[j] - s[i]
+    short = np.minimum(arc, s[-1] - arc)
+    return np.hypot(*(P[j] - P[i]).T) / np.maximum(short, 1e-300)
+
+
+def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS
+                        ) -> list[tuple[int, int, float]]:
+    """Diagonals (i, j, thinness) inside both polygons, thinnest first.
+
+    ``thinness`` is the larger of the two polygons' (length / shorter arc).
+    """
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    n = len(P0)
+    idx = np.unique(np.linspace(0, n, min(coarse, n), endpoint=False).astype(np.int64))
+    m = len(idx)
+    a, b = np.triu_indices(m, 2)
+    keep = ~((a == 0) & (b == m - 1))
+    i, j = idx[a[keep]], idx[b[keep]]
+    i, j = i[(j - i) % n > 1], j[(j - i) % n > 1]
+    if i.size == 0:
+        return []
+    thin = np.maximum(_thinness(P0, i, j), _thinness(P1, i, j))
+    ok = thin <= max_thinness
+    i, j, thin = i[ok], j[ok], thin[ok]
+    ok = _inside(P0, i, j)
+    ok[ok] = _inside(P1, i[ok], j[ok])
+    i, j, thin = i[ok], j[ok], thin[ok]
+    order = np.argsort(thin, kind="stable")
+    return [(int(i[k]), int(j[k]), float(thin[k])) for k in order]
+
+
+def _quotient(P: np.ndarray) -> float:
+    x, y = P[:, 0], P[:, 1]
+    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+    per = float(np.hypot(*(np.roll(P, -1, axis=0) - P).T).sum())
+    return 4 * np.pi * area / max(per * per, 1e-300)
+
+
+def _interleaved(d1, d2) -> bool:
+    (a, b), (c, d) = sorted(d1), sorted(d2)
+    return (a < c < b) != (a < d < b) and len({a, b, c, d}) == 4
+
+
+def auto_diagonals(P0, P1, *, coarse: int = COARSE, max_diagonals: int = MAX_DIAGONALS,
+                   max_thinness: float = MAX_THINNESS, fat_face: float = FAT_FACE) -> list[tuple[int, int]]:
+    """Diagonals for :func:`morphcore.network.morph_network` that hold the
+    thin parts of both polygons open (module docstring); may be empty.
+
+    ``max_thinness`` and ``fat_face`` relax the choice (the crossing-free mode
+    tries :data:`RELAXED` after the defaults).
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    >>> bone = np.c_[3 * np.cos(t), np.sin(t) * (0.2 + np.cos(t) ** 2)]  # a neck in the middle
+    >>> [tuple(sorted(d)) for d in auto_diagonals(bone, bone)][:1]
+    [(16, 48)]
+    """
+    from .network import build_network, prepare_network
+
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    chosen: list[tuple[int, int]] = []
+    for i, j, _ in candidate_diagonals(P0, P1, coarse, max_thinness):
+        if len(chosen) >= max_diagonals:
+            break
+        if any(_interleaved((i, j), d) or {i, j} == set(d) for d in chosen):
+            continue
+        trial = chosen + [(i, j)]
+        try:
+            net = build_network(len(P0), trial)
+        except RegmorphError:
+            continue
+        if any(min(_quotient(P0[f]), _quotient(P1[f])) < fat_face for f in net.faces):
+            continue
+        try:
+            prepare_network(P0, P1, trial)
+        except RegmorphError:
+            continue
+        chosen = trial
+    return chosen

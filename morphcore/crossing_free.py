@@ -1,0 +1,232 @@
+"""The crossing-free mode: no frame crosses itself unless an end does (docs/crossings.md).
+
+The paper guarantees regular frames (no cusp, one turning number), not simple
+ones. This mode keeps every guarantee (each frame it returns is the frame of a
+certified regular homotopy: Algorithm 1, or the network morph of section 8.1)
+and, when the plain morph has frames with *new* self-crossings (more meeting
+edge pairs than either end has), searches, cheapest first:
+
+1. the **correspondence**: the target's start shifts whose angle work (5.6)
+   is within :data:`SHIFT_COST_FACTOR` of the best one (local minima of the
+   work over shifts, at most :data:`MAX_SHIFTS`), nearest to optimal first;
+2. **automatic diagonals** (:mod:`morphcore.auto_diagonals`): the network
+   morph (8.1) with diagonals across the thin parts of both shapes, at the
+   aligned start and then at the other candidate shifts; then the same with
+   the relaxed choice (:data:`morphcore.auto_diagonals.RELAXED`).
+
+The first candidate without a new crossing (judged on the frames asked for)
+is taken; when none has, the one with the fewest crossing frames is, and
+the frames that still cross are reported with the reason. When the plain
+morph does not cross, the cost of the mode is one detection pass
+(:func:`morphcore.intersections.self_intersections`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .errors import RegmorphError
+from .intersections import self_intersections
+
+__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "CrossingReport", "new_crossings",
+           "candidate_shifts", "avoid_crossings", "morph_as_planned"]
+
+#: ``avoid`` searches for a crossing-free morph; ``allow`` is the paper's plain morph.
+CROSSING_MODES = ("avoid", "allow")
+#: Start shifts whose angle work is at most this multiple of the best one are tried.
+SHIFT_COST_FACTOR = 1.25
+#: Most start shifts tried (besides the best one).
+MAX_SHIFTS = 6
+
+
+@dataclass(frozen=True)
+class CrossingReport:
+    """What the crossing-free mode did for one pair.
+
+    Attributes
+    ----------
+    method : str
+        ``"plain"`` (the morph did not cross), ``"shift"``, ``"diagonals"`` or
+        ``"shift+diagonals"`` (what removed the crossings, or reduced them most).
+    shift : int
+        Target vertices were rolled by this many places (0: the usual start).
+    diagonals : tuple of (i, j)
+        Automatic diagonals of the network morph (empty for Algorithm 1).
+    end_crossings : int
+        Meeting edge pairs of the ends (the larger of the two): frames are
+        compared with it.
+    frames : tuple of int
+        Frames that still have new self-crossings.
+    plain_frames : int
+        Frames with new self-crossings in the plain morph.
+    tried : tuple of (str, int)
+        Each candidate tried and its number of crossing frames.
+    reason : str or None
+        Why frames still cross, when some do.
+    """
+
+    method: str
+    shift: int
+    diagonals: tuple
+    end_crossings: int
+    frames: tuple
+    plain_frames: int
+    tried: tuple = ()
+    reason: str | None = None
+
+    def to_dict(self) -> dict:
+        return {"method": self.method, "shift": int(self.shift),
+                "diagonals": [[int(i), int(j)] for i, j in self.diagonals],
+                "end_crossings": int(self.end_crossings), "frames_with_new_crossings": list(self.frames),
+                "plain_frames_with_new_crossings": int(self.plain_frames),
+                "tried": [{"candidate": c, "frames_with_new_crossings": int(k)} for c, k in self.tried],
+                "reason": self.reason}
+
+
+def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
+    """(T,) bool: frames with more meeting edge pairs than ``end_crossings``."""
+    counts = self_intersections(frames)
+    return (counts > end_crossings) | (counts < 0)
+
+
+def _shift_costs(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
+    """Angle work (5.6) of every cyclic shift d of the target (its vertex d to vertex 0),
+    with the best 2 pi multiple for each; O(n^2) memory in blocks of rows."""
+    from .morph import prepare
+    from .polygon import edge_angles
+
+    s = prepare(P0, P1)
+    n = len(P0)
+    phi0, phi1 = edge_angles(P0), edge_angles(P1)
+    w = 0.5 * (s.L0 + s.L1)
+    out = np.empty(n)
+    step = max(1, (1 << 20) // n)
+    for lo in range(0, n, step):
+        idx = np.arange(lo, min(n, lo + step))[:, None] + np.arange(n)[None, :]
+        delta = phi0[None] - (phi1[idx % n] + 2 * np.pi * s.tau1 * (idx // n))
+        k = np.rint((delta * w).sum(axis=1) / w.sum() / (2 * np.pi))
+        out[lo:lo + step] = ((delta - 2 * np.pi * k[:, None]) ** 2 * w).sum(axis=1)
+    return out
+
+
+def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = MAX_SHIFTS) -> list[int]:
+    """Start shifts other than 0 whose angle work is within ``factor`` of shift 0's
+    (the aligned start), local minima over shifts, cheapest first."""
+    cost = _shift_costs(np.asarray(P0, float), np.asarray(P1, float))
+    best = max(float(cost[0]), 1e-300)
+    local = (cost <= np.roll(cost, 1)) & (cost <= np.roll(cost, -1))
+    local[0] = False
+    picks = np.flatnonzero(local & (cost <= factor * best))
+    return [int(d) for d in picks[np.argsort(cost[picks], kind="stable")][:limit]]
+
+
+def _run(P0, P1, times, diagonals, solver):
+    """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph."""
+    from .morph import Morph, morph, prepare
+
+    if not diagonals:
+        return morph(P0, P1, times, solver=solver)
+    from .network import morph_network
+
+    nm = morph_network(P0, P1, diagonals, times, solver=solver)
+    return Morph(frames=nm.frames, times=nm.times, certificates=nm.certificates, iterations=nm.iterations,
+                 setup=prepare(P0, P1), solver=solver, notes=list(nm.notes))
+
+
+def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
+    """The crossing-free morph of one corresponding pair (module docstring).
+
+    Parameters
+    ----------
+    P0, P1 : (n, 2) array_like
+        Corresponding regular polygons with one turning number.
+    times : array_like of floats in [0, 1]
+    first : Morph, optional
+        The plain morph of this pair at ``times``, when already computed.
+    solver : {"newton", "ecos"}
+
+    Returns
+    -------
+    (Morph, CrossingReport)
+        Every frame of the Morph is certified regular.
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> m, rep = avoid_crossings(sq, 2 * sq, [0, 0.5, 1])
+    >>> rep.method, rep.frames, bool(m.certificates.all_regular)
+    ('plain', (), True)
+    """
+    from .auto_diagonals import RELAXED, auto_diagonals
+    from .morph import morph
+
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    plain = first if first is not None else morph(P0, P1, times, solver=solver)
+    P0, P1 = plain.setup.P0, plain.setup.P1  # repeated points removed
+    ends = int(max(self_intersections(P0)[0], self_intersections(P1)[0]))
+    bad = new_crossings(plain.frames, ends)
+    if not bad.any():
+        rep = CrossingReport("plain", 0, (), ends, (), 0)
+        return replace(plain, crossings=rep), rep
+    best = (int(bad.sum()), "plain", 0, (), plain, bad)
+    tried = [("plain", best[0])]
+
+    def consider(label, shift, diagonals):
+        nonlocal best
+        Q1 = np.roll(P1, -shift, axis=0)
+        try:
+            m = _run(P0, Q1, times, diagonals, solver)
+        except RegmorphError:
+            tried.append((label, -1))
+            return False
+        if not m.certificates.all_regular:
+            tried.append((label, -1))
+            return False
+        b = new_crossings(m.frames, ends)
+        tried.append((label, int(b.sum())))
+        if b.sum() < best[0]:
+            best = (int(b.sum()), label, shift, tuple(diagonals), m, b)
+        return not b.any()
+
+    shifts = candidate_shifts(P0, P1)
+    done = any(consider(f"shift {d}", d, ()) for d in shifts)
+    tiers = ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
+    for tier, d in ((tier, d) for tier in tiers for d in [0, *shifts]):
+        if done:
+            break
+        diags = auto_diagonals(P0, np.roll(P1, -d, axis=0), **tier)
+        label = f"{len(diags)} {'relaxed ' if tier else ''}diagonals"
+        done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
+    count, label, shift, diags, m, b = best
+    method = "plain" if label == "plain" else ("shift+diagonals" if shift and diags else
+                                                "diagonals" if diags else "shift")
+    reason = None
+    if count:
+        reason = (f"none of {len(tried)} candidates (start shifts within {SHIFT_COST_FACTOR:g} x the best "
+                  f"angle work, automatic diagonals) morphs without crossing")
+        if ends:
+            reason += f"; the ends themselves cross ({ends} meeting edge pairs)"
+    notes = list(m.notes)
+    if shift:
+        notes.append(f"to avoid self-crossings the target's start point moved by {shift} of {len(P0)} points")
+    if diags:
+        notes.append(f"to avoid self-crossings the shape morphs as a network with {len(diags)} automatic "
+                     f"diagonal(s) (section 8.1)")
+    rep = CrossingReport(method, shift, diags, ends, tuple(int(f) for f in np.flatnonzero(b)),
+                         int(bad.sum()), tuple(tried), reason)
+    return replace(m, notes=notes, crossings=rep), rep
+
+
+def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton"):
+    """The morph :func:`avoid_crossings` chose (its start shift and diagonals), at
+    other ``times`` (e.g. a filmstrip's): the same homotopy, evaluated elsewhere."""
+    from .morph import prepare
+
+    setup = prepare(P0, P1)
+    m = _run(setup.P0, np.roll(setup.P1, -report.shift, axis=0), np.atleast_1d(np.asarray(times, float)),
+             report.diagonals, solver)
+    return replace(m, crossings=report)

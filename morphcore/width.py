@@ -1,0 +1,74 @@
+"""Narrowest width of each frame, relative to the ends (the section-8 snake's measure).
+
+A frame's *narrowest width* is the smallest distance between two of its
+points that are far apart along the curve: the shorter boundary arc between
+them is at least :data:`NECK_ARC` of the perimeter. Across a thin part (an
+arrow's shaft, a glyph's stem) it is that part's width; when a morph squeezes
+a part shut it goes to zero even though no edge gets short (Figure 11).
+
+Measured from every vertex to :data:`WIDTH_POINTS` points spread over the
+curve (the width is exact to within one spacing of those points), so a
+frame costs O(n * WIDTH_POINTS).
+
+:func:`width_ratio` divides each frame's width by the width interpolated
+between the ends, ``(1 - t) w(P0) + t w(P1)``: 1 means the frame is as wide
+as the ends would have it, near 0 that a part collapsed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["NECK_ARC", "WIDTH_POINTS", "narrowest_width", "width_ratio"]
+
+#: Two points count as across the shape when the shorter arc between them is
+#: at least this fraction of the perimeter.
+NECK_ARC = 0.1
+#: Points per frame the distances are measured to.
+WIDTH_POINTS = 128
+#: Rows of the (points x n) distance block per step, to bound memory.
+_BLOCK = 1 << 20
+
+
+def narrowest_width(frames: np.ndarray) -> np.ndarray:
+    """(T,) narrowest width of each frame ``(T, n, 2)`` (or one polygon), in its units.
+
+    Examples
+    --------
+    >>> u = np.linspace(-10, 10, 200, endpoint=False)
+    >>> bar = np.concatenate([np.c_[u, -np.ones(200)], np.c_[np.full(20, 10), np.linspace(-1, 1, 20, endpoint=False)],
+    ...                       np.c_[-u, np.ones(200)], np.c_[np.full(20, -10), np.linspace(1, -1, 20, endpoint=False)]])
+    >>> round(float(narrowest_width(bar)[0]), 2)  # a 20 x 2 bar
+    2.0
+    """
+    frames = np.asarray(frames, dtype=np.float64)
+    if frames.ndim == 2:
+        frames = frames[None]
+    T, n = frames.shape[:2]
+    out = np.full(T, np.inf)
+    probe = np.unique(np.linspace(0, n, min(WIDTH_POINTS, n), endpoint=False).astype(np.int64))
+    for f, P in enumerate(frames):
+        e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+        s = np.concatenate([[0.0], np.cumsum(e)[:-1]])
+        per = float(e.sum())
+        rows = max(1, _BLOCK // n)
+        for lo in range(0, len(probe), rows):
+            q = probe[lo:lo + rows]
+            arc = np.abs(s[q][:, None] - s[None, :])
+            far = np.minimum(arc, per - arc) >= NECK_ARC * per
+            d = np.hypot(P[q][:, None, 0] - P[None, :, 0], P[q][:, None, 1] - P[None, :, 1])
+            if far.any():
+                out[f] = min(out[f], float(d[far].min()))
+    return out
+
+
+def width_ratio(frames: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """(T,) narrowest width of each frame over the width interpolated between
+    the first and last frame (taken as the ends, at ``times[0]``, ``times[-1]``)."""
+    w = narrowest_width(frames)
+    times = np.asarray(times, dtype=np.float64)
+    t0, t1 = times[0], times[-1]
+    u = (times - t0) / (t1 - t0) if t1 > t0 else np.zeros_like(times)
+    ref = (1 - u) * w[0] + u * w[-1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(ref > 0, w / ref, 1.0)

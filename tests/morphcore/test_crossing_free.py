@@ -1,0 +1,104 @@
+"""The crossing-free mode (docs/crossings.md) on real shapes: the issue's three cases and a
+fixed set of same-kind corpus pairs."""
+
+import itertools
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from io_svg.inputs import prepare_inputs
+from morphcore.crossing_free import avoid_crossings, new_crossings
+from morphcore.errors import RegmorphError
+from morphcore.intersections import self_intersections
+from morphcore.morph import morph
+from morphcore.width import width_ratio
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+ICONS = DATA / "icons"
+GLYPHS = DATA / "corpus" / "glyphs"
+TIMES = np.linspace(0, 1, 60)
+#: The undo -> redo shaft is never narrower than this fraction of its width at the ends
+#: (measured 0.94 with the mode; 0.008 without: the shaft closes at t = 1/2).
+UNDO_SHAFT_FRACTION = 0.8
+
+NAMED = {
+    "undo-redo": (ICONS / "adwaita/actions-edit-undo-symbolic.svg", ICONS / "adwaita/actions-edit-redo-symbolic.svg"),
+    "two-three": (GLYPHS / "DejaVuSans_0032.svg", GLYPHS / "DejaVuSans_0033.svg"),
+    "arrows": (ICONS / "fontawesome/solid-arrow-right.svg", ICONS / "fontawesome/solid-arrow-left.svg"),
+}
+
+
+def _pair(a, b, **kw):
+    p = prepare_inputs(a, b, **kw).pairs[0]
+    return p.P0, p.P1
+
+
+def _ends(P0, P1):
+    return int(max(self_intersections(P0)[0], self_intersections(P1)[0]))
+
+
+@pytest.mark.parametrize("name", sorted(NAMED))
+def test_named_cases_have_no_crossing_frame(name):
+    P0, P1 = _pair(*NAMED[name])
+    plain = morph(P0, P1, TIMES)
+    m, rep = avoid_crossings(P0, P1, TIMES, first=plain)
+    assert m.certificates.all_regular
+    assert rep.frames == ()
+    assert not new_crossings(m.frames, _ends(P0, P1)).any()
+    np.testing.assert_allclose(m.frames[0], P0, atol=1e-9)
+    # The shapes at the ends are the inputs (the target's points possibly rolled).
+    assert np.allclose(np.sort(m.frames[-1], axis=0), np.sort(P1, axis=0), atol=1e-9)
+    if name in ("undo-redo", "two-three"):  # the plain morph crosses itself: the mode did something
+        assert rep.plain_frames > 0 and rep.method != "plain"
+
+
+def test_undo_redo_shaft_keeps_its_width():
+    P0, P1 = _pair(*NAMED["undo-redo"])
+    m, rep = avoid_crossings(P0, P1, TIMES)
+    assert rep.method == "diagonals"
+    assert width_ratio(m.frames, TIMES).min() >= UNDO_SHAFT_FRACTION
+    assert width_ratio(morph(P0, P1, TIMES).frames, TIMES).min() < 0.1  # the plain morph closes it
+
+
+def _corpus_pairs():
+    """Same-kind pairs, fixed seed: one glyph in two DejaVu fonts; two icons of one family."""
+    pairs = []
+    by = {}
+    for p in sorted(GLYPHS.glob("*.svg")):
+        by.setdefault(p.name.rsplit("_", 1)[1], []).append(p)
+    for ps in by.values():
+        pairs += [(a, b, dict(subpath=0)) for a, b in itertools.combinations(ps, 2)]
+    rng = random.Random(15)
+    for fam in ("adwaita", "fontawesome", "material", "mdi"):
+        files = sorted((ICONS / fam).glob("*.svg"))
+        cand = list(itertools.combinations(files, 2))
+        rng.shuffle(cand)
+        pairs += [(a, b, {}) for a, b in cand[:40]]
+    return pairs
+
+
+@pytest.mark.corpus
+def test_corpus_pairs_lose_their_crossings():
+    frames = np.linspace(0, 1, 30)
+    rows = []
+    for a, b, kw in _corpus_pairs():
+        try:
+            inputs = prepare_inputs(a, b, **kw)
+            if len(inputs.pairs) != 1:
+                continue  # compound icons: their parts are morphed pair by pair (issue 11, 12)
+            P0, P1 = inputs.pairs[0].P0, inputs.pairs[0].P1
+            plain = morph(P0, P1, frames)
+        except RegmorphError:
+            continue  # different turning numbers, or an infeasible turning number 0 pair
+        m, rep = avoid_crossings(P0, P1, frames, first=plain)
+        assert m.certificates.all_regular, (a.name, b.name)
+        rows.append((a.name, b.name, rep))
+    assert len(rows) >= 100
+    before = sum(r.plain_frames for _, _, r in rows)
+    after = sum(len(r.frames) for _, _, r in rows)
+    still = [(a, b, len(r.frames), r.reason) for a, b, r in rows if r.frames]
+    assert all(reason for *_, reason in still)  # the rest are listed with the reason
+    assert len(still) <= 0.02 * len(rows), still
+    assert before > 0 and after * 10 <= before, (before, after, still)
