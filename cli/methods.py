@@ -46,7 +46,7 @@ def input_options(f):
         click.option("--select", metavar="ID", default=None, help="Use the element with this id."),
         click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
                      help="Use only subpath K (0-based) of each shape."),
-        click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+        click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
                      show_default=True, help="Subpaths without a partner (as for morph)."),
     ]
     for opt in reversed(opts):

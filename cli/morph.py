@@ -44,9 +44,10 @@ MAX_FRAMES = 100_000
 @click.option("--select", metavar="ID", default=None, help="Morph the element with this id.")
 @click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
               help="Morph only subpath K (0-based) of each shape.")
-@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
               show_default=True,
-              help="Subpaths without a partner: refuse, or shrink to / grow from a point.")
+              help="Parts without a partner: shrink away / grow inside the part they belong to, "
+                   "or refuse (stop with a message saying how the two shapes differ).")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
 @click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")
@@ -124,11 +125,16 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         return
     check_frame_limit(inputs, frames)
     results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
+    from .parts import parts_warnings, settle_parts
+
+    parts = settle_parts(inputs, results, repair=method == "regmorph")  # nesting kept, crossings counted
     clock["morph"] = time.perf_counter()
     if not quiet:
         for m in results:
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
                 click.echo(f"Note: {note}", err=True)
+    for line in parts_warnings(parts, times, inputs.target_name):  # warnings, even with -q
+        click.echo(f"Warning: {line}", err=True)
     shapes = build_shapes(inputs, results, times)
     from io_svg.atomic import AtomicGroup, atomic_write
 
@@ -139,8 +145,9 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
             from .outputs import write_morph_filmstrip
 
             write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
-                                  results, times, lambda ts: run_pairs(inputs, ts, solver=solver, method=method,
-                                                                  allow_flips=allow_flips),
+                                  results, times, lambda ts: _settled(inputs, run_pairs(
+                                      inputs, ts, solver=solver, method=method, allow_flips=allow_flips),
+                                      method),
                                   precision=anim.precision)
             clock["filmstrip"] = time.perf_counter()
         if report is not None:
@@ -148,8 +155,16 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
             data = build_report(inputs, results, times, solver=solver, clock=clock, output=output,
                                 options=anim.as_report(), sources=(src, tgt),
-                                samples_used=DEFAULT_SAMPLES if samples is None else samples)
+                                samples_used=DEFAULT_SAMPLES if samples is None else samples, parts=parts)
             atomic_write(report, json.dumps(data, indent=2) + "\n")
+
+
+def _settled(inputs, results, method):
+    """``results`` with the nesting of their frames kept (the filmstrip's frames too)."""
+    from .parts import settle_parts
+
+    settle_parts(inputs, results, repair=method == "regmorph", crossings=False)
+    return results
 
 
 #: Most frames x vertices of one job, streamed or not: the animation would hold

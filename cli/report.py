@@ -40,7 +40,7 @@ def input_info(name: str, src, shape) -> dict:
 
 
 def build_report(inputs, results, times, *, solver, clock, output, options=None, sources=None,
-                 samples_used=None) -> dict:
+                 samples_used=None, parts=None) -> dict:
     """The report as a JSON-ready dict.
 
     Parameters
@@ -60,6 +60,9 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         ``(name, bytes)``), for sizes and hashes.
     samples_used : int, optional
         Uniform samples per subpath actually used.
+    parts : cli.parts.PartsCheck, optional
+        The nesting check and the count of frames with new self-crossings
+        (their fields are null when not given: not checked).
     """
     pairs = []
     for pair, m in zip(inputs.pairs, results):
@@ -74,6 +77,8 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "vertices": int(setup.n),
             "start_shift": float(pair.shift),
             "target_reversed": bool(pair.reversed),
+            "parent": getattr(pair, "parent", None),
+            "seed": None if pair.point is None else [float(v) for v in pair.point],
             "k": int(setup.k),
             "turning_number": int(setup.tau),
             "turning_number_target": int(setup.tau1),
@@ -115,10 +120,19 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "target": [int(m.setup.tau1) for m in results],
         },
         "all_regular": all(m.certificates.all_regular for m in results),
+        **_parts(parts, times),
         "pairs": pairs,
         "timings_s": _timings(clock),
     }
     return report
+
+
+def _parts(parts, times) -> dict:
+    if parts is not None:
+        return parts.as_report(times)
+    return {"nesting_ok": None, "nesting_failed_frames": None, "nesting_failed_times": None,
+            "nesting_adjusted_frames": None, "frames_with_new_self_crossings": None,
+            "new_self_crossing_frames": None}
 
 
 def _timings(clock: dict) -> dict:

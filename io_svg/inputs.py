@@ -16,7 +16,7 @@ import numpy as np
 from morphcore.errors import InputError, RegmorphError
 from morphcore.polygon import check_regular
 
-from .pairing import UNPAIRED_MODES, pair_subpaths
+from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pair
 
@@ -31,7 +31,8 @@ __all__ = [
 ]
 
 CORRESPONDENCE_MODES = ("arclength", "nodes", "anchors")
-#: A subpath without partner shrinks to this fraction of its size (about its centre).
+#: A part without partner shrinks to (or grows from) this fraction of its size,
+#: about the seed point chosen by :mod:`io_svg.pairing` (inside the part it belongs to).
 SHRINK_SCALE = 1e-3
 
 
@@ -59,7 +60,10 @@ class Pair:
     k : int
         2 pi multiple found by ``--align angle`` (informational; morph recomputes k*).
     point : (2,) array or None
-        Where a shrinking/growing subpath vanishes.
+        Where a shrinking/growing subpath vanishes (its seed, see :mod:`io_svg.pairing`).
+    parent : int or None
+        Index in ``MorphInputs.pairs`` of the pair holding this part (the contour
+        of a hole), or None for an outer part: the nesting every frame must keep.
     """
 
     P0: np.ndarray
@@ -73,6 +77,7 @@ class Pair:
     reversed: bool = False
     k: int = 0
     point: np.ndarray | None = None
+    parent: int | None = None
 
 
 @dataclass(frozen=True)
@@ -144,7 +149,7 @@ def prepare_inputs(
     align: str = "angle",
     select: str | None = None,
     subpath: int | None = None,
-    unpaired: str = "refuse",
+    unpaired: str = "shrink",
     source_name: str | None = None,
     target_name: str | None = None,
 ) -> MorphInputs:
@@ -165,7 +170,8 @@ def prepare_inputs(
     subpath : int, optional
         Morph only this (0-based) subpath of each shape.
     unpaired : {"refuse", "shrink"}
-        Subpaths without partner: refuse (InputError) or shrink/grow.
+        Parts without partner: born and dying inside the part they belong to
+        (default), or refused (InputError).
 
     Returns
     -------
@@ -195,12 +201,13 @@ def prepare_inputs(
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     try:
-        pairings = pair_subpaths(shape0.subpaths, shape1.subpaths, unpaired=unpaired)
+        matching = matched_parts(shape0.subpaths, shape1.subpaths, unpaired=unpaired)
     except RegmorphError as exc:
         raise exc.with_source(n1)
-    compound = len(pairings) > 1
+    compound = len(matching.pairs) > 1
     pairs: list[Pair] = []
-    for i, j in pairings:
+    for part in matching.pairs:
+        i, j = part.source, part.target
         if i is not None and j is not None:
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
             tlabel = f"target subpath {j}" if compound else "target"
@@ -218,27 +225,42 @@ def prepare_inputs(
             pairs.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
                               smp.shift, smp.reversed, smp.k))
         else:
-            side = 0 if j is None else 1
-            idx = i if side == 0 else j
-            shape = shape0 if side == 0 else shape1
-            path = shape.subpaths[idx]  # type: ignore[index]
-            smp = sample_pair(path, path, samples=samples, align="none")
-            P = smp.P0
-            _check(P, f"{'source' if side == 0 else 'target'} subpath {idx}", shape.source)
-            centre = P.mean(axis=0)
-            tiny = centre + SHRINK_SCALE * (P - centre)
-            if side == 0:
-                pairs.append(Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None,
-                                  point=centre))
-                notes.append(f"{n0}: subpath {idx} has no partner in the target; it shrinks to a point")
-            else:
-                pairs.append(Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx,
-                                  point=centre))
-                notes.append(f"{n1}: subpath {idx} has no partner in the source; it grows from a point")
+            pairs.append(_born_or_dying(part, shape0 if j is None else shape1, samples))
+    _link_parents(pairs, matching)
+    for side, name in ((0, n0), (1, n1)):  # one note per file: what dies there, what is born
+        said = [text for s, text in matching.notes if s == side]
+        if said:
+            notes.append(f"{name}: {'; '.join(said)}")
     st0, st1 = shape0.style, shape1.style
     style = InputStyle(st0.fill, st1.fill, st0.stroke, st0.stroke_width, st0.fill_rule, st0.opacity)
     return MorphInputs(pairs, style, notes, shape0.document, shape1.document, n0, n1, shape0, shape1,
                        correspondence, align)
+
+
+def _born_or_dying(part, shape: Shape, samples) -> Pair:
+    """A part without partner as a pair: itself and its tiny copy about the seed."""
+    dying = part.target is None
+    idx = part.source if dying else part.target
+    path = shape.subpaths[idx]
+    smp = sample_pair(path, path, samples=samples, align="none")
+    P = smp.P0
+    _check(P, f"{'source' if dying else 'target'} subpath {idx}", shape.source)
+    seed = np.asarray(part.seed, dtype=np.float64)
+    tiny = seed + SHRINK_SCALE * (P - seed)
+    if dying:
+        return Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None, point=seed)
+    return Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx, point=seed)
+
+
+def _link_parents(pairs: list[Pair], matching) -> None:
+    """``Pair.parent``: the pair holding the contour of each hole, on either side."""
+    of_source = {p.source_index: k for k, p in enumerate(pairs) if p.source_index is not None}
+    of_target = {p.target_index: k for k, p in enumerate(pairs) if p.target_index is not None}
+    for p in pairs:
+        if p.source_index is not None and matching.source[p.source_index].parent >= 0:
+            p.parent = of_source[matching.source[p.source_index].parent]
+        elif p.target_index is not None and matching.target[p.target_index].parent >= 0:
+            p.parent = of_target[matching.target[p.target_index].parent]
 
 
 def _check(P: np.ndarray, what: str, source: str) -> None:

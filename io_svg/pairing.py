@@ -1,88 +1,363 @@
-"""Pair the subpaths of two compound shapes (letters with counters, icons with holes).
+"""Match the parts of two compound shapes as trees (letters with counters, icons with holes).
 
-Subpaths are paired by nesting depth first (outer <-> outer, hole <-> hole,
-island in a hole <-> island in a hole), then, within a depth, by an optimal
-assignment (scipy's Hungarian method) on position and size, each measured in
-the shape's own bounding box so that a 16-unit icon pairs with a 2048-unit
-glyph. Subpaths left without a partner are reported; they can shrink to a
-point (source side) or grow from one (target side) when the caller asks.
+A compound shape is a forest: every outer contour with the holes inside it,
+every hole with the islands inside it (:func:`morphcore.nesting.containment`,
+``O(k log k)``). Matching goes down the two trees together:
+
+1. the outer contours of the two shapes are matched by an optimal assignment
+   (scipy's ``linear_sum_assignment``, or its sparse counterpart for thousands
+   of parts) on position, size and overlap of their boxes, all measured after
+   fitting the two shapes' boxes onto each other (so a 16-unit icon matches a
+   2048-unit glyph, and list order never matters);
+2. the children of every matched pair (its holes) are matched the same way,
+   measured in the fit of the two parents' boxes; and so on down.
+
+Parts left over are **born** (target only) or **die** (source only) where they
+belong. A hole is born inside the contour it belongs to, from a point of that
+contour's region with room around it; an outer part emerges from the part of
+the other shape that overlaps it most (a **split**, when that part is matched to
+another one) or from its nearest matched neighbour. A part born or dying takes
+its own holes with it. :attr:`PartPair.seed` is that point; the caller makes
+the part a tiny copy about it (:data:`io_svg.inputs.SHRINK_SCALE`).
+Everything is symmetric: swapping source and target swaps births and deaths.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from svgpathtools import Path
 
 from morphcore.errors import InputError
+from morphcore.nesting import containment, free_point, points_in_polygon
 
 from .sample import Curve, uniform_polygon
 
-__all__ = ["UNPAIRED_MODES", "SubpathInfo", "describe", "pair_subpaths"]
+__all__ = ["UNPAIRED_MODES", "SubpathInfo", "PartPair", "Matching", "describe", "match_parts",
+           "pair_subpaths"]
 
 UNPAIRED_MODES = ("refuse", "shrink")
-#: Points per subpath used to measure nesting, position and size.
+#: Points per subpath used to measure nesting, position, size and overlap.
 _PROBE = 128
+#: Weight of (1 - overlap of the fitted boxes) in the matching cost, beside
+#: squared centre distance and squared size difference (both in box units).
+OVERLAP_WEIGHT = 0.5
+#: A part left over whose area lies at least this much inside one part of the
+#: other shape (after the fit) splits from it (or merges into it) rather than
+#: emerging from its nearest neighbour.
+SPLIT_FRACTION = 0.5
+#: Levels with more candidate pairs than this are matched on the 8 nearest
+#: candidates of every part (sparse assignment) instead of all pairs.
+DENSE_PAIRS = 250_000
+_NEAREST = 8
 
 
 @dataclass
 class SubpathInfo:
-    """Where a subpath sits in its shape: nesting ``depth`` (0 outermost),
-    ``centre`` and ``size`` (square root of |area|) in units of the shape's
-    bounding box, signed ``area`` in document units."""
+    """One subpath of a shape: ``depth`` (0 outermost), ``parent`` (index or -1),
+    ``children``, signed ``area``, ``centroid`` and box (``lo``, ``hi``) in
+    document units, and the ``polygon`` of :data:`_PROBE` points."""
 
     index: int
     depth: int
-    centre: np.ndarray
-    size: float
+    parent: int
+    children: list[int]
     area: float
+    centroid: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
     polygon: np.ndarray
 
+    @property
+    def size(self) -> float:
+        return abs(self.area) ** 0.5
 
-def _inside(p: np.ndarray, poly: np.ndarray) -> bool:
-    """Even-odd point-in-polygon test."""
-    x, y = p
-    xs, ys = poly[:, 0], poly[:, 1]
-    xn, yn = np.roll(xs, -1), np.roll(ys, -1)
-    crosses = (ys > y) != (yn > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xint = xs + (y - ys) * (xn - xs) / (yn - ys)
-    return bool(np.count_nonzero(crosses & (x < xint)) % 2)
+
+@dataclass
+class PartPair:
+    """One matched, born or dying part.
+
+    ``kind`` is "morph" (both sides), "shrink" (source only: dies) or "grow"
+    (target only: born); ``seed`` is the point a dying part shrinks into (in
+    the target's coordinates) or a born part grows from (in the source's);
+    ``how`` says it in words, for the note.
+    """
+
+    source: int | None
+    target: int | None
+    kind: str
+    seed: np.ndarray | None = None
+    how: str = ""
+
+
+@dataclass
+class Matching:
+    """The result of :func:`match_parts`: the pairs, both trees, the notes."""
+
+    pairs: list[PartPair]
+    source: list[SubpathInfo]
+    target: list[SubpathInfo]
+    notes: list[tuple[int, str]] = field(default_factory=list)  # (0 source / 1 target, text)
+
+    @property
+    def nesting_differs(self) -> bool:
+        """Whether the trees differ beyond the number of outer contours (holes, islands)."""
+        return _profile(self.source)[1:] != _profile(self.target)[1:]
 
 
 def describe(paths: list[Path]) -> list[SubpathInfo]:
-    """Nesting depth, position and size of every subpath of one shape."""
+    """Nesting, position and size of every subpath of one shape (``O(k log k)``)."""
     polys = [uniform_polygon(Curve(p), _PROBE) for p in paths]
-    allpts = np.concatenate(polys)
-    lo = allpts.min(axis=0)
-    scale = float(np.ptp(allpts, axis=0).max()) or 1.0
+    nest = containment(polys)
     out = []
     for i, P in enumerate(polys):
         x, y = P[:, 0], P[:, 1]
-        area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-        probe = P[0]
-        depth = sum(_inside(probe, Q) for k, Q in enumerate(polys) if k != i)
-        centre = (P.mean(axis=0) - lo) / scale
-        out.append(SubpathInfo(i, depth, centre, abs(area) ** 0.5 / scale, area, P))
+        cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+        area = 0.5 * float(cross.sum())
+        if abs(area) > 0:
+            cx = float(((x + np.roll(x, -1)) * cross).sum()) / (6 * area)
+            cy = float(((y + np.roll(y, -1)) * cross).sum()) / (6 * area)
+            centroid = np.array([cx, cy])
+        else:
+            centroid = P.mean(axis=0)
+        out.append(SubpathInfo(i, int(nest.depths[i]), int(nest.parents[i]), [], area, centroid,
+                               P.min(axis=0), P.max(axis=0), P))
+    for s in out:
+        if s.parent >= 0:
+            out[s.parent].children.append(s.index)
     return out
+
+
+def _profile(info: list[SubpathInfo]) -> list[int]:
+    """Subpaths per depth: [outer contours, holes, islands, ...]."""
+    depth = max((s.depth for s in info), default=0)
+    return [sum(s.depth == d for s in info) for d in range(depth + 1)]
+
+
+def _describe_tree(info: list[SubpathInfo]) -> str:
+    words = [("outer contour", "outer contours"), ("hole", "holes"), ("island in a hole", "islands in holes")]
+    counts = _profile(info)
+    parts = []
+    for d, c in enumerate(counts):
+        if c:
+            one, many = words[d] if d < len(words) else (f"part at depth {d}", f"parts at depth {d}")
+            parts.append(f"{c} {one if c == 1 else many}")
+    return ", ".join(parts[:-1]) + (" and " if len(parts) > 1 else "") + parts[-1]
+
+
+def _fit(lo, hi):
+    """Centre and scale (longest side) of a box: the frame parts are measured in."""
+    return (lo + hi) / 2, float(np.max(hi - lo)) or 1.0
+
+
+def _features(info, idx, frame):
+    centre, scale = frame
+    c = np.array([(info[i].centroid - centre) / scale for i in idx]).reshape(-1, 2)
+    s = np.array([info[i].size / scale for i in idx])
+    lo = np.array([(info[i].lo - centre) / scale for i in idx]).reshape(-1, 2)
+    hi = np.array([(info[i].hi - centre) / scale for i in idx]).reshape(-1, 2)
+    return c, s, lo, hi
+
+
+def _cost(fa, fb, ia, ib):
+    """Matching cost of parts ``ia`` of one side against ``ib`` of the other (arrays)."""
+    ca, sa, la, ha = fa
+    cb, sb, lb, hb = fb
+    d2 = np.sum((ca[ia] - cb[ib]) ** 2, axis=-1) + (sa[ia] - sb[ib]) ** 2
+    w = np.clip(np.minimum(ha[ia], hb[ib]) - np.maximum(la[ia], lb[ib]), 0, None)
+    inter = w[..., 0] * w[..., 1]
+    area = lambda lo, hi: np.prod(hi - lo, axis=-1)
+    union = area(la[ia], ha[ia]) + area(lb[ib], hb[ib]) - inter
+    iou = np.where(union > 0, inter / np.where(union > 0, union, 1), 0.0)
+    return d2 + OVERLAP_WEIGHT * (1 - iou)
+
+
+def _assign(fa, fb) -> list[tuple[int, int]]:
+    """Optimal one-to-one assignment (as many pairs as the smaller side)."""
+    na, nb = len(fa[0]), len(fb[0])
+    if na == 0 or nb == 0:
+        return []
+    if na * nb <= DENSE_PAIRS:
+        ia, ib = np.meshgrid(np.arange(na), np.arange(nb), indexing="ij")
+        rows, cols = linear_sum_assignment(_cost(fa, fb, ia, ib))
+        return sorted(zip(rows.tolist(), cols.tolist()))
+    return _assign_sparse(fa, fb, na, nb)
+
+
+def _assign_sparse(fa, fb, na, nb):
+    """Thousands of parts: candidates are the nearest centres of each part; a part
+    may stay unmatched at a cost above any real pair (dummy rows and columns), so
+    a full matching always exists."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import min_weight_full_bipartite_matching
+    from scipy.spatial import cKDTree
+
+    k = min(_NEAREST, na, nb)
+    _, nb_of_a = cKDTree(fb[0]).query(fa[0], k=k)
+    _, na_of_b = cKDTree(fa[0]).query(fb[0], k=k)
+    ia = np.concatenate([np.repeat(np.arange(na), k), np.asarray(na_of_b).reshape(-1)])
+    ib = np.concatenate([np.asarray(nb_of_a).reshape(-1), np.repeat(np.arange(nb), k)])
+    cand = np.unique(np.stack([ia, ib], axis=1), axis=0)
+    ia, ib = cand[:, 0], cand[:, 1]
+    cost = _cost(fa, fb, ia, ib)
+    alone = 2.0 * float(cost.max()) + 10.0  # leaving a part unmatched: worse than any pair
+    base = 1.0  # every full matching has na + nb edges: a constant keeps weights non-zero
+    # Rows: a parts, then one dummy per b part; columns: b parts, then one dummy per a part.
+    r = np.concatenate([ia, np.arange(na), na + np.arange(nb), na + ib])
+    c = np.concatenate([ib, nb + np.arange(na), np.arange(nb), nb + ia])
+    w = np.concatenate([cost, np.full(na, alone), np.full(nb, alone), np.zeros(len(ia))]) + base
+    graph = coo_matrix((w, (r, c)), shape=(na + nb, na + nb)).tocsr()
+    rows, cols = min_weight_full_bipartite_matching(graph)
+    return sorted((int(a), int(cols[a])) for a in range(na) if cols[a] < nb)
+
+
+def _inside_fraction(poly, other, frame_from, frame_to) -> float:
+    """Share of ``poly``'s area (its probe grid) that lies inside ``other`` after
+    mapping ``poly`` from one fit frame to the other."""
+    (c0, s0), (c1, s1) = frame_from, frame_to
+    P = (poly - c0) / s0 * s1 + c1
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    g = np.linspace(0, 1, 12)
+    grid = np.stack(np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])), -1).reshape(-1, 2)
+    mine = points_in_polygon(grid, P)
+    if not mine.any():
+        return 0.0
+    return float(np.count_nonzero(points_in_polygon(grid[mine], other))) / np.count_nonzero(mine)
+
+
+def _seed(region: SubpathInfo, holes: list[SubpathInfo], want: np.ndarray) -> np.ndarray:
+    """A point of ``region`` (inside it, outside ``holes``) near ``want`` with room around it."""
+    p = free_point(region.polygon, [h.polygon for h in holes], want)
+    return region.centroid.copy() if p is None else p
+
+
+def match_parts(paths0: list[Path], paths1: list[Path]) -> Matching:
+    """Match the subpaths of two shapes as trees; births and deaths with their seeds.
+
+    Parameters
+    ----------
+    paths0, paths1 : list of svgpathtools.Path
+        Closed subpaths of source and target.
+
+    Returns
+    -------
+    Matching
+        ``pairs`` sorted by source index, target-only parts last.
+    """
+    info = (describe(paths0), describe(paths1))
+    whole = tuple(_fit(np.min([s.lo for s in inf], axis=0), np.max([s.hi for s in inf], axis=0))
+                  for inf in info)
+    pairs: list[PartPair] = []
+    notes: list[tuple[int, str]] = []
+    roots = tuple([s.index for s in inf if s.parent < 0] for inf in info)
+    _match_level(info, roots, whole, None, pairs, notes)
+    pairs.sort(key=lambda p: (p.source is None, p.source if p.source is not None else p.target))
+    return Matching(pairs, info[0], info[1], notes)
+
+
+def _match_level(info, idx, frames, parents, pairs, notes):
+    """Match the parts ``idx[0]`` against ``idx[1]`` (children of the matched
+    ``parents``, or the outer parts when None), then recurse into the pairs."""
+    feats = tuple(_features(info[s], idx[s], frames[s]) for s in (0, 1))
+    matched = [(idx[0][a], idx[1][b]) for a, b in _assign(*feats)]
+    for i, j in matched:
+        pairs.append(PartPair(i, j, "morph"))
+    done = ({i for i, _ in matched}, {j for _, j in matched})
+    for side in (0, 1):
+        for k in idx[side]:
+            if k not in done[side]:
+                _leftover(info, side, k, frames, parents, matched, pairs, notes)
+    for i, j in matched:
+        kids = (info[0][i].children, info[1][j].children)
+        if kids[0] or kids[1]:
+            local = tuple(_fit(info[s][p].lo, info[s][p].hi) for s, p in ((0, i), (1, j)))
+            _match_level(info, kids, local, (i, j), pairs, notes)
+
+
+def _word(side):
+    return "source" if side == 0 else "target"
+
+
+def _leftover(info, side, k, frames, parents, matched, pairs, notes):
+    """A part of one side without partner: where it is born (or dies), and how to say it."""
+    other = 1 - side
+    me = info[side][k]
+    # Where it is wanted in the other shape: its centroid mapped from this side's fit frame.
+    (c_me, s_me), (c_ot, s_ot) = frames[side], frames[other]
+    want = (me.centroid - c_me) / s_me * s_ot + c_ot
+    verb_born, verb_die = "grows", "shrinks away"
+    what = f"{_word(side)} subpath {k}"
+    if parents is not None:  # a hole (or island) of a matched contour: it stays in that contour
+        host = info[other][parents[other]]
+        region, holes = host, [info[other][c] for c in host.children]
+        mine = info[side][parents[side]]
+        rel = f"a hole of subpath {mine.index}" if me.depth % 2 else f"an island in hole {mine.index}"
+        where = f"inside {_word(other)} subpath {host.index}"
+        text = f"{what} ({rel}) {verb_die if side == 0 else 'is born'} {where}"
+    else:
+        region, text = _outer_host(info, side, k, frames, matched, want)
+        holes = [info[other][c] for c in region.children]
+    seed = _seed(region, holes, want)
+    src, tgt = (k, None) if side == 0 else (None, k)
+    kind = "shrink" if side == 0 else "grow"
+    pairs.append(PartPair(src, tgt, kind, seed, text))
+    notes.append((side, text))
+    # Its holes and islands go with it: the same seed, so the subtree stays nested.
+    stack = list(me.children)
+    while stack:
+        c = stack.pop(0)
+        stack.extend(info[side][c].children)
+        sub = (c, None) if side == 0 else (None, c)
+        how = f"{_word(side)} subpath {c} {'shrinks away with' if side == 0 else verb_born + ' with'} subpath {k}"
+        pairs.append(PartPair(*sub, kind, seed, how))
+        notes.append((side, how))
+
+
+def _outer_host(info, side, k, frames, matched, want):
+    """An outer part without partner: the part of the other shape it splits from
+    (overlap says so) or emerges from (nearest matched neighbour)."""
+    other = 1 - side
+    me = info[side][k]
+    what = f"{_word(side)} subpath {k}"
+    partner = {(a if side == 0 else b): (b if side == 0 else a) for a, b in matched}
+    best, share = None, 0.0
+    for j in (b if side == 0 else a for a, b in matched):
+        f = _inside_fraction(me.polygon, info[other][j].polygon, frames[side], frames[other])
+        if f > share:
+            best, share = j, f
+    if best is not None and share >= SPLIT_FRACTION:
+        mate = next(a if side == 0 else b for a, b in matched if (b if side == 0 else a) == best)
+        if side == 1:
+            text = f"source subpath {best} splits into target subpaths {mate} and {k}"
+        else:
+            text = f"source subpaths {mate} and {k} merge into target subpath {best}"
+        return info[other][best], text
+    # Nearest matched neighbour on this side (by centroid), whose partner it emerges from.
+    mine = [m for m in partner]
+    near = min(mine, key=lambda m: float(np.sum((info[side][m].centroid - me.centroid) ** 2)))
+    host = info[other][partner[near]]
+    if side == 1:
+        text = f"{what} is born from source subpath {host.index} (the partner of its nearest neighbour)"
+    else:
+        text = f"{what} shrinks away into target subpath {host.index} (the partner of its nearest neighbour)"
+    return host, text
 
 
 def pair_subpaths(
     paths0: list[Path],
     paths1: list[Path],
     *,
-    unpaired: str = "refuse",
+    unpaired: str = "shrink",
 ) -> list[tuple[int | None, int | None]]:
-    """Pairs (source index, target index); None marks a subpath without partner.
+    """Pairs (source index, target index); None marks a part born or dying.
 
     Parameters
     ----------
     paths0, paths1 : list of svgpathtools.Path
-        Closed subpaths of source and target.
     unpaired : {"refuse", "shrink"}
-        What to do with subpaths left over when the counts differ.
+        "refuse": raise when some part has no partner.
 
     Returns
     -------
@@ -92,45 +367,35 @@ def pair_subpaths(
     Raises
     ------
     InputError
-        Subpaths left without a partner and ``unpaired="refuse"``; the message
-        names them and suggests ``--unpaired shrink``.
+        Parts without a partner and ``unpaired="refuse"``: the message names
+        them and says how the two trees differ.
     """
+    return [(p.source, p.target) for p in matched_parts(paths0, paths1, unpaired=unpaired).pairs]
+
+
+def matched_parts(paths0: list[Path], paths1: list[Path], *, unpaired: str = "shrink") -> Matching:
+    """:func:`match_parts`, refusing leftovers when ``unpaired="refuse"``."""
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
     if len(paths0) == 1 and len(paths1) == 1:
-        return [(0, 0)]
-    info0, info1 = describe(paths0), describe(paths1)
-    pairs: list[tuple[int | None, int | None]] = []
-    depths = sorted({i.depth for i in info0} | {i.depth for i in info1})
-    for d in depths:
-        a = [i for i in info0 if i.depth == d]
-        b = [i for i in info1 if i.depth == d]
-        if a and b:
-            cost = np.array([[float(np.sum((x.centre - y.centre) ** 2)) + (x.size - y.size) ** 2 for y in b] for x in a])
-            rows, cols = linear_sum_assignment(cost)
-            pairs.extend((a[r].index, b[c].index) for r, c in zip(rows, cols))
-            used_a = {a[r].index for r in rows}
-            used_b = {b[c].index for c in cols}
-        else:
-            used_a, used_b = set(), set()
-        pairs.extend((x.index, None) for x in a if x.index not in used_a)
-        pairs.extend((None, y.index) for y in b if y.index not in used_b)
-    lonely = [p for p in pairs if p[0] is None or p[1] is None]
+        one = [SubpathInfo(0, 0, -1, [], 0.0, np.zeros(2), np.zeros(2), np.zeros(2), np.zeros((0, 2)))]
+        return Matching([PartPair(0, 0, "morph")], one, one)
+    m = match_parts(paths0, paths1)
+    lonely = [p for p in m.pairs if p.kind != "morph"]
     if lonely and unpaired == "refuse":
         parts = []
-        src = [str(i) for i, j in lonely if j is None]
-        tgt = [str(j) for i, j in lonely if i is None]
+        src = [str(p.source) for p in lonely if p.target is None]
+        tgt = [str(p.target) for p in lonely if p.source is None]
         if src:
             parts.append(f"source subpath{'s' if len(src) > 1 else ''} {', '.join(src)}")
         if tgt:
             parts.append(f"target subpath{'s' if len(tgt) > 1 else ''} {', '.join(tgt)}")
+        differs = "the nesting differs: " if m.nesting_differs else ""
         raise InputError(
-            f"the source has {len(paths0)} subpaths and the target {len(paths1)}; "
+            f"{differs}the source has {_describe_tree(m.source)} and the target {_describe_tree(m.target)}; "
             f"{' and '.join(parts)} {'has' if len(lonely) == 1 else 'have'} no partner "
-            f"(paired by nesting, position and size). "
-            f"Use --unpaired shrink to shrink unpaired source subpaths to a point and grow unpaired "
-            f"target subpaths from one, "
-            f"or --subpath K to morph one subpath"
+            f"(matched as trees by position, size and overlap). "
+            f"Leave out --unpaired refuse to let unmatched parts be born and die inside the "
+            f"part they belong to, or use --subpath K to morph one subpath"
         )
-    pairs.sort(key=lambda p: (p[0] is None, p[0] if p[0] is not None else p[1]))
-    return pairs
+    return m

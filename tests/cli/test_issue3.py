@@ -157,39 +157,41 @@ def test_dejavu_o_holes_stay_holes_in_every_frame(tmp_path):
 # ------------------------------------------------------- simple-icons, 2 vs 3 subpaths
 
 
-def test_simple_icons_different_subpath_counts_are_refused_without_unpaired(tmp_path):
+def test_simple_icons_different_subpath_counts_are_refused_with_unpaired_refuse(tmp_path):
     out = tmp_path / "si.svg"
-    line = error_line(SI_2, SI_3, "-o", str(out))
+    line = error_line(SI_2, SI_3, "--unpaired", "refuse", "-o", str(out))
     assert line == (
-        f"Error: {SI_3}: the source has 2 subpaths and the target 3; target subpath 2 has no partner "
-        "(paired by nesting, position and size). Use --unpaired shrink to shrink unpaired source "
-        "subpaths to a point and grow unpaired target subpaths from one, or --subpath K to morph "
-        "one subpath"
+        f"Error: {SI_3}: the source has 2 outer contours and the target 3 outer contours; target "
+        "subpath 0 has no partner (matched as trees by position, size and overlap). Leave out "
+        "--unpaired refuse to let unmatched parts be born and die inside the part they belong to, "
+        "or use --subpath K to morph one subpath"
     )
     assert not out.exists()
 
 
-def test_simple_icons_unpaired_shrink_every_frame_regular(tmp_path):
+def test_simple_icons_different_counts_morph_by_default_every_frame_regular(tmp_path):
     out = tmp_path / "si.svg"
-    result = ok(SI_2, SI_3, "--unpaired", "shrink", "-o", str(out), "--frames", "9")
-    assert f"Note: {SI_3}: subpath 2 has no partner in the source; it grows from a point" in result.stderr
+    result = ok(SI_2, SI_3, "-o", str(out), "--frames", "9")
+    assert (f"Note: {SI_3}: target subpath 0 is born from source subpath 0 (the partner of its "
+            "nearest neighbour)") in result.stderr
     frames = frames_of(out)
     assert_every_frame_regular(frames, 3)
-    # the third bar grows from (almost) a point into the tall right-hand bar
+    # the short left-hand bar (matched by size and position: the two tall bars go to the
+    # middle and right ones) grows from (almost) a point
     sizes = [float(np.ptp(polys[2], axis=0).max()) for polys in frames]
-    assert sizes[0] < 0.05 and sizes[-1] == pytest.approx(24, abs=0.01)
+    assert sizes[0] < 0.05 and sizes[-1] == pytest.approx(10.98, abs=0.01)
     assert np.all(np.diff(sizes) > 0)
     x0, x1 = frames[-1][2][:, 0].min(), frames[-1][2][:, 0].max()
-    assert (x0, x1) == pytest.approx((19.132, 22.982), abs=1e-3)
+    assert (x0, x1) == pytest.approx((1.02, 4.87), abs=1e-2)
 
 
 def test_simple_icons_reversed_in_reverse_direction_shrinks(tmp_path):
     out = tmp_path / "si.svg"
-    result = ok(SI_3, SI_2, "--unpaired", "shrink", "-o", str(out), "--frames", "5", "-q")
+    result = ok(SI_3, SI_2, "-o", str(out), "--frames", "5", "-q")
     assert result.stderr == ""  # -q: no notes
     frames = frames_of(out)
     assert_every_frame_regular(frames, 3)
-    assert float(np.ptp(frames[-1][2], axis=0).max()) < 0.05
+    assert float(np.ptp(frames[-1][0], axis=0).max()) < 0.05  # source subpath 0 dies (the reverse of its birth)
 
 
 # ---------------------------------------------------------------- anchors by hand

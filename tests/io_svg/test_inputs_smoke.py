@@ -35,9 +35,10 @@ def test_pairs_are_ready_to_morph(a, b, n_pairs):
         assert np.sign(turning_number(p.P0)) == np.sign(turning_number(p.P1))
 
 
-def test_different_counts_refused_then_shrink():
+def test_different_counts_morph_by_default_refused_on_request():
     a, b = GLYPHS / "DejaVuSans_0042.svg", GLYPHS / "DejaVuSerif_004f.svg"
-    with pytest.raises(InputError, match="--unpaired shrink"):
-        prepare_inputs(a, b)
-    m = prepare_inputs(a, b, unpaired="shrink")
+    with pytest.raises(InputError, match="the nesting differs: the source has 1 outer contour and 2 holes and "
+                                         "the target 1 outer contour and 1 hole; source subpath 1 has no partner"):
+        prepare_inputs(a, b, unpaired="refuse")
+    m = prepare_inputs(a, b)
     assert sorted(p.kind for p in m.pairs) == ["morph", "morph", "shrink"]

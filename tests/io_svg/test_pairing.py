@@ -5,7 +5,8 @@ import pytest
 
 from io_svg import prepare_inputs
 from io_svg.inputs import SHRINK_SCALE
-from io_svg.pairing import describe, pair_subpaths
+from io_svg.pairing import describe, match_parts, pair_subpaths
+from morphcore.nesting import box_pairs, containment, points_in_polygon
 from io_svg.read import read_shape
 from morphcore.errors import InputError, NotRegularError
 
@@ -39,22 +40,74 @@ def test_pairs(a, b, expected):
 
 
 def test_unpaired_refused_with_names():
-    with pytest.raises(InputError, match=r"source subpath 1 has no partner.*--unpaired shrink"):
-        pair_subpaths(_paths(THREE_BOXES), _paths("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"))
-    with pytest.raises(InputError, match=r"target subpath 1 has no partner"):
-        pair_subpaths(_paths(RING), _paths("M0 0 H10 V10 H0 Z M1 1 H4 V4 H1 Z M5 5 H9 V9 H5 Z"))
+    with pytest.raises(InputError, match=r"source subpath 1 has no partner.*Leave out --unpaired refuse"):
+        pair_subpaths(_paths(THREE_BOXES), _paths("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"), unpaired="refuse")
+    with pytest.raises(InputError, match=r"^the nesting differs: the source has 1 outer contour and 1 hole "
+                                         r"and the target 1 outer contour and 2 holes; target subpath 1 "
+                                         r"has no partner"):
+        pair_subpaths(_paths(RING), _paths("M0 0 H10 V10 H0 Z M1 1 H4 V4 H1 Z M5 5 H9 V9 H5 Z"),
+                      unpaired="refuse")
 
 
-def test_unpaired_shrink_and_grow():
-    m = prepare_inputs(path_svg(THREE_BOXES), path_svg("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"), unpaired="shrink")
+def test_nesting_differs_with_equal_counts():
+    # Font Awesome bell -> house, in small: two pieces against a contour with a hole
+    with pytest.raises(InputError, match=r"^the nesting differs: the source has 2 outer contours and the "
+                                         r"target 1 outer contour and 1 hole"):
+        pair_subpaths(_paths(TWO_BOXES), _paths(RING), unpaired="refuse")
+
+
+def test_unmatched_parts_shrink_and_grow_by_default():
+    m = prepare_inputs(path_svg(THREE_BOXES), path_svg("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"))
     kinds = [p.kind for p in m.pairs]
     assert kinds == ["morph", "shrink", "morph"]
     shrink = m.pairs[1]
-    np.testing.assert_allclose(shrink.point, (5, 1), atol=1e-6)
+    # the middle box shrinks into the partner of its nearest neighbour (the left box, first of a tie)
+    assert 0 < shrink.point[0] < 2 and 0 < shrink.point[1] < 2
     np.testing.assert_allclose(shrink.P1 - shrink.point, SHRINK_SCALE * (shrink.P0 - shrink.point), atol=1e-12)
-    m = prepare_inputs(path_svg("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"), path_svg(THREE_BOXES), unpaired="shrink")
+    m = prepare_inputs(path_svg("M0 0 H2 V2 H0 Z M8 0 H10 V2 H8 Z"), path_svg(THREE_BOXES))
     assert [p.kind for p in m.pairs] == ["morph", "morph", "grow"]
-    assert any("grows from a point" in n for n in m.notes)
+    assert any("target subpath 1 is born from source subpath 0" in n for n in m.notes)
+
+
+def test_list_order_does_not_matter():
+    boxes = ["M0 0 H2 V2 H0 Z", "M4 0 H6 V3 H4 Z", "M8 0 H10 V4 H8 Z"]
+    a = _paths(" ".join(boxes))
+    b = _paths(" ".join(reversed(boxes)))
+    assert pair_subpaths(a, b) == [(0, 2), (1, 1), (2, 0)]
+
+
+def test_new_hole_is_born_inside_its_contour_away_from_the_other_hole():
+    two_holes = "M0 0 H10 V10 H0 Z M1 1 V4 H4 V1 Z M6 6 V9 H9 V6 Z"
+    m = match_parts(_paths(RING), _paths(two_holes))
+    (born,) = [p for p in m.pairs if p.kind == "grow"]
+    outer, hole = m.source[0].polygon, m.source[1].polygon
+    assert points_in_polygon(born.seed[None], outer)[0] and not points_in_polygon(born.seed[None], hole)[0]
+    assert born.how.startswith(f"target subpath {born.target} (a hole of subpath 0) is born inside source subpath 0")
+
+
+def test_time_reversal_swaps_births_and_deaths():
+    a, b = _paths(RING), _paths("M0 0 H10 V10 H0 Z M1 1 V4 H4 V1 Z M6 6 V9 H9 V6 Z")
+    fwd, back = match_parts(a, b), match_parts(b, a)
+    swap = {"grow": "shrink", "shrink": "grow", "morph": "morph"}
+    assert {(p.source, p.target, p.kind) for p in fwd.pairs} == {
+        (p.target, p.source, swap[p.kind]) for p in back.pairs}
+    seeds = {p.target: p.seed for p in fwd.pairs if p.kind == "grow"}
+    for p in back.pairs:
+        if p.kind == "shrink":
+            np.testing.assert_array_equal(p.seed, seeds[p.source])
+
+
+def test_a_thousand_parts_cost_a_bounded_number_of_tests():
+    # 1,000 tiny squares in one path: the nesting is found with a few thousand box
+    # tests and one point-in-polygon test per real candidate, not k^2
+    d = " ".join(f"M{(i % 32) * 3} {(i // 32) * 3}h1v1h-1z" for i in range(1000))
+    polys = [s.polygon for s in describe(_paths(d))]
+    nest = containment(polys)
+    assert nest.tests == 0 and nest.depths.max() == 0
+    lo = np.array([P.min(axis=0) for P in polys])
+    pairs, tests = box_pairs(np.concatenate([lo, lo + 0.5]), np.concatenate([lo + 1, lo + 0.5]))
+    assert tests <= 4 * 2000
+    assert len(pairs) == 1000  # each square with its own centre point
 
 
 def test_hole_orientations_fixed_per_pair():

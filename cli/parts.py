@@ -1,0 +1,86 @@
+"""What ``morph`` checks over a whole compound morph, beyond each frame's certificate.
+
+- **Nesting** (:mod:`morphcore.nesting_repair`): no hole crosses or leaves its
+  contour and no two holes of one contour cross, in any frame. A frame that
+  breaks it is repaired by shrinking the part about a point of its contour's
+  region; a frame that still breaks it is reported (``nesting_ok`` false, the
+  frames listed) and ``morph`` prints one warning line.
+- **New self-crossings** (:func:`morphcore.intersections.self_intersections`):
+  frames in which some part crosses itself more often than in both inputs,
+  counted as ``compare`` counts them. regmorph promises regular frames, not
+  simple ones; a non-zero count is one warning line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from morphcore.intersections import self_intersections
+from morphcore.nesting_repair import keep_nested
+
+__all__ = ["PartsCheck", "settle_parts", "parts_warnings"]
+
+
+@dataclass
+class PartsCheck:
+    """``nesting_ok`` and the failing / adjusted frame indices; ``crossing_frames``:
+    frames with new self-crossings (None when not counted)."""
+
+    nesting_ok: bool
+    nesting_failed_frames: list[int]
+    nesting_adjusted_frames: list[int]
+    crossing_frames: list[int] | None
+    frames: int
+
+    def as_report(self, times) -> dict:
+        return {
+            "nesting_ok": self.nesting_ok,
+            "nesting_failed_frames": self.nesting_failed_frames,
+            "nesting_failed_times": [float(times[f]) for f in self.nesting_failed_frames],
+            "nesting_adjusted_frames": len(self.nesting_adjusted_frames),
+            "frames_with_new_self_crossings": (None if self.crossing_frames is None
+                                               else len(self.crossing_frames)),
+            "new_self_crossing_frames": self.crossing_frames,
+        }
+
+
+def settle_parts(inputs, results, *, repair: bool = True, crossings: bool = True) -> PartsCheck:
+    """Repair (in place, when ``repair``) and check the nesting of every frame,
+    and count the frames with new self-crossings (when ``crossings``)."""
+    frames = [m.frames for m in results]
+    T = len(frames[0]) if frames else 0
+    parents = [-1 if p.parent is None else p.parent for p in inputs.pairs]
+    if repair:
+        res = keep_nested(frames, parents)
+        failed, adjusted = np.flatnonzero(~res.ok), np.flatnonzero(res.adjusted)
+    else:
+        from morphcore.nesting import nesting_ok_frames
+
+        failed = np.flatnonzero(~nesting_ok_frames(frames, parents)) if len(frames) > 1 else []
+        adjusted = []
+    crossing = None
+    if crossings:
+        new = np.zeros(T, dtype=bool)
+        for m in results:
+            count = self_intersections(m.frames)
+            ends = self_intersections(np.stack([m.setup.P0, m.setup.P1]))
+            new |= count > int(ends.max())  # more crossings than either input has
+        crossing = [int(f) for f in np.flatnonzero(new)]
+    return PartsCheck(len(failed) == 0, [int(f) for f in failed], [int(f) for f in adjusted], crossing, T)
+
+
+def parts_warnings(check: PartsCheck, times, name: str) -> list[str]:
+    """The warning lines ``morph`` prints (none when all is well)."""
+    out = []
+    if not check.nesting_ok:
+        f = check.nesting_failed_frames
+        out.append(f"{name}: {len(f)} of {check.frames} frames break the nesting (a hole crosses its "
+                   f"contour or another hole; first at t = {times[f[0]]:.4g}); see nesting_failed_frames "
+                   f"in --report")
+    if check.crossing_frames:
+        f = check.crossing_frames
+        out.append(f"{name}: {len(f)} of {check.frames} frames have new self-crossings (first at "
+                   f"t = {times[f[0]]:.4g}); every frame is regular, but not every frame is simple")
+    return out

@@ -1,0 +1,306 @@
+"""Nesting of the parts of a compound shape: which part lies inside which, and
+whether a frame keeps it.
+
+A compound shape is a forest of closed polygons: every part has a ``parent``
+(the smallest part containing it, or -1 for an outer part). A frame keeps the
+nesting when
+
+- no part crosses its parent, and one of its vertices lies inside the parent;
+- no two parts with the same parent (two holes of one contour) cross, and
+  neither lies inside the other.
+
+Everything here is ``O(N log N)`` in the number of segments (or parts) plus the
+number of boxes that really overlap: candidate pairs come from
+:func:`box_pairs`, a sort-and-sweep over boxes cut into vertical slabs, so that
+a thousand tiny squares cost a few thousand box tests, not half a million
+point-in-polygon tests. Only the candidates get exact tests (orientation signs
+for segments, even-odd ray casting for points).
+
+Examples
+--------
+>>> import numpy as np
+>>> outer = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+>>> hole = np.array([[3, 3], [3, 7], [7, 7], [7, 3]], float)
+>>> containment([outer, hole]).parents.tolist()
+[-1, 0]
+>>> nesting_faults([outer, hole], [-1, 0])
+[]
+>>> nesting_faults([outer, hole + 5], [-1, 0])
+[(1, 0, 'crosses its parent')]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "segments_cross",
+           "nesting_faults", "nesting_ok_frames"]
+
+#: Orientations (cross products) below this fraction of the squared size of
+#: the segments' box count as zero, so that touching counts as crossing.
+_ORIENT_TOL = 1e-12
+
+
+def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, int]:
+    """Index pairs ``(i, j)``, ``i < j``, of boxes that overlap (closed boxes).
+
+    Parameters
+    ----------
+    lo, hi : (m, 2) arrays
+        Lower-left and upper-right corners.
+
+    Returns
+    -------
+    pairs : (p, 2) int array
+    tests : int
+        Candidate pairs looked at (the work done beyond sorting).
+
+    The plane is cut into about ``sqrt(m)`` vertical slabs; each box is entered
+    in the slabs it spans and, within a slab, boxes are swept by their lower y
+    (one ``searchsorted``). A pair is reported only in the slab holding the left
+    edge of its overlap, so never twice.
+
+    Examples
+    --------
+    >>> lo = np.array([[0, 0], [1, 1], [5, 5]], float)
+    >>> box_pairs(lo, lo + 2)[0].tolist()
+    [[0, 1]]
+    """
+    lo = np.asarray(lo, dtype=np.float64)
+    hi = np.asarray(hi, dtype=np.float64)
+    m = len(lo)
+    if m < 2:
+        return np.empty((0, 2), dtype=np.int64), 0
+    x0, y0 = lo.min(axis=0)
+    x1, y1 = hi.max(axis=0)
+    slabs = max(1, int(np.sqrt(m)))
+    width = (x1 - x0) / slabs or 1.0
+    s_lo = np.clip(((lo[:, 0] - x0) / width).astype(np.int64), 0, slabs - 1)
+    s_hi = np.clip(((hi[:, 0] - x0) / width).astype(np.int64), 0, slabs - 1)
+    span = s_hi - s_lo + 1
+    box = np.repeat(np.arange(m), span)
+    start = np.repeat(np.cumsum(span) - span, span)
+    slab = s_lo[box] + (np.arange(len(box)) - start)
+    # One sorted key per entry: slab first, then the lower y (the y range fits in a slab's stride).
+    stride = 2.0 * (y1 - y0) + 1.0
+    key_lo = slab * stride + (lo[box, 1] - y0)
+    key_hi = slab * stride + (hi[box, 1] - y0)
+    order = np.argsort(key_lo, kind="stable")
+    box, slab, key_lo, key_hi = box[order], slab[order], key_lo[order], key_hi[order]
+    end = np.searchsorted(key_lo, key_hi, side="right")
+    count = end - np.arange(len(box)) - 1
+    tests = int(count.sum())
+    a = np.repeat(np.arange(len(box)), count)
+    b = a + 1 + (np.arange(len(a)) - np.repeat(np.cumsum(count) - count, count))
+    i, j = box[a], box[b]
+    keep = (lo[i, 0] <= hi[j, 0]) & (lo[j, 0] <= hi[i, 0]) & (i != j)
+    # Report each pair in the slab of the left edge of the overlap only.
+    left = np.maximum(lo[i, 0], lo[j, 0])
+    keep &= np.clip(((left - x0) / width).astype(np.int64), 0, slabs - 1) == slab[a]
+    i, j = i[keep], j[keep]
+    pairs = np.stack([np.minimum(i, j), np.maximum(i, j)], axis=1)
+    return pairs, tests
+
+
+def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd test of every point against one closed polygon: (m,) bool."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    x, y = points[:, 0:1], points[:, 1:2]
+    ax, ay = poly[:, 0], poly[:, 1]
+    bx, by = np.roll(ax, -1), np.roll(ay, -1)
+    straddle = (ay > y) != (by > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xint = ax + (y - ay) * (bx - ax) / (by - ay)
+    return np.count_nonzero(straddle & (x < xint), axis=1) % 2 == 1
+
+
+def _segments(polys):
+    """Ends, owner and boxes of the edges of every polygon."""
+    A = np.concatenate(polys)
+    B = np.concatenate([np.roll(P, -1, axis=0) for P in polys])
+    owner = np.repeat(np.arange(len(polys)), [len(P) for P in polys])
+    return A, B, owner, np.minimum(A, B), np.maximum(A, B)
+
+
+def _orient(a, b, p):
+    return (b[:, 0] - a[:, 0]) * (p[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (p[:, 0] - a[:, 0])
+
+
+def segments_cross(polys: list[np.ndarray], related) -> list[tuple[int, int]]:
+    """Pairs of polygons ``(i, j)`` whose boundaries meet, among those for which
+    ``related(i_array, j_array)`` (a vectorised predicate) is true."""
+    if len(polys) < 2:
+        return []
+    A, B, owner, lo, hi = _segments(polys)
+    pairs, _ = box_pairs(lo, hi)
+    if len(pairs) == 0:
+        return []
+    s, t = pairs[:, 0], pairs[:, 1]
+    oi, oj = owner[s], owner[t]
+    keep = (oi != oj) & related(oi, oj)
+    s, t, oi, oj = s[keep], t[keep], oi[keep], oj[keep]
+    if len(s) == 0:
+        return []
+    size = float(np.ptp(np.concatenate([lo, hi]), axis=0).max()) or 1.0
+    tol = _ORIENT_TOL * size * size
+    o = [_orient(A[s], B[s], A[t]), _orient(A[s], B[s], B[t]), _orient(A[t], B[t], A[s]),
+         _orient(A[t], B[t], B[s])]
+    sg = [np.where(np.abs(v) <= tol, 0.0, np.sign(v)) for v in o]
+    hit = (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
+    found = {(int(min(a, b)), int(max(a, b))) for a, b in zip(oi[hit], oj[hit])}
+    return sorted(found)
+
+
+@dataclass(frozen=True)
+class Containment:
+    """Which part lies inside which.
+
+    Attributes
+    ----------
+    parents : (k,) int array
+        The smallest part containing each part's first vertex, or -1.
+    depths : (k,) int array
+        How many parts contain it (0: outer, 1: a hole, 2: an island in a hole).
+    tests : int
+        Point-in-polygon tests done (one per candidate whose box holds the point).
+    """
+
+    parents: np.ndarray
+    depths: np.ndarray
+    tests: int
+
+
+def containment(polys: list[np.ndarray]) -> Containment:
+    """Parents and depths of closed polygons that do not cross each other
+    (the subpaths of one shape), in ``O(k log k)`` plus the real nestings."""
+    k = len(polys)
+    if k == 0:
+        return Containment(np.empty(0, np.int64), np.empty(0, np.int64), 0)
+    probe = np.array([P[0] for P in polys])
+    plo = np.array([P.min(axis=0) for P in polys])
+    phi = np.array([P.max(axis=0) for P in polys])
+    area = np.abs([_area(P) for P in polys])
+    # Boxes 0..k-1 are the polygons, k..2k-1 the probe points (zero-size boxes).
+    pairs, _ = box_pairs(np.concatenate([plo, probe]), np.concatenate([phi, probe]))
+    a, b = pairs[:, 0], pairs[:, 1]
+    sel = (a < k) & (b >= k) & (b - k != a)
+    poly_of, point_of = a[sel], b[sel] - k
+    inside = np.zeros(len(poly_of), dtype=bool)
+    order = np.argsort(poly_of, kind="stable")
+    poly_of, point_of = poly_of[order], point_of[order]
+    cuts = np.flatnonzero(np.diff(poly_of)) + 1
+    for grp in np.split(np.arange(len(poly_of)), cuts):
+        if len(grp):
+            inside[grp] = points_in_polygon(probe[point_of[grp]], polys[poly_of[grp[0]]])
+    poly_of, point_of = poly_of[inside], point_of[inside]
+    depths = np.bincount(point_of, minlength=k).astype(np.int64)
+    parents = np.full(k, -1, dtype=np.int64)
+    best = np.full(k, np.inf)
+    for p, q in zip(poly_of, point_of):  # the real nestings only
+        if area[p] < best[q]:
+            best[q], parents[q] = area[p], p
+    return Containment(parents, depths, int(len(inside)))
+
+
+def _area(P: np.ndarray) -> float:
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def nesting_faults(polys: list[np.ndarray], parents) -> list[tuple[int, int, str]]:
+    """What breaks the nesting ``parents`` in one frame: ``(part, other, why)``.
+
+    ``why`` is "crosses its parent", "leaves its parent", "crosses a sibling"
+    or "lies inside a sibling". Outer parts (parent -1) may overlap each other.
+    """
+    parents = np.asarray(parents, dtype=np.int64)
+    if len(polys) < 2 or np.all(parents < 0):
+        return []
+
+    def related(i, j):
+        return (parents[i] == j) | (parents[j] == i) | ((parents[i] == parents[j]) & (parents[i] >= 0))
+
+    faults = []
+    crossed = set()
+    for i, j in segments_cross(polys, related):
+        if parents[i] == j or parents[j] == i:
+            child, par = (i, j) if parents[i] == j else (j, i)
+            faults.append((child, par, "crosses its parent"))
+        else:
+            faults.append((i, j, "crosses a sibling"))
+        crossed.update([(i, j), (j, i)])
+    for c in np.flatnonzero(parents >= 0):
+        p = int(parents[c])
+        if (c, p) not in crossed and not points_in_polygon(polys[c][:1], polys[p])[0]:
+            faults.append((int(c), p, "leaves its parent"))
+    # Siblings that do not cross but sit one inside the other: only boxes that overlap.
+    lo = np.array([P.min(axis=0) for P in polys])
+    hi = np.array([P.max(axis=0) for P in polys])
+    pairs, _ = box_pairs(lo, hi)
+    for i, j in pairs:
+        i, j = int(i), int(j)
+        if parents[i] < 0 or parents[i] != parents[j] or (i, j) in crossed:
+            continue
+        if points_in_polygon(polys[i][:1], polys[j])[0]:
+            faults.append((i, j, "lies inside a sibling"))
+        elif points_in_polygon(polys[j][:1], polys[i])[0]:
+            faults.append((j, i, "lies inside a sibling"))
+    return faults
+
+
+def nesting_ok_frames(frames: list[np.ndarray], parents) -> np.ndarray:
+    """(T,) bool: whether each frame keeps the nesting; ``frames[p]`` is part p's (T, n_p, 2)."""
+    T = len(frames[0])
+    return np.array([not nesting_faults([F[f] for F in frames], parents) for f in range(T)], dtype=bool)
+
+
+#: Grid per side on which :func:`free_point` looks for a point.
+FREE_GRID = 24
+#: :func:`free_point` keeps at least this fraction of the best room found.
+FREE_ROOM = 0.25
+
+
+def distance_to_boundary(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Smallest distance from each point to the edges of a closed polygon."""
+    A = poly
+    D = np.roll(poly, -1, axis=0) - A
+    dd = np.maximum(np.sum(D * D, axis=1), 1e-300)
+    out = np.empty(len(points))
+    for lo in range(0, len(points), 256):
+        p = points[lo:lo + 256, None, :]
+        u = np.clip(np.sum((p - A) * D, axis=-1) / dd, 0, 1)
+        q = A + u[..., None] * D
+        out[lo:lo + 256] = np.sqrt(np.min(np.sum((p - q) ** 2, axis=-1), axis=1))
+    return out
+
+
+def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -> np.ndarray | None:
+    """A point inside ``region`` and outside every hole, with room around it, near ``want``.
+
+    Among the points of a :data:`FREE_GRID` grid over the region's box that are
+    free, those with at least :data:`FREE_ROOM` of the largest distance to the
+    boundary found; of those, the nearest to ``want``. None when no grid point
+    is free (a region thinner than the grid).
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    >>> free_point(sq, [sq / 2], np.array([2.0, 2.0])).round(2).tolist()
+    [6.04, 1.88]
+    """
+    lo, hi = region.min(axis=0), region.max(axis=0)
+    g = (np.arange(FREE_GRID) + 0.5) / FREE_GRID
+    grid = np.stack(np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])), -1).reshape(-1, 2)
+    free = points_in_polygon(grid, region)
+    for h in holes:
+        free &= ~points_in_polygon(grid, h)
+    if not free.any():
+        return None
+    pts = grid[free]
+    room = distance_to_boundary(pts, region)
+    for h in holes:
+        room = np.minimum(room, distance_to_boundary(pts, h))
+    pts = pts[room >= FREE_ROOM * room.max()]
+    return pts[int(np.argmin(np.sum((pts - want) ** 2, axis=1)))].copy()

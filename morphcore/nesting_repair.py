@@ -1,0 +1,151 @@
+"""Keep the nesting of a compound morph in every frame.
+
+Each part of a compound shape morphs by its own regular homotopy; nothing in
+that ties a hole to its contour. Where a frame breaks the nesting
+(:func:`morphcore.nesting.nesting_faults`: a hole crossing or leaving its
+contour, two holes of one contour crossing), the offending part and its own
+holes are shrunk by one homothety,
+
+    p -> a + sigma (p - a),
+
+about a point ``a`` of the free region of its contour (inside the contour,
+outside the holes already settled: :func:`morphcore.nesting.free_point`),
+with the largest ``sigma`` in (0, 1] that keeps the nesting, found by
+bisection. A homothety keeps every edge-length ratio and every angle, so each
+frame stays exactly as regular as the morph made it (its certificate holds
+unchanged), and frames that keep their nesting are not touched: the inputs at
+t = 0 and t = 1 never change. Parts are settled parents first, so a hole that
+was shrunk carries its islands with it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .nesting import free_point, nesting_faults
+
+__all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
+
+#: The smallest homothety factor tried; a part that needs less is left as it is
+#: and its frame is reported as failing.
+MIN_SIGMA = 1e-3
+#: Bisection steps on sigma (the factor found is within 2^-14 of the largest).
+_STEPS = 14
+
+
+@dataclass
+class NestingResult:
+    """Per frame: ``ok`` (the nesting holds after repair), ``adjusted`` (some part
+    was shrunk to keep it), and for the frames still failing, ``faults[f]``:
+    ``(part, other, why)`` triples."""
+
+    ok: np.ndarray
+    adjusted: np.ndarray
+    faults: dict = field(default_factory=dict)
+
+
+def _order(parents):
+    """Parts, parents before children (breadth first from the outer parts)."""
+    kids = {}
+    for c, p in enumerate(parents):
+        kids.setdefault(int(p), []).append(c)
+    out, queue = [], list(kids.get(-1, []))
+    while queue:
+        c = queue.pop(0)
+        out.append(c)
+        queue.extend(kids.get(c, []))
+    return out, kids
+
+
+def _subtree(c, kids):
+    out, stack = [], [c]
+    while stack:
+        x = stack.pop()
+        out.append(x)
+        stack.extend(kids.get(x, []))
+    return out
+
+
+def _settle_frame(polys, parents, order, kids) -> bool:
+    """Shrink the parts of one frame (in place) until the nesting holds; True if any moved."""
+    moved = False
+    settled: dict[int, list[int]] = {}
+    for c in order:
+        p = int(parents[c])
+        if p < 0:
+            continue
+        sibs = settled.setdefault(p, [])
+
+        def fine(P, sibs=sibs, p=p):
+            local = [polys[p], P] + [polys[s] for s in sibs]
+            return not nesting_faults(local, [-1] + [0] * (1 + len(sibs)))
+
+        if fine(polys[c]):
+            sibs.append(c)
+            continue
+        a = free_point(polys[p], [polys[s] for s in sibs], polys[c].mean(axis=0))
+        if a is None:
+            sibs.append(c)
+            continue
+        lo, hi = 0.0, 1.0
+        for _ in range(_STEPS):
+            mid = 0.5 * (lo + hi)
+            if fine(a + mid * (polys[c] - a)):
+                lo = mid
+            else:
+                hi = mid
+        if lo >= MIN_SIGMA:
+            for x in _subtree(c, kids):
+                polys[x] = a + lo * (polys[x] - a)
+            moved = True
+        sibs.append(c)
+    return moved
+
+
+def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:
+    """Repair and check the nesting of every frame of a compound morph.
+
+    Parameters
+    ----------
+    frames : list of (T, n_p, 2) arrays
+        Part p's frames; changed in place where a frame breaks the nesting.
+    parents : sequence of int
+        Part index of each part's contour, -1 for an outer part.
+
+    Returns
+    -------
+    NestingResult
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    >>> outer = np.stack([sq, sq])
+    >>> hole = np.stack([sq / 5 + 4, sq / 5 + 9])   # frame 1: the hole pokes out
+    >>> res = keep_nested([outer, hole], [-1, 0])
+    >>> res.ok.tolist(), res.adjusted.tolist()
+    ([True, True], [False, True])
+    >>> bool(hole[1].max() < 10)
+    True
+    """
+    parents = np.asarray(parents, dtype=np.int64)
+    T = len(frames[0]) if frames else 0
+    ok = np.ones(T, dtype=bool)
+    adjusted = np.zeros(T, dtype=bool)
+    result = NestingResult(ok, adjusted)
+    if len(frames) < 2 or np.all(parents < 0):
+        return result
+    order, kids = _order(parents)
+    for f in range(T):
+        polys = [F[f] for F in frames]
+        if not nesting_faults(polys, parents):
+            continue
+        adjusted[f] = _settle_frame(polys, parents, order, kids)
+        for F, P in zip(frames, polys):
+            F[f] = P
+        left = nesting_faults(polys, parents)
+        if left:
+            ok[f] = False
+            result.faults[f] = left
+    return result
