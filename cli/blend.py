@@ -16,9 +16,13 @@ import numpy as np
 
 from morphcore.errors import InputError, RegmorphError
 
-from .common import read_input
+from .common import SAMPLES, UsageProblem, quiet_option, read_input
 
-__all__ = ["blend", "parse_weights", "parse_grid", "run_blend"]
+__all__ = ["blend", "parse_weights", "parse_grid", "run_blend", "MAX_GRID_SIDE"]
+
+#: Most rows (and most columns) of ``--grid``; the cells x vertices of a grid
+#: also count against the frame-vertex limit (morphcore.morph.MAX_FRAME_VERTICES).
+MAX_GRID_SIDE = 50
 
 
 def parse_weights(text: str | None, m: int):
@@ -45,7 +49,11 @@ def parse_grid(text: str | None):
     if not m or int(m.group(1)) < 2 or int(m.group(2)) < 2:
         raise click.BadParameter(f"{text!r} should be ROWSxCOLS with at least 2 of each, e.g. 4x4",
                                  param_hint="'--grid'")
-    return int(m.group(1)), int(m.group(2))
+    rows, cols = int(m.group(1)), int(m.group(2))  # digits only: no sign, no NaN
+    if max(rows, cols) > MAX_GRID_SIDE:
+        raise UsageProblem(f"a {rows}x{cols} grid is above the limit of {MAX_GRID_SIDE} rows and "
+                           f"{MAX_GRID_SIDE} columns", source="--grid")
+    return rows, cols
 
 
 def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence="arclength",
@@ -72,11 +80,18 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
     elif weights is not None:
         try:
             W = check_weights(weights, m)
-        except RegmorphError as exc:
-            raise exc.with_source("--weights")
+        except RegmorphError as exc:  # a usage mistake: no input file could fix it
+            raise UsageProblem(exc.message, source="--weights") from None
     else:
         W = np.full((1, m), 1.0 / m)
     groups = sample_shapes(shapes, samples=samples, correspondence=correspondence, align=align)
+    from morphcore.morph import MAX_FRAME_VERTICES
+
+    from .common import check_vertex_limit
+
+    # Every blend (grid cell) holds a whole shape: count them before blending.
+    check_vertex_limit(len(W), sum(len(g.polygons[0]) for g in groups), MAX_FRAME_VERTICES, names[0],
+                       " (blends x vertices)")
     notes = [f"{names[0]}: {msg}" for g in groups for msg in g.notes]
     results = []
     for gi, g in enumerate(groups):
@@ -128,7 +143,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
 @click.option("--grid", metavar="RxC", default=None,
               help="With exactly four inputs (top-left, top-right, bottom-left, bottom-right): "
                    "the bilinear grid of blends, R rows by C columns.")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Uniform samples per curve (corners of every curve are always added).")
 @click.option("--correspondence", type=click.Choice(["arclength", "nodes"]), default="arclength",
               show_default=True, help="Equal arc length, or segment by segment.")
@@ -139,7 +154,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
               help="Blend only subpath K (0-based) of each shape.")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (weights, certificates); - for stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No notes on stderr.")
+@quiet_option
 def blend(inputs, output, weights, grid, samples, correspondence, align, select, subpath, report, quiet):
     """Blend two or more closed shapes; every blended shape is regular.
 
@@ -161,7 +176,7 @@ def blend(inputs, output, weights, grid, samples, correspondence, align, select,
         raise click.UsageError(f"--grid needs exactly four inputs (the corners), not {len(inputs)}")
     w = parse_weights(weights, len(inputs))
     if output != "-" and not output.lower().endswith(".svg"):
-        raise InputError("the output should be an .svg file or -", source=output)
+        raise UsageProblem("the output should be an .svg file or -", source=output)
     sources = [read_input(p) for p in inputs]
     svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples,
                                  correspondence=correspondence, align=align, select=select, subpath=subpath)

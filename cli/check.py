@@ -15,7 +15,7 @@ import json
 
 import click
 
-from .common import read_input
+from .common import quiet_option, read_input, require_stdout
 from .methods import allow_flips_option, input_options
 
 __all__ = ["check", "verdicts"]
@@ -62,7 +62,9 @@ def _other_aligns(src, tgt, options, index, current):
 @input_options
 @allow_flips_option
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
-def check(source, target, samples, correspondence, align, select, subpath, unpaired, allow_flips, as_json):
+@quiet_option
+def check(source, target, samples, correspondence, align, select, subpath, unpaired, allow_flips, as_json,
+          quiet):
     """Say whether SOURCE can be morphed into TARGET with these options, and why.
 
     Exit status 0 when `regmorph morph` with the same options would succeed, 1
@@ -79,6 +81,7 @@ def check(source, target, samples, correspondence, align, select, subpath, unpai
 
     if source == "-" and target == "-":
         raise click.UsageError("only one of SOURCE and TARGET can be - (standard input)")
+    require_stdout()
     src, tgt = read_input(source), read_input(target)
     options = dict(samples=samples, correspondence=correspondence, align=align, select=select,
                    subpath=subpath, unpaired=unpaired)
@@ -96,7 +99,7 @@ def check(source, target, samples, correspondence, align, select, subpath, unpai
                                "morph_would_succeed": ok, "notes": inputs.notes, "pairs": records},
                               indent=2))
     else:
-        for note in inputs.notes:
+        for note in [] if quiet else inputs.notes:
             click.echo(f"Note: {note}", err=True)
         for (pair, v), rec in zip(results, records):
             head = f"{pair.label}: " if len(results) > 1 else ""

@@ -2,12 +2,123 @@
 
 from __future__ import annotations
 
+import math
 import os
+import re
 import sys
+
+import click
 
 from morphcore.errors import InputError, LimitError
 
-__all__ = ["read_input", "check_vertex_limit"]
+__all__ = ["read_input", "read_stdin", "check_vertex_limit", "UsageProblem", "FiniteFloatRange",
+           "quiet_option", "check_frame_pattern", "MAX_PATTERN_WIDTH", "LimitedInt", "SAMPLES",
+           "require_raster_usage", "require_stdout"]
+
+
+class UsageProblem(click.ClickException):
+    """The command line alone is wrong: ``Error: OPTION: message`` on stderr, exit status 2.
+
+    The rule (README, "Exit codes"): a mistake that no input file could fix
+    (an option's value outside its range or above its limit, options that
+    conflict, an output name of the wrong kind, outputs that collide with each
+    other or with an input, raster output without the raster extra) exits 2;
+    what is learned from reading the inputs or from the work exits 1.
+    """
+
+    exit_code = 2
+
+    def __init__(self, message: str, source: str | None = None) -> None:
+        super().__init__(" ".join((f"{source}: {message}" if source else message).split()))
+
+
+class FiniteFloatRange(click.FloatRange):
+    """A :class:`click.FloatRange` that refuses NaN and infinities (exit 2)."""
+
+    name = "finite float range"
+
+    def convert(self, value, param, ctx):
+        rv = click.FloatRange.convert(self, value, param, ctx)
+        if not math.isfinite(rv):
+            self.fail(f"{value!r} is not a finite number", param, ctx)
+        return rv
+
+
+class LimitedInt(click.IntRange):
+    """An integer of at least ``min`` and at most a stated limit (above it: exit 2, with the limit).
+
+    ``limit`` is an int or ``"module:NAME"`` of the constant that states it,
+    imported only when the option is given (so that ``--help`` stays light).
+    """
+
+    name = "limited integer"
+
+    def __init__(self, min: int, limit: int | str, what: str) -> None:
+        super().__init__(min, None)
+        self.limit, self.what = limit, what
+
+    def convert(self, value, param, ctx):
+        rv = click.IntRange.convert(self, value, param, ctx)
+        limit = self.limit
+        if isinstance(limit, str):
+            import importlib
+
+            module, name = limit.split(":")
+            limit = getattr(importlib.import_module(module), name)
+        if rv > limit:
+            raise UsageProblem(f"{rv} {self.what} is above the limit of {limit}",
+                               source=param.opts[-1] if param is not None and param.opts else None)
+        return rv
+
+
+#: ``--samples``: at least 3, at most io_svg.sample.MAX_SAMPLES.
+SAMPLES = LimitedInt(3, "io_svg.sample:MAX_SAMPLES", "samples")
+
+
+def require_raster_usage(output: str):
+    """The raster modules, or exit 2 naming the extra: raster output without it is a usage mistake."""
+    from io_svg.raster import require_raster
+
+    try:
+        return require_raster(source=output)
+    except InputError as exc:
+        raise UsageProblem(exc.message, source=output) from None
+
+
+def require_stdout() -> None:
+    """For commands whose result is standard output: a closed one (``>&-``) is an error, exit 1."""
+    if sys.stdout is None:
+        raise InputError("standard output is closed; this command prints its result there", source="-")
+
+
+def quiet_option(f):
+    """``-q/--quiet``: no notes or progress on stderr (errors still go there)."""
+    return click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")(f)
+
+
+#: Widest field a frame pattern may ask for (``%.999999999d`` would allocate gigabytes).
+MAX_PATTERN_WIDTH = 32
+_PATTERN_FIELD = re.compile(r"%(?P<flags>[-+ 0#]*)(?P<width>\d*)(?:\.(?P<prec>\d*))?(?P<conv>[diouxX])")
+
+
+def check_frame_pattern(pattern: str) -> None:
+    """Refuse a printf frame pattern that is not one integer field of sensible width (exit 2).
+
+    Only ``%d``-style fields (``d i u o x X``, with flags, a width and a
+    precision up to :data:`MAX_PATTERN_WIDTH`) and ``%%`` are allowed, so
+    neither ``%c`` (a NUL byte in a file name) nor ``%.999999999d`` gets to
+    Python's ``%`` operator.
+    """
+    fields = 0
+    rest = pattern.replace("%%", "")
+    for m in _PATTERN_FIELD.finditer(rest):
+        fields += 1
+        for part in ("width", "prec"):
+            if m.group(part) and int(m.group(part)) > MAX_PATTERN_WIDTH:
+                raise UsageProblem(f"the frame pattern's field {m.group(0)!r} is wider than "
+                                   f"{MAX_PATTERN_WIDTH} digits; use %04d", source=pattern)
+    if fields != 1 or _PATTERN_FIELD.sub("", rest).count("%"):
+        raise UsageProblem("a frame pattern needs exactly one integer field such as %04d", source=pattern)
 
 
 #: Inputs up to this size are checked for XML safety as soon as they are read,
@@ -24,7 +135,7 @@ def read_input(path: str):
     (and parses them again into its own tree; the parse is cheap at this size).
     """
     if path == "-":
-        data = sys.stdin.buffer.read()
+        data = read_stdin()
         _early_check(data, "<stdin>")
         return ("<stdin>", data)
     if not os.path.exists(path):
@@ -38,6 +149,34 @@ def read_input(path: str):
         _early_check(data, path)
         return (path, data)  # the reader takes the bytes read here: one read per file
     return path
+
+
+def read_stdin() -> bytes:
+    """Standard input's bytes, at most the file limit + 1 (so that a larger input is refused).
+
+    ``regmorph morph - b.svg < /dev/zero`` stops after 20 MB with the file-size
+    limit instead of growing without bound; a closed standard input (``<&-``)
+    is an input error, not a traceback.
+    """
+    from io_svg.xmlsafe import MAX_FILE_BYTES, check_size
+
+    stream = getattr(sys.stdin, "buffer", None)
+    if stream is None:
+        raise InputError("standard input is closed; give a file name instead of -", source="<stdin>")
+    chunks, size = [], 0
+    try:
+        while size <= MAX_FILE_BYTES:
+            chunk = stream.read(min(1 << 20, MAX_FILE_BYTES + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except (OSError, ValueError) as err:  # EBADF, or a closed file object
+        raise InputError(f"cannot read standard input ({getattr(err, 'strerror', None) or err}); "
+                         f"give a file name instead of -", source="<stdin>") from None
+    data = b"".join(chunks)
+    check_size(data, "<stdin>")
+    return data
 
 
 def _early_check(data: bytes, name: str) -> None:

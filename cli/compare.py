@@ -14,7 +14,7 @@ import numpy as np
 
 from morphcore.baselines import METHODS
 
-from .common import read_input
+from .common import LimitedInt, check_vertex_limit, quiet_option, read_input, require_stdout
 from .methods import allow_flips_option, input_options
 
 __all__ = ["compare", "format_table"]
@@ -53,7 +53,7 @@ def format_table(rows) -> str:
 @click.argument("target", type=click.Path(allow_dash=True))
 @click.option("-o", "--output", "output", metavar="FILMSTRIP", default=None,
               help="Also draw the methods as rows of one filmstrip (.svg, or .png with the raster extra).")
-@click.option("--frames", type=click.IntRange(2, MAX_FRAMES), default=DEFAULT_FRAMES, show_default=True,
+@click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=DEFAULT_FRAMES, show_default=True,
               help="Frames compared per method, source and target included.")
 @click.option("--filmstrip-frames", type=click.IntRange(2, 100), default=7, show_default=True,
               help="Frames drawn per row of the filmstrip.")
@@ -62,8 +62,9 @@ def format_table(rows) -> str:
 @input_options
 @allow_flips_option
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of the table.")
+@quiet_option
 def compare(source, target, output, frames, filmstrip_frames, methods, samples, correspondence, align,
-            select, subpath, unpaired, allow_flips, as_json):
+            select, subpath, unpaired, allow_flips, as_json, quiet):
     """Compare regmorph with the angle-length method (Sederberg et al. 1993), the same
     with uniform weights, and straight-line interpolation, on the same
     correspondence and frames.
@@ -99,10 +100,16 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
         from .outputs import check_filmstrip_path
 
         check_filmstrip_path(output)
+    require_stdout()
     src, tgt = read_input(source), read_input(target)
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
-    if not as_json:
+    from morphcore.morph import MAX_FRAME_VERTICES
+
+    # Every method keeps all its frames: count them all before any is computed.
+    check_vertex_limit(frames * len(names), sum(len(p.P0) for p in inputs.pairs), MAX_FRAME_VERTICES,
+                       inputs.source_name, f" ({len(names)} methods x {frames} frames)")
+    if not as_json and not quiet:
         for note in inputs.notes:
             click.echo(f"Note: {note}", err=True)
     times = np.linspace(0.0, 1.0, frames)
@@ -121,7 +128,7 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
                                "methods": [r.to_dict() for r in rows]}, indent=2))
     else:
         click.echo(format_table(rows))
-        if output is not None:
+        if output is not None and not quiet:
             click.echo(f"Wrote {output}", err=True)
 
 

@@ -3,12 +3,18 @@
 Subcommands live in their own modules and are imported only when invoked, so
 ``regmorph --help`` and each command pay only for what they use.
 Every :class:`morphcore.RegmorphError` becomes ``Error: FILE: message`` on
-stderr with exit status 1; usage mistakes exit 2 (click's own handling).
+stderr with exit status 1; usage mistakes exit 2 (click's own handling, and
+:class:`cli.common.UsageProblem`). Ctrl-C exits 130; SIGTERM, SIGHUP and
+SIGQUIT exit 128 + the signal's number (143, 129, 131) after the same
+clean-up: temporary files are removed and existing outputs are left as they
+were (``io_svg.atomic``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+import signal
 
 import click
 
@@ -40,11 +46,48 @@ class LazyGroup(click.Group):
     def invoke(self, ctx):
         from morphcore.errors import RegmorphError
 
+        previous = _terminate_cleanly()
         try:
             return super().invoke(ctx)
         except RegmorphError as exc:
             # One line: the file, what is wrong and what to do.
             raise click.ClickException(" ".join(str(exc).split())) from None
+        except KeyboardInterrupt:
+            click.echo("Error: interrupted (SIGINT); existing outputs were left as they were", err=True)
+            raise SystemExit(128 + signal.SIGINT) from None
+        except Terminated as exc:
+            click.echo(f"Error: interrupted ({signal.Signals(exc.signum).name}); existing outputs were left "
+                       f"as they were", err=True)
+            raise SystemExit(128 + exc.signum) from None
+        finally:
+            for sig, handler in previous.items():
+                with contextlib.suppress(ValueError, OSError, TypeError):
+                    signal.signal(sig, handler)
+
+
+class Terminated(BaseException):
+    """SIGTERM, SIGHUP or SIGQUIT arrived: unwinds like Ctrl-C so that clean-up runs."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+#: Signals that end a run like Ctrl-C does (clean-up first), exit 128 + number.
+TERMINATING = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP", "SIGQUIT") if hasattr(signal, name))
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated(signum)
+
+
+def _terminate_cleanly() -> dict:
+    """Turn the terminating signals into :class:`Terminated` (main thread only); the old handlers."""
+    previous = {}
+    for sig in TERMINATING:
+        with contextlib.suppress(ValueError, OSError):  # not the main thread: leave them be
+            previous[sig] = signal.signal(sig, _raise_terminated)
+    return previous
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

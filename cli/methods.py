@@ -12,6 +12,8 @@ import numpy as np
 
 from morphcore.baselines import METHODS
 
+from .common import SAMPLES
+
 __all__ = ["method_option", "allow_flips_option", "input_options", "run_method", "morph_with", "flip_notes",
            "extra_notes"]
 
@@ -36,7 +38,7 @@ def allow_flips_option(f):
 def input_options(f):
     """The input options ``morph`` has, for commands that must see what ``morph`` sees."""
     opts = [
-        click.option("--samples", type=click.IntRange(3, None), default=None,
+        click.option("--samples", type=SAMPLES, default=None,
                      help="Uniform samples per curve (corners of both curves are always added)."),
         click.option("--correspondence", type=click.Choice(["arclength", "nodes", "anchors"]),
                      default="arclength", show_default=True,

@@ -10,7 +10,8 @@ import numpy as np
 
 from morphcore.errors import LimitError, RegmorphError
 
-from .common import check_vertex_limit, read_input
+from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_vertex_limit, quiet_option,
+                     read_input)
 from .methods import allow_flips_option, extra_notes, method_option
 from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
 from .report import build_report
@@ -27,11 +28,11 @@ MAX_FRAMES = 100_000
 @click.option("-o", "--output", "output", required=True, metavar="OUT",
               help="Output: an .svg file (animated), a frame pattern like "
                    "'frames/frame_%04d.svg', or - for standard output.")
-@click.option("--frames", type=click.IntRange(2, None), default=60, show_default=True,
+@click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=60, show_default=True,
               help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Uniform samples per curve (corners of both curves are always added).")
-@click.option("--duration", type=click.FloatRange(0, None, min_open=True), default=2.0,
+@click.option("--duration", type=FiniteFloatRange(0, None, min_open=True), default=2.0,
               show_default=True, help="Animation length in seconds.")
 @click.option("--solver", type=click.Choice(["newton", "ecos"]), default="newton",
               show_default=True, help="Closing solver: the dedicated Newton method or cvxpy + ECOS.")
@@ -49,7 +50,7 @@ MAX_FRAMES = 100_000
               help="Subpaths without a partner: refuse, or shrink to / grow from a point.")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")
+@quiet_option
 @click.option("--diagonal", "diagonal", multiple=True, metavar="A:B",
               help="Join anchors A and B by a diagonal (repeatable); the faces morph as a network (8.1).")
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
@@ -78,16 +79,14 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
-    if frames > MAX_FRAMES:
-        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
     clock = {"start": time.perf_counter()}
     src = read_input(source)  # small files are checked for XML safety here, before the heavy imports
     tgt = read_input(target)
     from io_svg.inputs import prepare_inputs
     from io_svg.sample import MAX_SAMPLES
 
-    if samples is not None and samples > MAX_SAMPLES:
-        raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
+    if samples is not None and samples > MAX_SAMPLES:  # pragma: no cover - the option's type refuses it
+        raise UsageProblem(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
     from io_svg.inputs import read_input_shape
 
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
@@ -111,6 +110,10 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     from .stream import stream_morph, streamable
 
     check_job_limit(inputs, frames)
+    if animation["filmstrip"]:  # its frames are held in memory too: count them before morphing
+        from morphcore.morph import MAX_FRAME_VERTICES
+
+        _check_vertices(inputs, animation["filmstrip_frames"], MAX_FRAME_VERTICES, " for the filmstrip")
     bar = Progress(enabled=not quiet)
     if streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):

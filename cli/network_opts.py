@@ -19,6 +19,8 @@ import numpy as np
 
 from morphcore.errors import InputError, RegmorphError
 
+from .common import UsageProblem
+
 __all__ = ["extended_morph", "run_network", "run_bspline", "DIAGONAL_COLOUR"]
 
 #: Stroke colour of drawn diagonals.
@@ -302,12 +304,12 @@ def _finish(output, layers, times, box, duration, report, data, clock, notes, qu
 
             names = frame_names(output, len(times))
             if not all(name.lower().endswith(".svg") for name in names[:1]):
-                raise InputError("with --diagonal or --bspline, frames are written as .svg files", source=output)
+                raise UsageProblem("with --diagonal or --bspline, frames are written as .svg files", source=output)
             for f, name in enumerate(names):
                 group.write(name, static_layers_svg(layers, f, box, precision=precision))
         else:
             if output != "-" and not output.lower().endswith(".svg"):
-                raise InputError("the output should be an .svg file, a frame pattern such as "
+                raise UsageProblem("the output should be an .svg file, a frame pattern such as "
                                  "'frames/f_%04d.svg', or - (GIF and PNG output are not available with "
                                  "--diagonal or --bspline)", source=output)
             key_times = np.asarray(times, dtype=np.float64)

@@ -26,6 +26,7 @@ trip as extra files, without repeating the two end frames).
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 
@@ -33,7 +34,9 @@ import click
 import numpy as np
 
 from io_svg.easing import EASINGS
-from morphcore.errors import InputError, LimitError
+from morphcore.errors import InputError
+
+from .common import FiniteFloatRange, UsageProblem, check_frame_pattern, require_raster_usage
 
 __all__ = [
     "DEFAULT_FRAMES",
@@ -58,7 +61,7 @@ LOOPS = ("once", "repeat", "pingpong")
 def animation_options(f):
     """The animation options of ``morph`` (and any command that writes animations)."""
     options = [
-        click.option("--fps", type=click.FloatRange(0, 1000, min_open=True), default=None,
+        click.option("--fps", type=FiniteFloatRange(0, 1000, min_open=True), default=None,
                      help="Frames per second; replaces --frames or --duration "
                           "(frames = duration x fps + 1)."),
         click.option("--easing", type=click.Choice(EASINGS), default="linear", show_default=True,
@@ -123,14 +126,14 @@ def output_kind(output: str) -> str:
             return "frames"
         if lower.endswith(".png"):
             return "png"
-        raise InputError("a frame pattern should end in .svg or .png, such as 'frames/f_%04d.svg'",
-                         source=output)
+        raise UsageProblem("a frame pattern should end in .svg or .png, such as 'frames/f_%04d.svg'",
+                           source=output)
     if output == "-" or lower.endswith(".svg"):
         return "svg"
     if lower.endswith(".gif"):
         return "gif"
-    raise InputError("the output should be an .svg or .gif file, a frame pattern such as "
-                     "'frames/f_%04d.svg' or 'frames/f_%04d.png', or -", source=output)
+    raise UsageProblem("the output should be an .svg or .gif file, a frame pattern such as "
+                       "'frames/f_%04d.svg' or 'frames/f_%04d.png', or -", source=output)
 
 
 def resolve_animation(ctx: click.Context, output: str, frames: int, duration: float, options: dict,
@@ -150,12 +153,16 @@ def resolve_animation(ctx: click.Context, output: str, frames: int, duration: fl
     precision, raster_width = options.get("precision"), options.get("raster_width")
     frames_given, duration_given = given("frames"), given("duration")
     from io_svg.easing import sequence_times
-    from io_svg.raster import DEFAULT_WIDTH, require_raster
+    from io_svg.raster import DEFAULT_WIDTH
     from io_svg.write import DEFAULT_PRECISION
 
     kind = output_kind(output)
     if kind in ("gif", "png"):
-        require_raster(source=output)  # fail before any work
+        require_raster_usage(output)  # fail before any work
+    if kind in ("frames", "png"):
+        check_frame_pattern(output)
+    if frames > max_frames:  # before anything the size of --frames is allocated
+        raise UsageProblem(f"{frames} frames is above the limit of {max_frames}", source="--frames")
     if fps is not None:
         if frames_given and duration_given:
             raise click.UsageError("give at most two of --frames, --duration and --fps "
@@ -163,10 +170,13 @@ def resolve_animation(ctx: click.Context, output: str, frames: int, duration: fl
         if frames_given:
             duration = (frames - 1) / fps
         else:
-            frames = max(2, int(round(duration * fps)) + 1)
-            if frames > max_frames:
-                raise LimitError(f"--duration {duration:g} at --fps {fps:g} is {frames} frames, "
-                                 f"above the limit of {max_frames}", source="--fps")
+            count = duration * fps  # finite numbers, but 1e308 x 1000 overflows to inf
+            if not count + 1 <= max_frames:
+                shown = f"{int(round(count)) + 1}" if count < 1e18 else f"{count:.3g}" if count < math.inf \
+                    else "more than 1e+308"
+                raise UsageProblem(f"--duration {duration:g} at --fps {fps:g} is {shown} frames, "
+                                   f"above the limit of {max_frames}", source="--fps")
+            frames = max(2, int(round(count)) + 1)
     else:
         fps = (frames - 1) / duration
     if kind == "svg":
@@ -224,13 +234,14 @@ def animated_document(shapes, anim: Animation) -> str:
 
 def frame_names(pattern: str, count: int) -> list[str]:
     """The file names a printf frame pattern gives ``count`` frames, checked distinct."""
+    check_frame_pattern(pattern)
     try:
         names = [pattern % i for i in range(count)]
     except (TypeError, ValueError):
-        raise InputError("a frame pattern needs exactly one integer field such as %04d",
-                         source=pattern) from None
+        raise UsageProblem("a frame pattern needs exactly one integer field such as %04d",
+                           source=pattern) from None
     if len(set(names)) != len(names):
-        raise InputError("the frame pattern gives every frame the same name; use %04d", source=pattern)
+        raise UsageProblem("the frame pattern gives every frame the same name; use %04d", source=pattern)
     return names
 
 
@@ -316,12 +327,13 @@ def write_filmstrip(path: str, rows, s, times, *, precision=None, width=None, fl
     svg = filmstrip_svg(rows, s, times, columns=None, flags=flags,
                         precision=DEFAULT_PRECISION if precision is None else precision)
     if lower.endswith(".png"):
-        from io_svg.raster import png_bytes
+        from io_svg.raster import fitted_width, png_bytes
 
         import re
 
         natural = float(re.search(r'width="([0-9.]+)"', svg).group(1))
-        atomic_write(path, png_bytes(svg, width=width or int(round(2 * natural)), source=path))
+        width = width or fitted_width(svg, int(round(2 * natural)))  # cairo draws at most 32767 a side
+        atomic_write(path, png_bytes(svg, width=width, source=path))
     else:
         atomic_write(path, svg)
 
@@ -339,11 +351,9 @@ def check_filmstrip_path(path: str | None) -> None:
         return
     lower = path.lower()
     if not (lower.endswith(".svg") or lower.endswith(".png")):
-        raise InputError("the filmstrip should be an .svg or .png file", source=path)
+        raise UsageProblem("the filmstrip should be an .svg or .png file", source=path)
     if lower.endswith(".png"):
-        from io_svg.raster import require_raster
-
-        require_raster(source=path)
+        require_raster_usage(path)
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise InputError(f"the output folder {folder} does not exist; create it first", source=path)

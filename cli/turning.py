@@ -12,7 +12,7 @@ import json
 import click
 import numpy as np
 
-from .common import read_input
+from .common import SAMPLES, quiet_option, read_input, require_stdout
 
 __all__ = ["turning", "describe_subpath", "orientation"]
 
@@ -46,10 +46,11 @@ def describe_subpath(path, samples: int | None = None) -> dict:
 @click.command("turning")
 @click.argument("files", nargs=-1, required=True, type=click.Path(allow_dash=True))
 @click.option("--select", metavar="ID", default=None, help="Read the element with this id.")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Uniform samples per curve used to count the turning (corners are always added).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
-def turning(files, select, samples, as_json):
+@quiet_option
+def turning(files, select, samples, as_json, quiet):
     """Print the turning number of each shape (and each subpath of a compound shape),
     its orientation and whether it is regular.
 
@@ -68,6 +69,7 @@ def turning(files, select, samples, as_json):
 
     if list(files).count("-") > 1:
         raise click.UsageError("standard input (-) can be read only once")
+    require_stdout()
     out = []
     for f in files:
         src = read_input(f)

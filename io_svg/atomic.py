@@ -21,6 +21,7 @@ filmstrip) lands every file together or none, while each writer keeps using
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import secrets
 import signal
@@ -82,11 +83,46 @@ def atomic_write(path: str, data: str | bytes) -> None:
     raw = data.encode("utf-8") if isinstance(data, str) else data
     if path == "-":
         with _stdout_errors():
-            sys.stdout.buffer.write(raw)
-            sys.stdout.flush()
+            write_stdout(raw)
         return
     with AtomicGroup() as group:
         group.write(path, raw)
+
+
+def write_stdout(raw: bytes) -> None:
+    """Write all of ``raw`` to standard output, or raise OSError.
+
+    Goes to the file descriptor itself, checking every count: a pipe whose
+    reader stops early (``| head -c 10``) can take part of a large write and
+    then close, and the buffered writer would report nothing. A closed
+    standard output (``>&-``) is an error too.
+    """
+    if sys.stdout is None:
+        raise OSError(errno.EBADF, "standard output is closed")
+    sys.stdout.flush()
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (a test runner's buffer)
+        sys.stdout.buffer.write(raw)
+        sys.stdout.flush()
+        return
+    view = memoryview(raw)
+    while view:
+        n = os.write(fd, view[:1 << 20])
+        if n <= 0:
+            raise OSError(errno.EIO, "short write")
+        view = view[n:]
+
+
+class _Stdout:
+    """A binary file object on standard output whose writes are all-or-error (:func:`write_stdout`)."""
+
+    def write(self, data) -> int:
+        write_stdout(bytes(data))
+        return len(data)
+
+    def flush(self) -> None:
+        pass
 
 
 @contextlib.contextmanager
@@ -115,8 +151,7 @@ def atomic_open(path: str):
     """
     if path == "-":
         with _stdout_errors():
-            yield sys.stdout.buffer
-            sys.stdout.flush()
+            yield _Stdout()
         return
     with AtomicGroup() as group, group.open(path) as fh:
         yield fh

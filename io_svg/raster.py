@@ -28,6 +28,8 @@ LOOP_MODES = ("once", "repeat", "pingpong")
 DEFAULT_WIDTH = 480
 #: Largest raster image accepted (pixels per frame).
 MAX_PIXELS = 16_000_000
+#: Longest side cairo can draw (pixels).
+MAX_SIDE = 32_767
 
 
 def require_raster(source: str | None = None):
@@ -43,8 +45,8 @@ def require_raster(source: str | None = None):
     return cairosvg, Image
 
 
-def _size(svg: str, width: int) -> tuple[int, int]:
-    """Pixel size for ``svg`` at ``width`` pixels, keeping its viewBox aspect ratio."""
+def _aspect(svg: str) -> float:
+    """Height / width of ``svg``'s viewBox (1 when it has none)."""
     import re
 
     m = re.search(r'viewBox="([^"]+)"', svg)
@@ -53,7 +55,22 @@ def _size(svg: str, width: int) -> tuple[int, int]:
         vals = [float(v) for v in m.group(1).replace(",", " ").split()]
         if len(vals) == 4 and vals[2] > 0 and vals[3] > 0:
             w, h = vals[2], vals[3]
-    height = max(1, int(round(width * h / w)))
+    return h / w
+
+
+def fitted_width(svg: str, width: int) -> int:
+    """``width``, or less so that the image fits :data:`MAX_SIDE` and :data:`MAX_PIXELS` (a filmstrip's PNG)."""
+    a = _aspect(svg)
+    limit = min(MAX_SIDE, MAX_SIDE / a, (MAX_PIXELS / a) ** 0.5)
+    return max(1, min(int(width), int(limit)))
+
+
+def _size(svg: str, width: int) -> tuple[int, int]:
+    """Pixel size for ``svg`` at ``width`` pixels, keeping its viewBox aspect ratio."""
+    height = max(1, int(round(width * _aspect(svg))))
+    if max(width, height) > MAX_SIDE:
+        raise InputError(f"a raster frame of {width} x {height} pixels is too large "
+                         f"(the limit is {MAX_SIDE} pixels a side); use a smaller --width")
     if width * height > MAX_PIXELS:
         raise InputError(f"a raster frame of {width} x {height} pixels is too large "
                          f"(the limit is {MAX_PIXELS} pixels); use a smaller --width")

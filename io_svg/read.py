@@ -213,7 +213,7 @@ def _merge_style(parent: dict[str, str], elem) -> dict[str, str]:
             continue
         if key == "opacity":
             try:
-                op = min(max(float(value), 0.0), 1.0)
+                op = min(max(_finite_number(key, float(value)), 0.0), 1.0)
             except ValueError:
                 continue
             merged["opacity"] = repr(float(merged.get("opacity", "1")) * op)
@@ -222,11 +222,19 @@ def _merge_style(parent: dict[str, str], elem) -> dict[str, str]:
     return merged
 
 
+def _finite_number(key: str, value: float) -> float:
+    """``value``, or an InputError when a style number is NaN or infinite (``1e999``)."""
+    if not math.isfinite(value):
+        raise InputError(f"{key}=\"{value:g}\" is not a finite number; fix or remove it")
+    return value
+
+
 def _to_style(props: dict[str, str]) -> Style:
     try:
         sw = float(_LENGTH.match(props.get("stroke-width", "1")).group(1))  # type: ignore[union-attr]
     except (AttributeError, ValueError):
         sw = 1.0
+    _finite_number("stroke-width", sw)
     rule = props.get("fill-rule", "nonzero")
     return Style(
         fill=props.get("fill", "black"),

@@ -7,6 +7,11 @@ quadratic blow-up bombs, external entities such as
 parser meets the declaration: nothing is expanded, fetched or read. A plain
 ``<!DOCTYPE svg PUBLIC ...>`` line without entity declarations, common in files
 exported by drawing programs, is accepted; its DTD is never fetched.
+
+An internal DTD subset (``<!DOCTYPE svg [ ... ]>``) is refused outright, before
+any of its declarations is read: besides entities it can declare attribute
+defaults (``<!ATTLIST g a CDATA "...256 KB...">``) that expat copies into every
+matching element, a blow-up defusedxml does not forbid.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ import os
 import xml.etree.ElementTree as ET
 
 from defusedxml import DefusedXmlException
-from defusedxml.ElementTree import iterparse
+from defusedxml.ElementTree import DefusedXMLParser, iterparse
 
 from morphcore.errors import InputError, LimitError
 
@@ -63,12 +68,28 @@ def check_size(data: bytes, name: str, limit: int = MAX_FILE_BYTES) -> None:
         )
 
 
+class InternalSubsetForbidden(DefusedXmlException):
+    """The document has an internal DTD subset (``<!DOCTYPE svg [ ... ]>``)."""
+
+
+def _refuse_internal_subset(name, sysid, pubid, has_internal_subset):
+    if has_internal_subset:
+        raise InternalSubsetForbidden()
+
+
+def _parser() -> DefusedXMLParser:
+    """defusedxml's parser that also refuses an internal DTD subset as soon as it starts."""
+    parser = DefusedXMLParser(target=ET.TreeBuilder(), forbid_dtd=False, forbid_entities=True,
+                              forbid_external=True)
+    parser.parser.StartDoctypeDeclHandler = _refuse_internal_subset
+    return parser
+
+
 def _parse_counted(data: bytes, name: str) -> ET.Element:
     """defusedxml's parse, stopped with a LimitError past :data:`MAX_ELEMENTS` elements."""
     root = None
     count = 0
-    for _, elem in iterparse(io.BytesIO(data), events=("start",), forbid_dtd=False,
-                             forbid_entities=True, forbid_external=True):
+    for _, elem in iterparse(io.BytesIO(data), events=("start",), parser=_parser()):
         if root is None:
             root = elem
         count += 1
@@ -114,6 +135,13 @@ def parse_xml(data: bytes, name: str = "<input>", *, limit: int = MAX_FILE_BYTES
         raise InputError("file is empty; expected an SVG document", source=name)
     try:
         return _parse_counted(data, name)
+    except InternalSubsetForbidden:
+        raise InputError(
+            "refused: the document declares XML entities, external references, attribute defaults or "
+            "other declarations in an internal DTD subset (<!DOCTYPE ... [ ... ]>); regmorph never "
+            "expands or fetches them. Remove the [ ... ] part of the <!DOCTYPE>",
+            source=name,
+        ) from None
     except DefusedXmlException as exc:
         raise InputError(
             f"refused: the document declares XML entities or external references "

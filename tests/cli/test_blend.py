@@ -81,9 +81,10 @@ def test_report_to_stdout(tmp_path):
         (["--weights", "1.5,-0.5"], "Error: --weights: blend weights must be non-negative, but 1.5, -0.5 has -0.5"),
     ],
 )
-def test_bad_weights_exit_1(tmp_path, args, line):
+def test_bad_weights_exit_2(tmp_path, args, line):
+    """Weights are a usage mistake (issue 17 item 15: no input file could fix them): exit 2."""
     r = run("blend", STAR, PENTAGON, *args, "-o", tmp_path / "b.svg")
-    assert r.exit_code == 1
+    assert r.exit_code == 2
     assert r.stderr.strip() == line
     assert not (tmp_path / "b.svg").exists()
 

@@ -67,7 +67,7 @@ def test_errors(tmp_path):
     r = run(*QUAD, "--methods", "regmorph,bezier")
     assert r.exit_code == 2 and "'bezier' is not a valid method" in r.output
     r = run(*QUAD, "-o", str(tmp_path / "strip.txt"))
-    assert r.exit_code == 1
+    assert r.exit_code == 2  # an output name of the wrong kind is a usage mistake
     assert r.output.strip().splitlines()[-1] == f"Error: {tmp_path / 'strip.txt'}: the filmstrip should be an .svg or .png file"
     assert run(*QUAD, "--frames", "1").exit_code == 2
     assert "min edge ratio" in run("-h").output

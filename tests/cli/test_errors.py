@@ -156,10 +156,6 @@ CASES = [
      lambda tmp: str(tmp / "many-segments.svg"), r"more than the limit of 100000 path segments"),
     ("limit-elements", lambda tmp: [str(OK), _many_elements(tmp)],
      lambda tmp: str(tmp / "many-elements.svg"), r"more than the limit of 200000 XML elements"),
-    ("limit-samples", lambda tmp: [str(OK), str(CIRCLE), "--samples", "300000"], lambda tmp: "--samples",
-     r"300000 samples is above the limit of 200000"),
-    ("limit-frames", lambda tmp: [str(OK), str(CIRCLE), "--frames", "100001"], lambda tmp: "--frames",
-     r"100001 frames is above the limit of 100000"),
     ("limit-frames-times-samples",
      lambda tmp: [str(OK), str(CIRCLE), "--frames", "100000", "--samples", "100000"], lambda tmp: str(OK),
      r"above the limit of 100000000 for one job; use fewer --frames or --samples"),
@@ -215,6 +211,25 @@ def test_bad_input(tmp_path, argv, file, pattern, existing):
     _assert_clean_failure(result, out, existing, file(tmp_path) if file else None, pattern)
 
 
+#: Limits on an option's own value are usage mistakes (exit 2, one line, the limit named).
+OPTION_LIMITS = [
+    ("limit-samples", ["--samples", "300000"], "--samples", r"300000 samples is above the limit of 200000"),
+    ("limit-frames", ["--frames", "100001"], "--frames", r"100001 frames is above the limit of 100000"),
+    ("limit-frames-huge", ["--frames", "1000000000"], "--frames",
+     r"1000000000 frames is above the limit of 100000"),
+    ("limit-fps-duration", ["--duration", "1e308", "--fps", "1000"], "--fps",
+     r"--duration 1e\+308 at --fps 1000 is more than 1e\+308 frames, above the limit of 100000"),
+]
+
+
+@pytest.mark.parametrize("existing", [False, True], ids=["new", "existing"])
+@pytest.mark.parametrize("args, file, pattern", [c[1:] for c in OPTION_LIMITS], ids=[c[0] for c in OPTION_LIMITS])
+def test_option_limits_exit_2(tmp_path, args, file, pattern, existing):
+    out = tmp_path / "out.svg"
+    result = _run([str(OK), str(CIRCLE), *args], out, existing)
+    _assert_clean_failure(result, out, existing, file, pattern, code=2)
+
+
 def test_bad_stdin(tmp_path, monkeypatch):
     out = tmp_path / "out.svg"
     result = CliRunner().invoke(main, ["morph", "-", str(OK), "-o", str(out)], input=b"<svg")
@@ -234,7 +249,8 @@ def test_bad_stdin(tmp_path, monkeypatch):
 def test_bad_output(tmp_path, output, pattern):
     out = tmp_path / output
     result = CliRunner().invoke(main, ["morph", str(OK), str(CIRCLE), "-o", str(out)])
-    _assert_clean_failure(result, tmp_path / "never.svg", False, str(out), pattern)
+    code = 1 if output.startswith("missing-folder") else 2  # a name of the wrong kind is a usage mistake
+    _assert_clean_failure(result, tmp_path / "never.svg", False, str(out), pattern, code=code)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 

@@ -37,15 +37,16 @@ def _failing_writer(exc, at=5):
 
 
 @pytest.mark.parametrize(
-    "exc, message",
-    [(RegmorphError("disk on fire"), "Error: disk on fire"), (KeyboardInterrupt(), "Aborted!")],
+    "exc, message, code",
+    [(RegmorphError("disk on fire"), "Error: disk on fire", 1),
+     (KeyboardInterrupt(), "Error: interrupted (SIGINT); existing outputs were left as they were", 130)],
     ids=["error", "ctrl-c"],
 )
-def test_frame_sequence_failing_midway_leaves_no_frames(tmp_path, monkeypatch, exc, message):
+def test_frame_sequence_failing_midway_leaves_no_frames(tmp_path, monkeypatch, exc, message, code):
     monkeypatch.setattr(io_svg.write, "static_svg", _failing_writer(exc))
     result = CliRunner().invoke(main, ["morph", str(OK), str(CIRCLE), "--frames", "12",
                                        "-o", str(tmp_path / "f_%03d.svg")])
-    assert result.exit_code == 1
+    assert result.exit_code == code
     assert result.stderr.strip().splitlines()[-1] == message
     assert list(tmp_path.iterdir()) == []
 

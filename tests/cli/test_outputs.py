@@ -287,7 +287,7 @@ def test_filmstrip_reuses_frames_when_times_match(tmp_path, monkeypatch):
 def test_filmstrip_bad_name(tmp_path, name, line):
     path = str(tmp_path / name)
     result = run(["morph", STAR, PENTAGON, "-o", str(tmp_path / "a.svg"), "--filmstrip", path])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # a usage mistake (issue 17 item 15)
     assert result.stderr.strip() == line.format(path)
     assert not (tmp_path / "a.svg").exists()
 
@@ -334,7 +334,7 @@ def test_raster_without_the_extra_says_which_extra(tmp_path, monkeypatch, output
     monkeypatch.setitem(sys.modules, "cairosvg", None)  # import cairosvg -> ImportError
     path = str(tmp_path / output)
     result = run(["morph", STAR, PENTAGON, "-o", path])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # a usage mistake (issue 17 item 15)
     assert result.stderr.strip() == RASTER_LINE.format(path)
     assert list(tmp_path.iterdir()) == []
 
@@ -343,7 +343,7 @@ def test_filmstrip_png_without_the_extra(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "PIL", None)
     path = str(tmp_path / "fs.png")
     result = run(["morph", STAR, PENTAGON, "-o", str(tmp_path / "a.svg"), "--filmstrip", path])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # a usage mistake (issue 17 item 15)
     assert result.stderr.strip() == RASTER_LINE.format(path)
 
 
@@ -355,7 +355,7 @@ def test_filmstrip_png_without_the_extra(tmp_path, monkeypatch):
 def test_unknown_output_kinds(tmp_path, output, message):
     path = str(tmp_path / output)
     result = run(["morph", STAR, PENTAGON, "-o", path])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # a usage mistake (issue 17 item 15)
     assert result.stderr.strip() == f"Error: {path}: {message}"
 
 

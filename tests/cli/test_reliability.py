@@ -1,0 +1,325 @@
+"""Issue 17: bounded work on every legal input, no traceback, one rule for exit codes.
+
+Each case of the issue is one test here (marker ``reliability``); the ones that
+would allocate gigabytes if they regressed run in a subprocess under a memory
+ulimit (``tests/cli/limited.py``, marker ``heavy``).
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from cli.main import main
+
+import shlex
+
+from .limited import REGMORPH, env, error_lines, run_limited
+
+pytestmark = pytest.mark.reliability
+
+ROOT = Path(__file__).resolve().parents[2]
+BAD = ROOT / "tests" / "data" / "bad"
+OK = str(BAD / "ok-square.svg")
+CIRCLE = str(BAD / "ok-circle.svg")
+STAR = str(ROOT / "samples" / "bootstrap-star-fill.svg")
+PENTAGON = str(ROOT / "samples" / "bootstrap-pentagon-fill.svg")
+
+
+def run(argv, **kw):
+    return CliRunner().invoke(main, [str(a) for a in argv], **kw)
+
+
+def one_error(result, code: int, pattern: str) -> str:
+    """The run failed with ``code`` and exactly one ``Error:`` line matching ``pattern``."""
+    assert result.exit_code == code, (result.exit_code, result.output)
+    assert "Traceback" not in result.output
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    errors = [line for line in lines if line.startswith("Error:")]
+    assert len(errors) == 1 and lines[-1] == errors[0], result.stderr
+    assert re.search(pattern, errors[0]), errors[0]
+    return errors[0]
+
+
+# ----------------------------------------------------------------------------- item 2: DTD
+
+
+def _attlist_bomb(path: Path) -> Path:
+    """326 KB: one 256 KB attribute default copied into 16,000 elements (4.2 GB unchecked)."""
+    big = "x" * 256 * 1024
+    path.write_text('<!DOCTYPE svg [<!ATTLIST g a CDATA "' + big + '">]>'
+                    '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0h10v10h-10z"/>'
+                    + "<g/>" * 16_000 + "</svg>")
+    return path
+
+
+@pytest.mark.heavy
+def test_attlist_default_amplification_is_refused_at_once(tmp_path):
+    bomb = _attlist_bomb(tmp_path / "attlist.svg")
+    proc = run_limited(["morph", bomb, OK, "-o", tmp_path / "out.svg"])
+    assert proc.returncode == 1
+    assert error_lines(proc) == [
+        f"Error: {bomb}: refused: the document declares XML entities, external references, attribute "
+        "defaults or other declarations in an internal DTD subset (<!DOCTYPE ... [ ... ]>); regmorph "
+        "never expands or fetches them. Remove the [ ... ] part of the <!DOCTYPE>"]
+    assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("subset", ['<!ATTLIST g a CDATA "x">', "<!ELEMENT svg ANY>", "<!-- nothing -->", ""])
+def test_every_internal_subset_is_refused(tmp_path, subset):
+    path = tmp_path / "dtd.svg"
+    path.write_text(f'<!DOCTYPE svg [{subset}]><svg xmlns="http://www.w3.org/2000/svg">'
+                    '<path d="M0 0h10v10h-10z"/></svg>')
+    one_error(run(["turning", path]), 1, r"internal DTD subset")
+
+
+def test_a_doctype_without_internal_subset_is_still_read(tmp_path):
+    path = tmp_path / "public.svg"
+    path.write_text('<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" '
+                    '"http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">'
+                    '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0h10v10h-10z"/></svg>')
+    result = run(["turning", path])
+    assert result.exit_code == 0 and "turning number 1" in result.stdout
+
+
+# ----------------------------------------------------------------------------- item 4: stdin
+
+
+@pytest.mark.heavy
+def test_endless_stdin_stops_at_the_file_limit(tmp_path):
+    with open("/dev/zero", "rb") as zero:
+        proc = run_limited(["morph", "-", OK, "-o", tmp_path / "out.svg"], stdin=zero)
+    assert proc.returncode == 1
+    assert error_lines(proc) == ["Error: <stdin>: file is larger than the limit of 20 MB (20971520 bytes); "
+                                 "simplify or split it"]
+
+
+def test_closed_stdin_is_an_input_error(tmp_path):
+    proc = run_limited(["morph", "-", OK, "-o", tmp_path / "out.svg"], close_stdin=True)
+    assert proc.returncode == 1
+    assert error_lines(proc) == ["Error: <stdin>: standard input is closed; give a file name instead of -"]
+
+
+# ----------------------------------------------------------------------------- item 5: limits first
+
+
+@pytest.mark.heavy
+@pytest.mark.parametrize("args, line", [
+    (["--frames", "1000000000"], "Error: --frames: 1000000000 frames is above the limit of 100000"),
+    (["--frames", "99999999999999999999999"],
+     "Error: --frames: 99999999999999999999999 frames is above the limit of 100000"),
+    (["--samples", "1000000000"], "Error: --samples: 1000000000 samples is above the limit of 200000"),
+    (["--fps", "1000", "--duration", "1e308"],
+     "Error: --fps: --duration 1e+308 at --fps 1000 is more than 1e+308 frames, above the limit of 100000"),
+    (["--fps", "1000", "--duration", "1e6"],
+     "Error: --fps: --duration 1e+06 at --fps 1000 is 1000000001 frames, above the limit of 100000"),
+], ids=["frames-1e9", "frames-1e22", "samples-1e9", "fps-overflow", "fps-duration"])
+def test_counts_are_checked_before_anything_is_allocated(tmp_path, args, line):
+    proc = run_limited(["morph", OK, CIRCLE, "-o", tmp_path / "out.svg", *args])
+    assert proc.returncode == 2
+    assert error_lines(proc) == [line]
+
+
+@pytest.mark.heavy
+def test_filmstrip_frames_count_against_the_vertex_limit(tmp_path):
+    proc = run_limited(["morph", OK, CIRCLE, "-o", tmp_path / "out.svg", "--samples", "200000",
+                        "--frames", "2", "--filmstrip", tmp_path / "fs.svg", "--filmstrip-frames", "100"])
+    assert proc.returncode == 1
+    assert error_lines(proc)[-1].startswith(f"Error: {OK}: 100 frames of 200")
+    assert "above the limit of 5000000 for the filmstrip" in error_lines(proc)[-1]
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("grid, code, pattern", [
+    ("300x300", 2, r"^Error: --grid: a 300x300 grid is above the limit of 50 rows and 50 columns$"),
+    ("3000x3000", 2, r"^Error: --grid: a 3000x3000 grid is above the limit of 50 rows and 50 columns$"),
+    ("2x51", 2, r"above the limit of 50 rows"),
+    ("-3x4", 2, r"should be ROWSxCOLS"),
+])
+def test_blend_grid_has_a_limit(tmp_path, grid, code, pattern):
+    result = run(["blend", OK, CIRCLE, OK, CIRCLE, "--grid", grid, "-o", tmp_path / "g.svg"])
+    assert result.exit_code == code and "Traceback" not in result.output
+    assert re.search(pattern, result.stderr.strip().splitlines()[-1]), result.stderr
+    assert not (tmp_path / "g.svg").exists()
+
+
+def test_blend_grid_cells_count_against_the_vertex_limit(tmp_path):
+    result = run(["blend", OK, CIRCLE, OK, CIRCLE, "--grid", "50x50", "--samples", "4000",
+                  "-o", tmp_path / "g.svg"])
+    one_error(result, 1, r"2500 frames of \d+ vertices is \d+ vertices, above the limit of 5000000 "
+                         r"\(blends x vertices\)")
+
+
+@pytest.mark.parametrize("pattern, line", [
+    ("f_%.999999999d.svg", "the frame pattern's field '%.999999999d' is wider than 32 digits; use %04d"),
+    ("f_%999999999d.svg", "the frame pattern's field '%999999999d' is wider than 32 digits; use %04d"),
+    ("f_%c.svg", "a frame pattern needs exactly one integer field such as %04d"),
+    ("f_%s.svg", "a frame pattern needs exactly one integer field such as %04d"),
+    ("f_%(x)d.svg", "a frame pattern needs exactly one integer field such as %04d"),
+    ("f_%*d.svg", "a frame pattern needs exactly one integer field such as %04d"),
+])
+def test_frame_patterns_are_checked_before_formatting(tmp_path, pattern, line):
+    out = tmp_path / pattern
+    result = run(["morph", OK, CIRCLE, "-o", out])
+    assert result.exit_code == 2
+    assert result.stderr.strip() == f"Error: {out}: {line}"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_wide_but_legal_pattern_works(tmp_path):
+    result = run(["morph", OK, CIRCLE, "--frames", "2", "-o", tmp_path / "f_%032d.svg"])
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"f_{0:032d}.svg", f"f_{1:032d}.svg"]
+
+
+# ----------------------------------------------------------------------------- items 9, 10: NaN, inf
+
+
+NON_FINITE = ["nan", "NaN", "inf", "-inf", "1e999"]
+
+
+@pytest.mark.parametrize("value", NON_FINITE)
+@pytest.mark.parametrize("argv", [
+    ["morph", OK, CIRCLE, "-o", "{out}", "--fps", "{v}"],
+    ["morph", OK, CIRCLE, "-o", "{out}", "--duration", "{v}"],
+    ["morph", OK, CIRCLE, "-o", "{out}", "--duration", "{v}", "--fps", "10"],
+    ["blend", OK, CIRCLE, "--weights", "{v},0.5", "-o", "{out}"],
+], ids=["fps", "duration", "duration-with-fps", "weights"])
+def test_non_finite_option_values_are_usage_errors(tmp_path, argv, value):
+    out = tmp_path / "out.svg"
+    result = run([a.replace("{out}", str(out)).replace("{v}", value) if isinstance(a, str) else a
+                  for a in argv])
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+    assert "Error:" in result.stderr
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("attrs, line", [
+    ('opacity="nan"', 'opacity="nan" is not a finite number; fix or remove it'),
+    ('style="opacity: inf"', 'opacity="inf" is not a finite number; fix or remove it'),
+    ('stroke="red" stroke-width="1e999"', 'stroke-width="inf" is not a finite number; fix or remove it'),
+])
+def test_non_finite_style_numbers_are_input_errors(tmp_path, attrs, line):
+    src = tmp_path / "style.svg"
+    src.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path {attrs} d="M0 0h10v10h-10z"/></svg>')
+    out = tmp_path / "out.svg"
+    result = run(["morph", src, CIRCLE, "-o", out])
+    assert one_error(result, 1, "finite") == f"Error: {src}: {line}"
+    assert not out.exists()
+
+
+def test_a_big_filmstrip_png_fits_cairo(tmp_path):
+    pytest.importorskip("cairosvg")
+    from PIL import Image
+
+    result = run(["morph", OK, CIRCLE, "--samples", "40", "--frames", "2", "-o", tmp_path / "a.svg",
+                  "--filmstrip", tmp_path / "fs.png", "--filmstrip-frames", "99"])
+    assert result.exit_code == 0, result.output
+    with Image.open(tmp_path / "fs.png") as im:
+        assert max(im.size) <= 32767
+
+
+def test_closed_stdout_is_an_error_for_every_command_that_prints(tmp_path):
+    for argv, line in [
+        (["morph", OK, CIRCLE, "-o", "-"], "Error: -: cannot write to standard output (standard output is closed)"),
+        (["turning", OK], "Error: -: standard output is closed; this command prints its result there"),
+        (["check", OK, CIRCLE], "Error: -: standard output is closed; this command prints its result there"),
+        (["compare", OK, CIRCLE, "--frames", "3"],
+         "Error: -: standard output is closed; this command prints its result there"),
+    ]:
+        proc = run_limited(argv, close_stdout=True)
+        assert proc.returncode == 1, (argv, proc.stderr)
+        assert error_lines(proc) == [line]
+
+
+def test_a_short_write_to_standard_output_is_an_error(tmp_path):
+    """``-o - | head -c 10``: the reader stops early, the run fails (exit 1), not exit 0."""
+    proc = subprocess.Popen(
+        f"{' '.join(shlex.quote(a) for a in REGMORPH)} "
+        f"morph {OK} {CIRCLE} --samples 20000 --frames 30 -o - | head -c 10 > /dev/null; "
+        "echo ${PIPESTATUS[0]} >&2",
+        shell=True, executable="/bin/bash", stderr=subprocess.PIPE,
+        env=env())
+    _, err = proc.communicate(timeout=120)
+    lines = err.decode().strip().splitlines()
+    assert lines == ["Error: -: standard output was closed before everything was written "
+                     "(the reading program stopped early)", "1"]
+
+
+# ----------------------------------------------------------------------------- item 15: one rule
+
+
+COMMAND_ARGS = {
+    "morph": [STAR, PENTAGON, "-o", "{out}"],
+    "blend": [STAR, PENTAGON, "-o", "{out}"],
+    "check": [STAR, PENTAGON],
+    "compare": [STAR, PENTAGON, "--frames", "3"],
+    "turning": [STAR],
+}
+
+#: (command, option arguments) that are wrong on any input: exit 2.
+USAGE_MISTAKES = [
+    ("morph", ["--frames", "1"]), ("morph", ["--frames", "x"]), ("morph", ["--frames", "100001"]),
+    ("morph", ["--samples", "2"]), ("morph", ["--samples", "200001"]), ("morph", ["--duration", "0"]),
+    ("morph", ["--duration", "-1"]), ("morph", ["--fps", "0"]), ("morph", ["--fps", "1001"]),
+    ("morph", ["--fps", "10", "--frames", "5", "--duration", "1"]), ("morph", ["--easing", "bounce"]),
+    ("morph", ["--loop", "never"]), ("morph", ["--precision", "1"]), ("morph", ["--precision", "16"]),
+    ("morph", ["--width", "8"]), ("morph", ["--width", "9000"]), ("morph", ["--solver", "mosek"]),
+    ("morph", ["--correspondence", "x"]), ("morph", ["--align", "x"]), ("morph", ["--subpath", "-1"]),
+    ("morph", ["--unpaired", "x"]), ("morph", ["--method", "x"]), ("morph", ["--bspline", "4"]),
+    ("morph", ["--filmstrip", "fs.jpg"]), ("morph", ["--filmstrip-frames", "1"]),
+    ("morph", ["--filmstrip-frames", "101"]), ("morph", ["--report", "-", "-o", "-"]),
+    ("blend", ["--weights", "0.5,0.6"]), ("blend", ["--weights", "1.5,-0.5"]), ("blend", ["--weights", "a,b"]),
+    ("blend", ["--weights", "1"]), ("blend", ["--grid", "4x4"]), ("blend", ["--samples", "200001"]),
+    ("check", ["--samples", "200001"]), ("check", ["--align", "x"]),
+    ("compare", ["--frames", "2001"]), ("compare", ["--methods", "x"]), ("compare", ["-o", "strip.txt"]),
+    ("compare", ["--filmstrip-frames", "101"]), ("compare", ["--samples", "2"]),
+    ("turning", ["--samples", "200001"]), ("turning", ["--no-such-option"]),
+]
+
+
+@pytest.mark.parametrize("command, args", USAGE_MISTAKES,
+                         ids=[f"{c}{''.join(a)}"[:60] for c, a in USAGE_MISTAKES])
+def test_every_usage_mistake_exits_2(tmp_path, monkeypatch, command, args):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "out.svg"
+    base = [a.replace("{out}", str(out)) for a in COMMAND_ARGS[command]]
+    if "-o" in args and "-o" in base:  # the case gives its own output
+        i = base.index("-o")
+        base = base[:i] + base[i + 2:]
+    result = run([command, *base, *args])
+    assert result.exit_code == 2, (result.exit_code, result.output)
+    assert "Traceback" not in result.output
+    assert [line for line in result.stderr.splitlines() if line.startswith("Error:")], result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("command", sorted(COMMAND_ARGS))
+def test_every_command_takes_q_and_prints_no_notes(tmp_path, command):
+    out = tmp_path / "out.svg"
+    # The target drawn the other way round gives a note ("reversed to match").
+    flipped = tmp_path / "flipped.svg"
+    flipped.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0v10h10v-10z"/></svg>')
+    argv = [a.replace("{out}", str(out)) for a in COMMAND_ARGS[command]]
+    argv = [OK if a == STAR else str(flipped) if a == PENTAGON else a for a in argv]
+    loud = run([command, *argv])
+    quiet = run([command, *argv, "-q"])
+    assert loud.exit_code == quiet.exit_code == 0, quiet.output
+    assert quiet.stderr == ""
+    if command != "turning":
+        assert "Note:" in loud.stderr
+
+
+def test_raster_output_without_the_extra_is_a_usage_mistake(tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "cairosvg", None)
+    result = run(["morph", OK, CIRCLE, "-o", tmp_path / "x.png"])
+    assert result.exit_code == 2  # x.png is not a pattern: the kind is wrong before the extra matters
+    result = run(["morph", OK, CIRCLE, "-o", tmp_path / "x.gif"])
+    one_error(result, 2, r"raster output needs the raster extra")
