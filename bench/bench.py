@@ -49,7 +49,7 @@ def pair_at(n: int):
     """The star -> pentagon pair sampled with about n vertices, and its setup."""
     from io_svg.read import read_shape
     from io_svg.sample import sample_pair
-    from morphcore.morph import prepare
+    from morphcore.ideal import prepare
 
     s0, s1 = read_shape(str(SOURCE)), read_shape(str(TARGET))
     smp = sample_pair(s0.subpaths[0], s1.subpaths[0], samples=n)
@@ -58,7 +58,7 @@ def pair_at(n: int):
 
 def ecos_frames(setup, times):
     """ECOS solutions (problem built per frame) and the median seconds per frame."""
-    from morphcore.morph import ideal_curve
+    from morphcore.ideal import ideal_curve
     from morphcore.reference import ecos_close
 
     sols, secs = [], []
@@ -147,7 +147,7 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         t_close = median_time(lambda: newton_close_at(setup, times), reps) / T
         t_frames = median_time(lambda: solve_frames(setup, times), reps) / T
         t_place = max(t_frames - t_close, 0.0)
-        frames, _, _ = solve_frames(setup, times)
+        frames = solve_frames(setup, times).frames
         shapes = [ShapeFrames([frames], {"fill": "#000"})]
         wreps = 1 if n >= 50_000 else reps
         t_write = median_time(lambda: animated_svg(shapes, times), wreps) / T

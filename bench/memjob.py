@@ -64,7 +64,7 @@ def main() -> None:
     from io_svg.stream import Bounds, bounds_box, write_animated_svg
     from io_svg.write import ShapeFrames
     from morphcore.frames import iter_morph
-    from morphcore.morph import prepare
+    from morphcore.ideal import prepare
 
     s0 = read_shape(str(ROOT / "samples" / "bootstrap-star-fill.svg"))
     s1 = read_shape(str(ROOT / "samples" / "bootstrap-pentagon-fill.svg"))

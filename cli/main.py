@@ -24,6 +24,19 @@ COMMANDS = {
 }
 
 
+#: Library messages name parameters (for notebook users); the CLI names its flags.
+PARAMETER_FLAGS = {
+    "pass allow_flips=True": "use --allow-flips",
+}
+
+
+def cli_message(text: str) -> str:
+    """A library error message on one line, with parameters replaced by the CLI's flags."""
+    for parameter, flag in PARAMETER_FLAGS.items():
+        text = text.replace(parameter, flag)
+    return " ".join(text.split())
+
+
 class LazyGroup(click.Group):
     """A group that imports a subcommand's module only when it is used."""
 
@@ -44,7 +57,7 @@ class LazyGroup(click.Group):
             return super().invoke(ctx)
         except RegmorphError as exc:
             # One line: the file, what is wrong and what to do.
-            raise click.ClickException(" ".join(str(exc).split())) from None
+            raise click.ClickException(cli_message(str(exc))) from None
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})

@@ -137,8 +137,10 @@ def _plain(value):
     """numpy scalars/arrays and tuples inside ``setup.flips`` as JSON-ready values."""
     import numpy as np
 
-    if hasattr(value, "_asdict"):  # NamedTuple (morphcore.flips.Flip)
-        value = value._asdict()
+    from dataclasses import asdict, is_dataclass
+
+    if is_dataclass(value):  # morphcore.flips.Flip
+        value = asdict(value)
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

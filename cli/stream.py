@@ -60,8 +60,8 @@ def stream_morph(inputs, anim, output: str, *, shapes_for, clock: dict, report=N
     """
     from io_svg.atomic import AtomicGroup, atomic_open, atomic_write
     from io_svg.stream import Bounds, bounds_box, write_animated_svg
-    from morphcore.frames import concat_certificates
-    from morphcore.morph import prepare
+    from morphcore.certificate import concat_certificates
+    from morphcore.ideal import prepare
 
     times = anim.times
     setups = []

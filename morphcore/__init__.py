@@ -24,8 +24,9 @@ from .dual_closing import dual_close
 from .feasibility import check_pair
 from .flips import prepare_with_flips
 from .frames import iter_morph, solve_frames
+from .ideal import MorphSetup, ideal_curve, prepare
 from .intersections import self_intersections
-from .morph import Morph, MorphSetup, ideal_curve, morph, prepare
+from .morph import Morph, morph
 from .network import morph_network
 from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import (

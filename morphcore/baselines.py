@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError
-from .morph import MorphSetup, prepare
+from .ideal import MorphSetup, check_times, prepare
 from .placement import centre_of_mass, diameter
 from .polygon import edge_lengths
 
@@ -116,13 +116,6 @@ def angle_length_lengths(Lbar: np.ndarray, phi: np.ndarray, S: np.ndarray) -> np
     return Lbar + S2 * (l1[..., None] * c + l2[..., None] * s)
 
 
-def _times(times) -> np.ndarray:
-    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
-        raise InputError("times must be a list of numbers between 0 and 1")
-    return times
-
-
 def _place_signed(unit: np.ndarray, setup: MorphSetup, times: np.ndarray) -> np.ndarray:
     """Scale and move frames like :func:`morphcore.placement.place`, tolerating
     degenerate frames (a frame collapsed to a point keeps its unit size)."""
@@ -183,7 +176,7 @@ def angle_length(P0, P1, times, *, weights: str = "sederberg", setup: MorphSetup
 def _angle_length(P0, P1, times, weights, setup):
     if setup is None:
         setup = prepare(P0, P1, check_turning=False)
-    times = _times(times)
+    times = check_times(times)
     if weights == "sederberg":
         S = sederberg_weights(setup.L0, setup.L1)
     elif weights == "uniform":
@@ -211,7 +204,7 @@ def linear(P0, P1, times) -> np.ndarray:
     P1 = np.asarray(P1, dtype=np.float64)
     if P0.shape != P1.shape:
         raise InputError(f"source and target need the same number of vertices, not {len(P0)} and {len(P1)}")
-    t = _times(times)[:, None, None]
+    t = check_times(times)[:, None, None]
     return (1 - t) * P0 + t * P1
 
 

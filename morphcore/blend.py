@@ -27,7 +27,7 @@ from .certificate import Certificate, certify
 from .closing import newton_close
 from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
 from .placement import centre_of_mass, diameter, place, rebuild
-from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, external_angles
+from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
 
 __all__ = [
     "WEIGHT_TOL",
@@ -118,7 +118,7 @@ def prepare_blend(polygons, names=None) -> BlendSetup:
             check_regular(p, "the shape")
         except RegmorphError as exc:
             raise exc.with_source(names[l])  # name the file that is not regular
-    taus = [int(np.rint(external_angles(p).sum() / (2 * np.pi))) for p in P]
+    taus = [int(turning_numbers(p)) for p in P]
     for l in range(1, m):
         if taus[l] != taus[0]:
             raise TurningNumberError(

@@ -26,7 +26,7 @@ from math import comb
 import numpy as np
 
 from .errors import InputError, LimitError, TurningNumberError
-from .polygon import as_polygon, check_regular, edge_angles, external_angles
+from .polygon import as_polygon, check_regular, edge_angles, turning_numbers
 
 __all__ = [
     "MAX_ROUNDS",
@@ -79,9 +79,9 @@ def check_monotone(P: np.ndarray, degree: int) -> MonotoneCheck:
     n = len(P)
     D = int(degree)
     phi = edge_angles(P)
-    tau = external_angles(P).sum() / (2 * np.pi)
+    tau = turning_numbers(P)
     # Extend the angles by one lap: edge j + n has angle phi_j + 2 pi tau.
-    ext = np.concatenate([phi, phi + 2 * np.pi * np.rint(tau)])
+    ext = np.concatenate([phi, phi + 2 * np.pi * tau])
     idx = np.arange(n)[:, None] + np.arange(D)[None, :]
     win = ext[idx]
     spread = win.max(axis=1) - win.min(axis=1)
@@ -104,8 +104,7 @@ def lemma_8_1(P0, P1, degree: int) -> tuple[bool, str]:
         raise InputError(f"a closed B-spline of degree {D} needs more than {D} control points, not {len(P0)}")
     check_regular(P0, "source control polygon")
     check_regular(P1, "target control polygon")
-    t0 = int(np.rint(external_angles(P0).sum() / (2 * np.pi)))
-    t1 = int(np.rint(external_angles(P1).sum() / (2 * np.pi)))
+    t0, t1 = int(turning_numbers(P0)), int(turning_numbers(P1))
     if t0 != t1 or t0 == 0:
         raise TurningNumberError(
             f"the control polygons have turning numbers {t0} and {t1}; Lemma 8.1 needs one non-zero "

@@ -6,13 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .polygon import CUSP_MARGIN, MIN_EDGE_RATIO, edge_lengths, external_angles
+from .polygon import edge_lengths, external_angles, turns_to_turning_number
+from .tolerances import ANGLE_MARGIN, CLOSURE_TOL, MIN_EDGE_RATIO
 
-__all__ = ["Certificate", "certify", "CLOSURE_TOL"]
-
-#: A frame counts as closed when its edges sum to zero within this fraction of
-#: the perimeter.
-CLOSURE_TOL = 1e-9
+__all__ = ["Certificate", "certify", "concat_certificates"]
 
 
 @dataclass(frozen=True)
@@ -25,14 +22,24 @@ class Certificate:
     min_edge : (T,) shortest edge / perimeter
     max_turn : (T,) largest |theta_j| (radians; pi would be a cusp)
     turning_number : (T,) int
-    expected_turning_number : int
+    expected_turning_number : (T,) int
+        The turning number each frame must have: the inputs' one, or with
+        flips the one before or after each flip
+        (:func:`morphcore.ideal.expected_turning_numbers`).
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> c = certify(np.stack([sq, 2 * sq]), 1)
+    >>> c.regular.tolist(), c.turning_number.tolist(), c.expected_turning_number.tolist()
+    ([True, True], [1, 1], [1, 1])
     """
 
     closure: np.ndarray
     min_edge: np.ndarray
     max_turn: np.ndarray
     turning_number: np.ndarray
-    expected_turning_number: int
+    expected_turning_number: np.ndarray
 
     @property
     def regular(self) -> np.ndarray:
@@ -40,7 +47,7 @@ class Certificate:
         return (
             (self.closure <= CLOSURE_TOL)
             & (self.min_edge > MIN_EDGE_RATIO)
-            & (self.max_turn < np.pi - CUSP_MARGIN)
+            & (self.max_turn < np.pi - ANGLE_MARGIN)
             & (self.turning_number == self.expected_turning_number)
         )
 
@@ -60,9 +67,10 @@ class Certificate:
         }
 
 
-def certify(frames: np.ndarray, expected_turning_number: int, closure: np.ndarray | None = None) -> Certificate:
+def certify(frames: np.ndarray, expected_turning_number, closure: np.ndarray | None = None) -> Certificate:
     """Check frames ``(T, n, 2)`` from their vertices.
 
+    ``expected_turning_number`` is one int for every frame or a (T,) array.
     ``closure`` is the gap |p_n - p_0| left by rebuilding each frame from its
     edges, in the frames' units; without it the frames count as closed (their
     last edge is implied).
@@ -76,13 +84,19 @@ def certify(frames: np.ndarray, expected_turning_number: int, closure: np.ndarra
     with np.errstate(invalid="ignore", divide="ignore"):
         min_edge = L.min(axis=-1) / per
         rel_closure = np.zeros(len(frames)) if closure is None else closure / per
-    tau = np.rint(theta.sum(axis=-1) / (2 * np.pi)).astype(np.int64)
+    tau = turns_to_turning_number(theta)
     return Certificate(
         closure=np.nan_to_num(rel_closure, nan=np.inf),
         min_edge=np.nan_to_num(min_edge, nan=0.0),
         max_turn=np.abs(theta).max(axis=-1),
         turning_number=tau,
-        # an int, or (T,) ints for a morph with flips (morphcore.flips.expected_turning_numbers)
-        expected_turning_number=(int(expected_turning_number) if np.ndim(expected_turning_number) == 0
-                                 else np.asarray(expected_turning_number, dtype=np.int64)),
+        expected_turning_number=np.broadcast_to(
+            np.asarray(expected_turning_number, dtype=np.int64), tau.shape).copy(),
     )
+
+
+def concat_certificates(certs: list[Certificate]) -> Certificate:
+    """One certificate for consecutive blocks of frames."""
+    return Certificate(*(np.concatenate([getattr(c, name) for c in certs])
+                         for name in ("closure", "min_edge", "max_turn", "turning_number",
+                                      "expected_turning_number")))

@@ -37,6 +37,7 @@ __all__ = [
     "close_interpolated",
     "interpolated_chunks",
     "ClosedChunk",
+    "unconverged_message",
 ]
 
 #: Newton stops when the relative KKT residual (primal and dual) is at most this.
@@ -231,6 +232,7 @@ def close_interpolated(
     for ch in interpolated_chunks(L0, L1, phi0, phi1, times, warm_start=warm_start,
                                   tol=tol, max_iter=max_iter):
         idx = ch.index
+        _raise_unconverged(ch.residual, ch.iterations, times[idx], tol)
         L[idx] = ch.lengths
         if edges:
             E[idx, :, 0] = ch.lengths * ch.cos
@@ -247,8 +249,10 @@ class ClosedChunk:
 
     ``index`` (m,) frame numbers; ``lengths`` (m, n) closed unit lengths;
     ``cos``/``sin`` (m, n) edge directions; ``iterations``, ``residual`` (m,);
-    ``multipliers`` (m, 3). ``cos`` and ``sin`` are views into reused working
-    arrays: valid only until the next chunk is produced.
+    ``multipliers`` (m, 3); ``ideal`` (m, n) the ideal unit lengths. A frame
+    whose ``residual`` is above the tolerance did not converge (its lengths
+    are not a solution). ``cos``, ``sin`` and ``ideal`` are views into reused
+    working arrays: valid only until the next chunk is produced.
     """
 
     index: np.ndarray
@@ -258,13 +262,20 @@ class ClosedChunk:
     iterations: np.ndarray
     residual: np.ndarray
     multipliers: np.ndarray
+    ideal: np.ndarray
 
 
 def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
                         tol: float = KKT_TOL, max_iter: int = MAX_NEWTON_ITER):
     """Generator behind :func:`close_interpolated`: yields a :class:`ClosedChunk`
     per chunk of frames (chunk k = frames k, k+K, ...), so that a caller can
-    rebuild and place each chunk while its arrays are still in cache."""
+    rebuild and place each chunk while its arrays are still in cache.
+
+    Frames are solved by the primal-dual Newton method from the warm start,
+    again from the ideal curve where that fails, then by Newton on the dual
+    (:func:`_rescue`); frames still unconverged are yielded with their
+    residual above ``tol`` (never raised here: see :func:`morphcore.frames.solve_frames`).
+    """
     times = np.asarray(times, dtype=np.float64)
     T = times.shape[0]
     n = L0.shape[0]
@@ -309,8 +320,7 @@ def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
             x, v, it2, r = _newton_chunk(work, rows, None, None, tol, max_iter)
             it = it + it2
         _rescue(work, rows, x, v, it, r, tol)
-        _raise_unconverged(r, it, times[idx], tol)
-        yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v)
+        yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v, ak)
         prev2, prev = prev, (x.copy(), v)
 
 
@@ -344,11 +354,14 @@ def _raise_unconverged(r, it, times, tol):
     bad = np.flatnonzero(~(r <= tol))
     if bad.size:
         b = int(bad[0])
-        when = f"t = {times[b]:.6g}" if times is not None else f"frame {b}"
-        raise SolverError(
-            f"the closing solver did not converge at {when}: relative KKT residual "
-            f"{r[b]:.3g} after {it[b]} iterations (tolerance {tol:g})"
-        )
+        raise SolverError(unconverged_message(None if times is None else times[b], r[b], it[b], tol, b))
+
+
+def unconverged_message(t, residual, iterations, tol=KKT_TOL, frame=0) -> str:
+    """Why the closing solver gave up on a frame (for errors and fallback records)."""
+    when = f"t = {t:.6g}" if t is not None else f"frame {frame}"
+    return (f"the closing solver did not converge at {when}: relative KKT residual "
+            f"{residual:.3g} after {iterations} iterations (tolerance {tol:g})")
 
 
 class _Chunk:

@@ -29,7 +29,8 @@ from .baselines import METHODS, baseline
 from .certificate import certify
 from .errors import InputError, RegmorphError
 from .intersections import self_intersections
-from .morph import morph, prepare
+from .ideal import prepare
+from .morph import morph
 from .polygon import MIN_EDGE_RATIO, edge_lengths
 
 __all__ = ["MethodStats", "compare_methods", "combine"]
@@ -139,12 +140,7 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
         start = time.perf_counter()
         try:
             if m == "regmorph":
-                if plain.tau != plain.tau1 and allow_flips:
-                    from .flips import prepare_with_flips
-
-                    res = morph(None, None, times, setup=prepare_with_flips(plain.P0, plain.P1))
-                else:
-                    res = morph(None, None, times, setup=prepare(plain.P0, plain.P1))
+                res = morph(plain.P0, plain.P1, times, allow_flips=allow_flips)
                 frames = res.frames
                 seconds = time.perf_counter() - start
                 ell = edge_lengths(frames)

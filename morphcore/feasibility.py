@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import RegmorphError
-from .morph import FEASIBILITY_MARGIN, prepare
+from .ideal import prepare
+from .tolerances import ANGLE_MARGIN
 from .polygon import edge_angles, edge_lengths
 
 __all__ = [
@@ -180,7 +181,7 @@ def min_spread(phi0: np.ndarray, phi1: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return np.take_along_axis(vals, best[None], 0)[0], np.take_along_axis(cand, best[None], 0)[0]
 
 
-def infeasible_interval(phi0: np.ndarray, phi1: np.ndarray, margin: float = FEASIBILITY_MARGIN):
+def infeasible_interval(phi0: np.ndarray, phi1: np.ndarray, margin: float = ANGLE_MARGIN):
     """The t-interval where spread(t) <= pi + margin, or None; with the minimum.
 
     Returns ``(interval or None, min_spread, t_min)``.
@@ -221,8 +222,8 @@ def sufficient_pair(phi0: np.ndarray, phi1: np.ndarray) -> tuple[int, int] | Non
     n = len(phi0)
     for lo in range(0, n, _SHIFT_BLOCK):
         i = np.arange(lo, min(n, lo + _SHIFT_BLOCK))
-        ok = ((phi0[i, None] - phi0[None, :]) > np.pi + FEASIBILITY_MARGIN) & (
-            (phi1[i, None] - phi1[None, :]) > np.pi + FEASIBILITY_MARGIN)
+        ok = ((phi0[i, None] - phi0[None, :]) > np.pi + ANGLE_MARGIN) & (
+            (phi1[i, None] - phi1[None, :]) > np.pi + ANGLE_MARGIN)
         hit = np.argwhere(ok)
         if hit.size:
             return int(i[hit[0, 0]]), int(hit[0, 1])
@@ -257,7 +258,7 @@ def zero_alternatives(P0, P1, *, limit: int = 3) -> list[Alternative]:
             k = np.rint(-(w * diff).sum(-1) / (2 * np.pi * w.sum(-1)))
             work = (w * (diff + 2 * np.pi * k[:, None]) ** 2).sum(-1)
             m, _ = min_spread(phi0, psi)
-            for d in np.flatnonzero(m > np.pi + FEASIBILITY_MARGIN):
+            for d in np.flatnonzero(m > np.pi + ANGLE_MARGIN):
                 found.append(Alternative(int(shifts[d]), rev, float(m[d]), float(work[d])))
     found.sort(key=lambda a: (a.work, a.reversed, a.shift))
     # The best of each direction first (both are useful to know), then by work.

@@ -15,8 +15,12 @@ directions, one turn the other way round), which changes W by
     (theta^1_j - 2 pi sigma - theta^0_j)^2 - (theta^1_j - theta^0_j)^2
         = 4 pi^2 - 4 pi sigma (theta^1_j - theta^0_j).
 
-The |d| vertices with the smallest extra cost (distinct vertices, ties to the
-lower index) are the flip set F. With the replaced turns theta', sum theta' =
+The extra costs add up, so the |d| vertices with the smallest extra cost
+(distinct vertices, ties to the lower index) are the cheapest flip set F:
+found by a partial sort (argpartition), never by enumerating sets. Only when
+that set leaves the closing infeasible at some t are other sets tried, in
+order of increasing total cost (a best-first walk over the sets that swap a
+few of the cheapest vertices for the next ones), at most :data:`MAX_PLANS`. With the replaced turns theta', sum theta' =
 2 pi tau0, and the target's edge angles are rebuilt from them,
 phi'_0 = atan2(edge 0) + 2 pi k*, phi'_j = phi'_{j-1} + theta'_j (k* of (5.6)).
 The frames then come from the same projection (5.1).
@@ -41,19 +45,19 @@ angle-length method, always flip at the first vertex).
 
 from __future__ import annotations
 
-import itertools
-from typing import NamedTuple
+import heapq
+from dataclasses import dataclass
 
 import numpy as np
 
 from .angles import aligned_angles
 from .errors import InfeasibleError, TurningNumberError
-from .morph import MorphSetup, prepare
+from .ideal import MorphSetup, prepare
 from .polygon import edge_vectors, external_angles
+from .tolerances import ANGLE_MARGIN, FLIP_FEASIBILITY_SAMPLES, STREAM_VALUES
 
 __all__ = [
-    "GAP_MARGIN",
-    "FEASIBILITY_SAMPLES",
+    "MAX_PLANS",
     "Flip",
     "vertex_weights",
     "flip_costs",
@@ -61,22 +65,18 @@ __all__ = [
     "max_direction_gap",
     "flipped_angles",
     "prepare_with_flips",
-    "expected_turning_numbers",
     "observed_flips",
     "describe_flips",
 ]
 
-#: The closing (5.1) has a strictly positive solution iff the edge directions
-#: leave no empty closed half-plane: the largest angular gap between them must
-#: be below pi by at least this.
-GAP_MARGIN = 1e-9
-#: Times at which the direction gap of a flip plan is checked.
-FEASIBILITY_SAMPLES = 1001
 #: Candidate vertex sets tried (cheapest first) when the cheapest is infeasible.
-_MAX_PLANS = 200
+MAX_PLANS = 200
+#: Vertices beyond the |d| cheapest that the other candidate sets may use.
+_SPARE = 4
 
 
-class Flip(NamedTuple):
+@dataclass(frozen=True)
+class Flip:
     """One flip of a morph between different turning numbers.
 
     ``vertex``: the vertex (of the prepared polygons) whose turn passes through
@@ -147,9 +147,52 @@ def flipped_angles(setup: MorphSetup, vertices) -> tuple[np.ndarray, np.ndarray,
 
 
 def _feasible(setup: MorphSetup, phi_p: np.ndarray) -> bool:
-    t = np.linspace(0.0, 1.0, FEASIBILITY_SAMPLES)[:, None]
-    phi = (1 - t) * setup.phi0 + t * phi_p
-    return bool(np.all(max_direction_gap(phi) < np.pi - GAP_MARGIN))
+    """The closing (5.1) has a strictly positive solution iff the edge directions
+    leave no empty closed half-plane: their largest angular gap must stay below
+    pi (by ANGLE_MARGIN) at every sampled t. Checked in blocks of times so that
+    memory stays bounded whatever n is."""
+    times = np.linspace(0.0, 1.0, FLIP_FEASIBILITY_SAMPLES)
+    step = max(1, STREAM_VALUES // 8 // max(1, setup.n))
+    for lo in range(0, len(times), step):
+        t = times[lo:lo + step, None]
+        phi = (1 - t) * setup.phi0 + t * phi_p
+        if not np.all(max_direction_gap(phi) < np.pi - ANGLE_MARGIN):
+            return False
+    return True
+
+
+def flip_plans(costs: np.ndarray, count: int, limit: int = MAX_PLANS):
+    """Sets of ``count`` distinct vertices by increasing total cost, at most ``limit``.
+
+    The first is the ``count`` cheapest vertices (a partial sort, O(n)). The
+    others use the ``count + 4`` cheapest: each leaves out a few of them, and a
+    set's cost is the pool's total minus what it leaves out, so walking the
+    left-out sets by decreasing cost (best first, from leaving out the dearest)
+    yields the sets by increasing cost. Memory and work are O(limit x count).
+
+    >>> [p.tolist() for p in flip_plans(np.array([3.0, 1.0, 2.0, 5.0]), 2, 3)]
+    [[1, 2], [0, 1], [0, 2]]
+    """
+    n = len(costs)
+    size = min(n, count + _SPARE)
+    pool = np.argpartition(costs, size - 1)[:size] if size < n else np.arange(n)
+    pool = pool[np.lexsort((pool, costs[pool]))]  # by cost, ties to the lower index
+    c = costs[pool]
+    start = tuple(range(count, size))  # leave out the dearest
+    heap = [(-float(c[list(start)].sum()), start)]
+    seen = {start}
+    for _ in range(limit):
+        if not heap:
+            return
+        _, out = heapq.heappop(heap)
+        yield np.sort(np.delete(pool, list(out)))
+        for i, p in enumerate(out):
+            # Leave out a cheaper vertex instead (the set gets no cheaper).
+            if p > 0 and p - 1 not in out:
+                nxt = tuple(sorted(out[:i] + (p - 1,) + out[i + 1:]))
+                if nxt not in seen:
+                    seen.add(nxt)
+                    heapq.heappush(heap, (-float(c[list(nxt)].sum()), nxt))
 
 
 def prepare_with_flips(P0, P1) -> MorphSetup:
@@ -197,17 +240,19 @@ def prepare_with_flips(P0, P1) -> MorphSetup:
     theta0 = external_angles(setup.P0)
     theta1 = external_angles(setup.P1)
     costs = flip_costs(theta0, theta1, vertex_weights(setup.L0, setup.L1), sigma)
-    order = np.argsort(costs, kind="stable")
-    pool = order[: min(setup.n, count + 4)]
-    plans = sorted(itertools.combinations(pool.tolist(), count), key=lambda F: (costs[list(F)].sum(), F))
-    for F in plans[:_MAX_PLANS]:
+    if count > setup.n:
+        raise InfeasibleError(
+            f"{count} flips need {count} distinct vertices but the polygons have {setup.n}; "
+            f"use more samples"
+        )
+    for F in flip_plans(costs, count):
         theta_p, phi_p, k = flipped_angles(setup, F)
         if _feasible(setup, phi_p):
             break
     else:
         raise InfeasibleError(
-            f"no choice of {count} flip vertices among the {len(pool)} cheapest keeps the closing "
-            f"feasible for every t; try another correspondence or more samples"
+            f"no choice of {count} flip vertices among the {min(setup.n, count + _SPARE)} cheapest keeps "
+            f"the closing feasible for every t; try another correspondence or more samples"
         )
     flips = tuple(sorted(
         (Flip(int(j), flip_time(theta0[j], theta_p[j], sigma), sigma, float(costs[j])) for j in F),
@@ -218,19 +263,6 @@ def prepare_with_flips(P0, P1) -> MorphSetup:
         tau=tau0, tau1=tau1, diam0=setup.diam0, diam1=setup.diam1,
         centre0=setup.centre0, centre1=setup.centre1, flips=flips,
     )
-
-
-def expected_turning_numbers(setup: MorphSetup, times) -> np.ndarray:
-    """Turning number each frame should have: tau0 plus the flips already made.
-
-    A frame at exactly a flip time is a cusp (irregular whatever it is compared
-    with); it is counted with the frames after the flip.
-    """
-    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    tau = np.full(times.shape, setup.tau, dtype=np.int64)
-    for f in setup.flips:
-        tau += f.direction * (times >= f.t)
-    return tau
 
 
 def observed_flips(frames: np.ndarray, times) -> list[tuple[float, float, int, int]]:

@@ -1,11 +1,16 @@
-"""Frames of a two-curve morph, computed chunk by chunk (Algorithm 1, steps 5-7).
+"""The one frame-assembly step of a two-curve morph (Algorithm 1, steps 5-7).
 
-The closing solver works on chunks of frames small enough for its working
-arrays to stay in cache (:func:`morphcore.closing.interpolated_chunks`). Each
-chunk is rebuilt (5.3), placed (5.4, 5.5) and certified while it is at hand, and
-only the finished vertices are stored: no (T, n) or (T, n, 2) intermediate is
-ever allocated, which at large T x n costs more (page faults) than the
-arithmetic.
+Every morph of two polygons - plain, with flips, the control polygons of a
+B-spline morph - goes through :func:`solve_frames`: close the ideal curve of
+each frame (5.1), rebuild it from its edges (5.3), place it (5.4, 5.5) and
+certify it against the turning number that frame must have (one array,
+:func:`morphcore.ideal.expected_turning_numbers`).
+
+The closing works on chunks of frames small enough for its working arrays to
+stay in cache (:func:`morphcore.closing.interpolated_chunks`). Each chunk is
+rebuilt, placed and certified while it is at hand, and only the finished
+vertices are stored: no (T, n) or (T, n, 2) intermediate is ever allocated,
+which at large T x n costs more (page faults) than the arithmetic.
 
 :func:`iter_morph` goes one step further for big jobs: it yields the morph in
 blocks of consecutive frames, so that a writer can stream them out with peak
@@ -14,52 +19,98 @@ memory bounded by one block whatever T x n is.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .certificate import Certificate, certify
-from .closing import interpolated_chunks
+from .closing import ClosedChunk, interpolated_chunks, unconverged_message
+from .errors import InputError, SolverError
+from .ideal import MorphSetup, expected_turning_numbers
 from .placement import place, rebuild
 from .polygon import edge_lengths
+from .tolerances import KKT_TOL, STREAM_VALUES
 
-__all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "concat_certificates"]
+__all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "SOLVERS"]
 
-#: Above this many vertices (frames x n) per job, :func:`iter_morph` splits the
-#: frames into blocks of about this many vertices (64 MiB of float64 x, y).
-STREAM_VALUES = 1 << 22
+#: The closing solvers :func:`solve_frames` knows.
+SOLVERS = ("newton", "ecos")
+#: Frames per chunk of the ECOS path (it solves one frame at a time anyway).
+_ECOS_CHUNK = 64
 
 
 @dataclass(frozen=True)
 class FrameBlock:
-    """Consecutive frames ``start .. start + len(times) - 1`` of a morph."""
+    """Consecutive frames ``start .. start + len(times) - 1`` of a morph.
+
+    Attributes
+    ----------
+    start : int
+    times : (T,) array
+    frames : (T, n, 2) array
+    certificates : :class:`~morphcore.certificate.Certificate`
+    iterations : (T,) int array
+        Newton iterations (zeros for ECOS).
+    fallback : tuple of dict
+        Frames Newton could not close, closed by ECOS instead:
+        ``{"t": ..., "newton": "<why Newton failed>"}`` each, by time.
+    """
 
     start: int
     times: np.ndarray
     frames: np.ndarray
     certificates: Certificate
     iterations: np.ndarray
+    fallback: tuple = ()
 
 
-def solve_frames(setup, times: np.ndarray, *, warm_start: bool = True,
-                 out: np.ndarray | None = None) -> tuple[np.ndarray, Certificate, np.ndarray]:
+def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start: bool = True,
+                 out: np.ndarray | None = None) -> FrameBlock:
     """Closed, rebuilt, placed and certified frames of ``setup`` at ``times``.
 
-    ``setup`` is a :class:`morphcore.morph.MorphSetup`. Returns ``(frames (T, n, 2),
-    certificates, iterations (T,))``; ``out`` optionally receives the frames.
+    The fallback ladder, one rung at a time and only for the frames that need it:
+
+    1. primal-dual Newton (:mod:`morphcore.closing`), all frames of a chunk
+       together, warm-started from the chunks before it;
+    2. the same from the ideal curve, for the frames whose warm start failed;
+    3. Newton on the three-variable dual (:mod:`morphcore.dual_closing`),
+       which converges from any start when the problem is strictly feasible;
+    4. the ECOS reference (:mod:`morphcore.reference`), its lengths moved
+       exactly onto the constraints; such frames are listed in ``fallback``.
+
+    A frame that ECOS cannot close either raises :class:`SolverError` naming
+    its t: an unconverged frame is never returned. ``solver="ecos"`` closes
+    every frame with the reference instead.
+
+    Parameters
+    ----------
+    setup : MorphSetup
+        From :func:`morphcore.ideal.prepare` or :func:`morphcore.flips.prepare_with_flips`.
+    times : (T,) array_like
+    solver : {"newton", "ecos"}
+    warm_start : bool
+        Start each chunk of frames from the previous ones (Newton only).
+    out : (T, n, 2) array, optional
+        Receives the frames.
+
+    Returns
+    -------
+    FrameBlock
     """
+    if solver not in SOLVERS:
+        raise InputError(f"{solver!r} is not a valid solver, must be one of 'newton', 'ecos'")
     times = np.asarray(times, dtype=np.float64)
     T, n = times.shape[0], setup.n
     frames = np.empty((T, n, 2)) if out is None else out
     iters = np.zeros(T, dtype=np.int64)
-    closure = np.zeros(T)
-    min_edge = np.zeros(T)
-    max_turn = np.zeros(T)
+    closure, min_edge, max_turn = np.zeros(T), np.zeros(T), np.zeros(T)
     tau = np.zeros(T, dtype=np.int64)
-    expected = setup.tau1 if setup.flips else setup.tau
+    expected = expected_turning_numbers(setup, times)
+    fallback = []
+    chunks = (interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times, warm_start=warm_start)
+              if solver == "newton" else _ecos_chunks(setup, times))
     buf = ebuf = None
-    for ch in interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times,
-                                  warm_start=warm_start):
+    for ch in chunks:
         idx = ch.index
         m = idx.size
         if buf is None:
@@ -67,6 +118,14 @@ def solve_frames(setup, times: np.ndarray, *, warm_start: bool = True,
         E = ebuf[:m]  # edge vectors L_j (cos phi_j, sin phi_j)
         np.multiply(ch.lengths, ch.cos, out=E[:, :, 0])
         np.multiply(ch.lengths, ch.sin, out=E[:, :, 1])
+        for f in np.flatnonzero(~(ch.residual <= KKT_TOL)):  # rung 4: ECOS
+            t = float(times[idx[f]])
+            why = unconverged_message(t, ch.residual[f], ch.iterations[f])
+            phi = (1 - t) * setup.phi0 + t * setup.phi1
+            L = _reference_lengths(ch.ideal[f], phi, why)
+            E[f, :, 0] = L * np.cos(phi)
+            E[f, :, 1] = L * np.sin(phi)
+            fallback.append({"t": t, "newton": why})
         F, gap = rebuild(E, out=buf[:m])  # (5.3); unit perimeter: the gap is relative
         # (5.5) and (5.4): interpolated diameter and centre of mass.
         t = times[idx]
@@ -74,35 +133,86 @@ def solve_frames(setup, times: np.ndarray, *, warm_start: bool = True,
         centre = (1 - t)[:, None] * setup.centre0 + t[:, None] * setup.centre1
         place(F, diam, centre, inplace=True)
         frames[idx] = F
-        cert = certify(F, expected, closure=gap * edge_lengths(F).sum(axis=-1))
+        cert = certify(F, expected[idx], closure=gap * edge_lengths(F).sum(axis=-1))
         closure[idx] = cert.closure
         min_edge[idx] = cert.min_edge
         max_turn[idx] = cert.max_turn
         tau[idx] = cert.turning_number
         iters[idx] = ch.iterations
-    return frames, Certificate(closure, min_edge, max_turn, tau, int(expected)), iters
+    fallback.sort(key=lambda rec: rec["t"])
+    return FrameBlock(0, times, frames, Certificate(closure, min_edge, max_turn, tau, expected), iters,
+                      tuple(fallback))
 
 
-def iter_morph(setup, times, *, block_values: int = STREAM_VALUES, warm_start: bool = True):
+def _ecos_chunks(setup: MorphSetup, times: np.ndarray):
+    """Chunks of frames closed by the ECOS reference (``solver="ecos"``)."""
+    from .reference import ecos_close  # cvxpy is imported only here
+
+    T = len(times)
+    for lo in range(0, T, _ECOS_CHUNK):
+        idx = np.arange(lo, min(T, lo + _ECOS_CHUNK))
+        t = times[idx][:, None]
+        a = (1 - t) * setup.L0 + t * setup.L1
+        a /= a.sum(axis=1, keepdims=True)
+        phi = (1 - t) * setup.phi0 + t * setup.phi1
+        L = np.stack([ecos_close(a[f], phi[f]) for f in range(len(idx))])
+        zeros = np.zeros(len(idx))
+        yield ClosedChunk(idx, L, np.cos(phi), np.sin(phi), zeros.astype(np.int64), zeros,
+                          np.zeros((len(idx), 3)), a)
+
+
+def _reference_lengths(a: np.ndarray, phi: np.ndarray, why: str) -> np.ndarray:
+    """The last rung: lengths closing one frame by ECOS (a triangle: solved exactly)."""
+    from .reference import ecos_close  # cvxpy is imported only here
+
+    try:
+        return _triangle(phi) if len(a) == 3 else _exactly_closed(ecos_close(a, phi), phi)
+    except SolverError as exc:
+        raise SolverError(f"{why}; the ECOS reference failed too ({exc.message})") from None
+
+
+def _triangle(phi: np.ndarray) -> np.ndarray:
+    """The only lengths closing a triangle with edge angles ``phi`` (sum 1)."""
+    A = np.vstack([np.cos(phi), np.sin(phi), np.ones(3)])
+    try:
+        L = np.linalg.solve(A, np.array([0.0, 0.0, 1.0]))
+    except np.linalg.LinAlgError:
+        raise SolverError("no triangle has these edge angles") from None
+    if not np.all(L > 0):
+        raise SolverError("no triangle has these edge angles (a length would be negative)")
+    return L
+
+
+def _exactly_closed(L: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """ECOS's lengths moved onto the constraints sum L e^{i phi} = 0, sum L = 1.
+
+    ECOS is accurate to about 1e-7, looser than the certificate's closure
+    tolerance. The constraints are linear (A L = b, rows cos phi, sin phi, 1),
+    so one correction weighted by L^2, L - W A^T (A W A^T)^{-1} (A L - b) with
+    W = diag(L^2), lands on them exactly while changing each L_j relative to
+    itself only by the (tiny) constraint error.
+    """
+    A = np.vstack([np.cos(phi), np.sin(phi), np.ones_like(phi)])
+    r = A @ L - np.array([0.0, 0.0, 1.0])
+    W = L * L
+    try:
+        Lc = L - W * (A.T @ np.linalg.solve((A * W) @ A.T, r))
+    except np.linalg.LinAlgError:
+        raise SolverError("the ECOS solution cannot be closed (degenerate angles)") from None
+    if not np.all(Lc > 0):
+        raise SolverError("closing the ECOS solution made a length non-positive")
+    return Lc
+
+
+def iter_morph(setup: MorphSetup, times, *, block_values: int | None = None, warm_start: bool = True):
     """Yield the morph of ``setup`` at ``times`` as :class:`FrameBlock` s of
     consecutive frames, each of about ``block_values`` vertices (at least one
-    frame). Peak memory is that of one block, whatever the number of frames.
+    frame; default :data:`STREAM_VALUES`). Peak memory is that of one block,
+    whatever the number of frames.
     """
     times = np.asarray(times, dtype=np.float64)
     T = times.shape[0]
+    block_values = STREAM_VALUES if block_values is None else block_values
     step = max(1, int(block_values) // max(1, setup.n))
     for lo in range(0, T, step):
-        t = times[lo:lo + step]
-        frames, cert, iters = solve_frames(setup, t, warm_start=warm_start)
-        yield FrameBlock(lo, t, frames, cert, iters)
-
-
-def concat_certificates(certs: list[Certificate]) -> Certificate:
-    """One certificate for consecutive blocks (all with the same expected turning number)."""
-    return Certificate(
-        closure=np.concatenate([c.closure for c in certs]),
-        min_edge=np.concatenate([c.min_edge for c in certs]),
-        max_turn=np.concatenate([c.max_turn for c in certs]),
-        turning_number=np.concatenate([c.turning_number for c in certs]),
-        expected_turning_number=certs[0].expected_turning_number,
-    )
+        yield replace(solve_frames(setup, times[lo:lo + step], warm_start=warm_start), start=lo)

@@ -39,10 +39,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .certificate import Certificate, certify
-from .closing import KKT_TOL, MAX_NEWTON_ITER
 from .errors import InputError, NotRegularError, SolverError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
-from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, external_angles
+from .ideal import check_times
+from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
+from .tolerances import (
+    ARMIJO,
+    FLAT_FACE_TOL,
+    FRACTION_TO_BOUNDARY,
+    KKT_TOL,
+    MAX_NEWTON_ITER,
+    NETWORK_CHUNK_VALUES,
+)
 
 __all__ = [
     "Network",
@@ -59,12 +67,6 @@ __all__ = [
     "morph_network",
 ]
 
-#: A face whose points lie on one line within this fraction of its size is flat.
-FLAT_FACE_TOL = 1e-9
-_FRACTION_TO_BOUNDARY = 0.995
-_DECREASE = 1e-4
-#: Float64 entries of the dense (frames, 2F+1, M) constraint array per chunk.
-_CHUNK_VALUES = 1 << 22
 
 
 @dataclass(frozen=True)
@@ -310,8 +312,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
         raise InputError(f"{names[0]} and {names[1]} need the same number of vertices, not {len(P0)} and {len(P1)}")
     check_regular(P0, names[0])
     check_regular(P1, names[1])
-    tau0 = int(np.rint(external_angles(P0).sum() / (2 * np.pi)))
-    tau1 = int(np.rint(external_angles(P1).sum() / (2 * np.pi)))
+    tau0, tau1 = int(turning_numbers(P0)), int(turning_numbers(P1))
     if tau0 != tau1:
         raise TurningNumberError(f"{names[0]} has turning number {tau0} and {names[1]} {tau1}: no regular "
                                  f"homotopy joins curves with different turning numbers (Whitney-Graustein)")
@@ -341,7 +342,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
                 check_regular(Pf, f"{net.face_label(f)} in the {names[m]}")
             except NotRegularError as exc:
                 raise NotRegularError(exc.message + "; move the diagonal off the boundary's direction") from None
-            tf = int(np.rint(external_angles(Pf).sum() / (2 * np.pi)))
+            tf = int(turning_numbers(Pf))
             if m == 0:
                 face_tau[f] = tf
             elif tf != face_tau[f]:
@@ -485,13 +486,13 @@ def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = 
         dx = -(rho + np.einsum("trm,tr->tm", Q, dv)) / cg
         worst = (dx / x).min(axis=1)
         with np.errstate(divide="ignore"):
-            alpha = np.where(worst < 0, np.minimum(1.0, -_FRACTION_TO_BOUNDARY / worst), 1.0)
+            alpha = np.where(worst < 0, np.minimum(1.0, -FRACTION_TO_BOUNDARY / worst), 1.0)
         alpha[~todo] = 0.0
         for _ls in range(40):
             xt = x + alpha[:, None] * dx
             vt = v + alpha[:, None] * dv
             rho_t, rp_t, rel_t, norm_t = _residuals(a, c, Q, xt, vt)
-            fail = todo & ~(norm_t <= (1.0 - _DECREASE * alpha) * norm)
+            fail = todo & ~(norm_t <= (1.0 - ARMIJO * alpha) * norm)
             if not np.any(fail):
                 break
             alpha[fail] *= 0.5
@@ -514,7 +515,7 @@ def close_network(setup: NetworkSetup, times, *, solver: str = "newton") -> tupl
     L = np.empty_like(a)
     iters = np.zeros(T, dtype=np.int64)
     if solver == "newton":
-        step = max(1, _CHUNK_VALUES // ((2 * net.F + 1) * net.M))
+        step = max(1, NETWORK_CHUNK_VALUES // ((2 * net.F + 1) * net.M))
         for lo in range(0, T, step):
             hi = min(T, lo + step)
             res = newton_network(a[lo:hi], constraint_matrix(net, phi[lo:hi]), net.multiplicity,
@@ -627,9 +628,7 @@ def morph_network(P0, P1, diagonals, times, *, labels=None, solver: str = "newto
     """
     if setup is None:
         setup = prepare_network(P0, P1, diagonals, labels)
-    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
-        raise InputError("times must be a list of numbers between 0 and 1")
+    times = check_times(times)
     net = setup.network
     L, phi, iters = close_network(setup, times, solver=solver)
     unit, closure, glue = rebuild_network(net, L, phi)

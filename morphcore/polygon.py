@@ -10,29 +10,20 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import InputError, LimitError, NotRegularError
+from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
 
 __all__ = [
-    "MIN_EDGE_RATIO",
-    "CUSP_MARGIN",
-    "COORDINATE_LIMIT",
     "as_polygon",
     "edge_vectors",
     "edge_lengths",
     "external_angles",
     "turning_number",
+    "turning_numbers",
+    "turns_to_turning_number",
     "check_regular",
     "edge_angles",
     "remove_common_duplicates",
 ]
-
-#: An edge shorter than this fraction of the perimeter counts as zero-length.
-MIN_EDGE_RATIO = 1e-12
-#: A turn within this many radians of pi counts as a cusp (a reversal of direction).
-CUSP_MARGIN = 1e-9
-#: Coordinates may not exceed this in absolute value, and a polygon may not be
-#: smaller than its reciprocal: products of edge vectors must stay finite and
-#: normal in float64 (beyond that, angles overflow to NaN or underflow to 0).
-COORDINATE_LIMIT = 1e100
 
 
 def as_polygon(P, name: str = "polygon") -> np.ndarray:
@@ -100,7 +91,24 @@ def turning_number(P) -> int:
     """
     P = as_polygon(P)
     check_regular(P)
-    return int(np.rint(external_angles(P).sum() / (2 * np.pi)))
+    return int(turning_numbers(P))
+
+
+def turning_numbers(P: np.ndarray) -> np.ndarray:
+    """sum(theta_j) / 2pi rounded, per polygon of ``(..., n, 2)``, without checks.
+
+    The one place the formula is written; :func:`turning_number` is the checked
+    form for one polygon.
+
+    >>> turning_numbers(np.array([[[0, 0], [1, 0], [0, 1]], [[0, 0], [0, 1], [1, 0]]], float)).tolist()
+    [1, -1]
+    """
+    return turns_to_turning_number(external_angles(P))
+
+
+def turns_to_turning_number(theta: np.ndarray) -> np.ndarray:
+    """sum_j theta_j / 2 pi, rounded, over the last axis of external angles ``theta``."""
+    return np.rint(theta.sum(axis=-1) / (2 * np.pi)).astype(np.int64)
 
 
 def check_regular(P: np.ndarray, name: str = "polygon") -> None:
@@ -123,13 +131,13 @@ def check_regular(P: np.ndarray, name: str = "polygon") -> None:
             f"(shorter than {MIN_EDGE_RATIO:g} of the perimeter)"
         )
     theta = external_angles(P)
-    cusp = np.flatnonzero(np.abs(theta) >= np.pi - CUSP_MARGIN)
+    cusp = np.flatnonzero(np.abs(theta) >= np.pi - ANGLE_MARGIN)
     if cusp.size:
         j = int(cusp[0])
         x, y = P[j]
         raise NotRegularError(
             f"{name} is not regular: cusp at vertex {j} ({x:.6g}, {y:.6g}), where the "
-            f"direction reverses (turn within {CUSP_MARGIN:g} rad of pi)"
+            f"direction reverses (turn within {ANGLE_MARGIN:g} rad of pi)"
         )
 
 

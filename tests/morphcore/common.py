@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 
 import numpy as np
 from hypothesis import strategies as st
-
-from morphcore.errors import SolverError
 
 #: Frames and reference data agree to this, relative to the shape's diameter.
 REL_TOL = 1e-9
@@ -82,25 +81,18 @@ def convex_pairs(draw, n_min=5, n_max=80):
 
 
 def break_newton(monkeypatch, bad_times):
-    """Make Newton fail for a whole batch, and alone for the frames at ``bad_times``.
+    """Make every Newton stage fail for the frames at ``bad_times``.
 
-    ``morph`` then retries each frame alone and falls back to ECOS for those
-    frames: the way to exercise the fallback without a problem that really
-    defeats both Newton stages.
+    The chunked closing then hands those frames on unconverged and the frame
+    pipeline closes them with ECOS: the way to exercise the last rung of the
+    fallback ladder without a problem that really defeats both Newton stages.
     """
-    morph_module = importlib.import_module("morphcore.morph")
     frames_module = importlib.import_module("morphcore.frames")
-    real = morph_module.newton_close
+    real = frames_module.interpolated_chunks
 
-    def batch(*args, **kwargs):
-        raise SolverError("the closing solver did not converge at t = 0.5 (test)")
+    def broken(L0, L1, phi0, phi1, times, **kwargs):
+        for ch in real(L0, L1, phi0, phi1, times, **kwargs):
+            bad = np.isclose(np.asarray(times)[ch.index][:, None], np.asarray(bad_times)[None, :]).any(axis=1)
+            yield dataclasses.replace(ch, residual=np.where(bad, np.inf, ch.residual))
 
-    def single(a, phi, *, times=None, **kwargs):
-        if times is not None and any(np.isclose(times[0], t) for t in bad_times):
-            raise SolverError(f"the closing solver did not converge at t = {times[0]:.6g} (test)")
-        return real(a, phi, times=times, **kwargs)
-
-    monkeypatch.setattr(morph_module, "close_interpolated", batch)
-    monkeypatch.setattr(frames_module, "solve_frames", batch)
-    monkeypatch.setattr(frames_module, "interpolated_chunks", batch)
-    monkeypatch.setattr(morph_module, "newton_close", single)
+    monkeypatch.setattr(frames_module, "interpolated_chunks", broken)

@@ -17,10 +17,11 @@ import numpy as np
 import pytest
 
 import morphcore.closing as closing
-from morphcore.certificate import certify
+from morphcore.certificate import certify, concat_certificates
 from morphcore.closing import close_interpolated, interpolated_chunks, newton_close
-from morphcore.frames import STREAM_VALUES, concat_certificates, iter_morph, solve_frames
-from morphcore.morph import morph, prepare
+from morphcore.frames import STREAM_VALUES, iter_morph, solve_frames
+from morphcore.ideal import prepare
+from morphcore.morph import morph
 from morphcore.placement import place
 from morphcore.polygon import edge_lengths
 
@@ -93,7 +94,8 @@ def test_small_chunks_cover_every_frame_once(monkeypatch):
 def test_chunked_frames_equal_whole_array_pipeline(n, winding, seed):
     times = np.linspace(0, 1, 60)
     setup = prepare(*_pair(n, winding, seed))
-    frames, cert, iters = solve_frames(setup, times)
+    block = solve_frames(setup, times)
+    frames, cert, iters = block.frames, block.certificates, block.iterations
     res = close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, times, edges=True)
     E = res.edges
     unit = np.zeros_like(E)

@@ -4,7 +4,6 @@ import pytest
 from morphcore.errors import TurningNumberError
 from morphcore.flips import (
     describe_flips,
-    expected_turning_numbers,
     flip_costs,
     flip_time,
     max_direction_gap,
@@ -12,7 +11,8 @@ from morphcore.flips import (
     prepare_with_flips,
     vertex_weights,
 )
-from morphcore.morph import morph, prepare
+from morphcore.ideal import expected_turning_numbers, prepare
+from morphcore.morph import morph
 from morphcore.polygon import external_angles
 
 from .figures import SQUARE, limacon
@@ -110,7 +110,7 @@ def test_refused_when_not_of_one_sign(P1):
 
 
 def test_morph_without_flag_refuses():
-    with pytest.raises(TurningNumberError, match="allow-flips"):
+    with pytest.raises(TurningNumberError, match="allow_flips=True"):
         morph(ONE, TWO, TIMES)
 
 

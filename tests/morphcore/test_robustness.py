@@ -1,6 +1,6 @@
 """Numerical robustness: degenerate-looking inputs give a certified morph or a clear refusal.
 
-Every refusal names the threshold it applies (MIN_EDGE_RATIO, CUSP_MARGIN,
+Every refusal names the threshold it applies (MIN_EDGE_RATIO, ANGLE_MARGIN,
 COORDINATE_LIMIT, MAX_FRAME_VERTICES). The Newton solver never hands back an
 unconverged frame: it raises, and ``morph`` then closes the frames it could not
 close with the ECOS reference and records them in ``Morph.fallback``.
@@ -16,7 +16,8 @@ import pytest
 from morphcore.closing import newton_close
 from morphcore.errors import LimitError, NotRegularError, SolverError
 from morphcore.morph import MAX_FRAME_VERTICES, morph
-from morphcore.polygon import COORDINATE_LIMIT, CUSP_MARGIN, MIN_EDGE_RATIO, external_angles
+from morphcore.polygon import external_angles
+from morphcore.tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
 
 from .common import break_newton
 
@@ -111,7 +112,7 @@ def test_nearly_reversed_edge_is_morphed(gap):
 def test_turn_within_the_cusp_margin_is_refused_naming_it(gap):
     with pytest.raises(NotRegularError, match=r"cusp at vertex 4 \(1, 2\).*within 1e-09 rad of pi"):
         morph(spike(gap), ellipse(7), TIMES)
-    assert CUSP_MARGIN == 1e-9
+    assert ANGLE_MARGIN == 1e-9
 
 
 # --------------------------------------------------------- collinear points, uneven sampling
@@ -204,7 +205,7 @@ def test_fallback_failing_too_raises_naming_t(monkeypatch):
         raise SolverError("ECOS did not find the closed polygon (status infeasible)")
 
     monkeypatch.setattr(reference, "ecos_close", ecos_fails)
-    with pytest.raises(SolverError, match=r"t = 0\.5 .*the ECOS reference failed too"):
+    with pytest.raises(SolverError, match=r"t = 0\.5\b.*the ECOS reference failed too"):
         morph(ellipse(30), ellipse(30, 2.0), TIMES)
 
 
