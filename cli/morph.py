@@ -11,7 +11,8 @@ import numpy as np
 from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import LimitError, RegmorphError
 
-from .common import check_vertex_limit, read_input
+from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_vertex_limit, quiet_option,
+                     read_input)
 from .methods import allow_flips_option, extra_notes, method_option
 from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
 from .report import build_report
@@ -28,11 +29,11 @@ MAX_FRAMES = 100_000
 @click.option("-o", "--output", "output", required=True, metavar="OUT",
               help="Output: an .svg file (animated), a frame pattern like "
                    "'frames/frame_%04d.svg', or - for standard output.")
-@click.option("--frames", type=click.IntRange(2, None), default=60, show_default=True,
+@click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=60, show_default=True,
               help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Uniform samples per curve (corners of both curves are always added).")
-@click.option("--duration", type=click.FloatRange(0, None, min_open=True), default=2.0,
+@click.option("--duration", type=FiniteFloatRange(0, None, min_open=True), default=2.0,
               show_default=True, help="Animation length in seconds.")
 @click.option("--solver", type=click.Choice(["newton", "ecos"]), default="newton",
               show_default=True, help="Closing solver: the dedicated Newton method or cvxpy + ECOS.")
@@ -45,12 +46,13 @@ MAX_FRAMES = 100_000
 @click.option("--select", metavar="ID", default=None, help="Morph the element with this id.")
 @click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
               help="Morph only subpath K (0-based) of each shape.")
-@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
               show_default=True,
-              help="Subpaths without a partner: refuse, or shrink to / grow from a point.")
+              help="Parts without a partner: shrink away / grow inside the part they belong to, "
+                   "or refuse (stop with a message saying how the two shapes differ).")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")
+@quiet_option
 @click.option("--diagonal", "diagonal", multiple=True, metavar="A:B",
               help="Join anchors A and B by a diagonal (repeatable); the faces morph as a network (8.1).")
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
@@ -83,16 +85,14 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
-    if frames > MAX_FRAMES:
-        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
     clock = {"start": time.perf_counter()}
     src = read_input(source)  # small files are checked for XML safety here, before the heavy imports
     tgt = read_input(target)
     from io_svg.inputs import prepare_inputs
     from io_svg.sample import MAX_SAMPLES
 
-    if samples is not None and samples > MAX_SAMPLES:
-        raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
+    if samples is not None and samples > MAX_SAMPLES:  # pragma: no cover - the option's type refuses it
+        raise UsageProblem(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
     from io_svg.inputs import read_input_shape
 
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
@@ -116,6 +116,10 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     from .stream import stream_morph, streamable
 
     check_job_limit(inputs, frames)
+    if animation["filmstrip"]:  # its frames are held in memory too: count them before morphing
+        from morphcore.morph import MAX_FRAME_VERTICES
+
+        _check_vertices(inputs, animation["filmstrip_frames"], MAX_FRAME_VERTICES, " for the filmstrip")
     bar = Progress(enabled=not quiet)
     if streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
@@ -130,13 +134,17 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     check_frame_limit(inputs, frames)
     results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips,
                         crossings=crossings)
+    from .parts import parts_warnings, settle_parts
+
+    parts = settle_parts(inputs, results, repair=method == "regmorph")  # nesting kept, crossings counted
     clock["morph"] = time.perf_counter()
     if not quiet:
         for m in results:
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
                 click.echo(f"Note: {note}", err=True)
-        for line in crossing_warnings(inputs, results):
-            click.echo(f"Warning: {line}", err=True)
+    # warnings, even with -q; with --crossings avoid, why the frames that still cross do
+    for line in parts_warnings(parts, times, inputs.target_name, reasons=crossing_reasons(inputs, results)):
+        click.echo(f"Warning: {line}", err=True)
     shapes = build_shapes(inputs, results, times)
     from io_svg.atomic import AtomicGroup, atomic_write
 
@@ -147,8 +155,9 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
             from .outputs import write_morph_filmstrip
 
             write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
-                                  results, times, lambda ts: run_pairs(inputs, ts, solver=solver, method=method,
-                                                                  allow_flips=allow_flips, plans=results),
+                                  results, times, lambda ts: _settled(inputs, run_pairs(
+                                      inputs, ts, solver=solver, method=method, allow_flips=allow_flips,
+                                      plans=results), method),
                                   precision=anim.precision)
             clock["filmstrip"] = time.perf_counter()
         if report is not None:
@@ -156,8 +165,16 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
             data = build_report(inputs, results, times, solver=solver, clock=clock, output=output,
                                 options=anim.as_report(), sources=(src, tgt),
-                                samples_used=DEFAULT_SAMPLES if samples is None else samples)
+                                samples_used=DEFAULT_SAMPLES if samples is None else samples, parts=parts)
             atomic_write(report, json.dumps(data, indent=2) + "\n")
+
+
+def _settled(inputs, results, method):
+    """``results`` with the nesting of their frames kept (the filmstrip's frames too)."""
+    from .parts import settle_parts
+
+    settle_parts(inputs, results, repair=method == "regmorph", crossings=False)
+    return results
 
 
 #: Most frames x vertices of one job, streamed or not: the animation would hold
@@ -232,16 +249,15 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     return results
 
 
-def crossing_warnings(inputs, results) -> list[str]:
-    """One line per pair whose frames still cross themselves (crossing-free mode)."""
+def crossing_reasons(inputs, results) -> list[str]:
+    """Why frames still cross themselves, per pair the crossing-free mode could not fix."""
     out = []
     for pair, m in zip(inputs.pairs, results):
         rep = m.crossings
         if rep is None or not rep.frames:
             continue
         where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
-        out.append(f"{where}{len(rep.frames)} of {len(m.times)} frames cross themselves (first at "
-                   f"t = {m.times[rep.frames[0]]:.4g}): {rep.reason}")
+        out.append(f"{where}{rep.reason}")
     return out
 
 

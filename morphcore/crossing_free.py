@@ -94,7 +94,7 @@ def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
 def _shift_costs(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
     """Angle work (5.6) of every cyclic shift d of the target (its vertex d to vertex 0),
     with the best 2 pi multiple for each; O(n^2) memory in blocks of rows."""
-    from .morph import prepare
+    from .ideal import prepare
     from .polygon import edge_angles
 
     s = prepare(P0, P1)
@@ -124,7 +124,8 @@ def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = 
 
 def _run(P0, P1, times, diagonals, solver):
     """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph."""
-    from .morph import Morph, morph, prepare
+    from .ideal import prepare
+    from .morph import Morph, morph
 
     if not diagonals:
         return morph(P0, P1, times, solver=solver)
@@ -224,7 +225,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
 def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton"):
     """The morph :func:`avoid_crossings` chose (its start shift and diagonals), at
     other ``times`` (e.g. a filmstrip's): the same homotopy, evaluated elsewhere."""
-    from .morph import prepare
+    from .ideal import prepare
 
     setup = prepare(P0, P1)
     m = _run(setup.P0, np.roll(setup.P1, -report.shift, axis=0), np.atleast_1d(np.asarray(times, float)),
