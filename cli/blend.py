@@ -177,6 +177,9 @@ def blend(inputs, output, weights, grid, samples, correspondence, align, select,
     w = parse_weights(weights, len(inputs))
     if output != "-" and not output.lower().endswith(".svg"):
         raise UsageProblem("the output should be an .svg file or -", source=output)
+    from .collisions import check_collisions
+
+    check_collisions(inputs, [("-o", output), ("--report", report)])
     sources = [read_input(p) for p in inputs]
     svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples,
                                  correspondence=correspondence, align=align, select=select, subpath=subpath)

@@ -100,6 +100,9 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
         from .outputs import check_filmstrip_path
 
         check_filmstrip_path(output)
+        from .collisions import check_collisions
+
+        check_collisions([source, target], [("-o", output)])
     require_stdout()
     src, tgt = read_input(source), read_input(target)
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,

@@ -56,12 +56,15 @@ MAX_FRAMES = 100_000
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
 @click.option("--bspline", type=click.IntRange(2, 3), default=None, metavar="D",
               help="Read the nodes as control polygons of closed uniform B-splines of degree D (2 or 3).")
+@click.option("--clean", is_flag=True,
+              help="With a frame pattern: remove the pattern's frames numbered past the last one "
+                   "(left by an earlier, longer run).")
 @method_option
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
           select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
-          **animation):
+          clean, **animation):
     """Morph the closed shape of SOURCE into that of TARGET; every frame is regular.
 
     \b
@@ -79,6 +82,11 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
+    frame_files = _frame_files(output, anim)
+    from .collisions import check_collisions
+
+    check_collisions([source, target], [("-o", None if frame_files else output), ("--report", report),
+                                        ("--filmstrip", animation["filmstrip"])], frame_files)
     clock = {"start": time.perf_counter()}
     src = read_input(source)  # small files are checked for XML safety here, before the heavy imports
     tgt = read_input(target)
@@ -98,7 +106,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                       duration=duration, solver=solver, correspondence=correspondence, align=align,
                       select=select, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
                       show_diagonals=show_diagonals, bspline=bspline, animation=animation):
-        return
+        return _after_frames(output, len(anim.times), clean, quiet)
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
     clock["read_sample"] = time.perf_counter()
@@ -124,7 +132,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                      clock=clock, report=report, progress=bar,
                      report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
                                       samples_used=DEFAULT_SAMPLES if samples is None else samples))
-        return
+        return _after_frames(output, len(frame_files), clean, quiet)
     check_frame_limit(inputs, frames)
     results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
     clock["morph"] = time.perf_counter()
@@ -153,6 +161,41 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                                 options=anim.as_report(), sources=(src, tgt),
                                 samples_used=DEFAULT_SAMPLES if samples is None else samples)
             atomic_write(report, json.dumps(data, indent=2) + "\n")
+    _after_frames(output, len(frame_files), clean, quiet)
+
+
+def _frame_files(output: str, anim) -> list[str]:
+    """The files a frame pattern ``-o`` will write (ping-pong adds the way back), else []."""
+    if anim.kind not in ("frames", "png"):
+        return []
+    from .outputs import frame_names
+
+    T = len(anim.times)
+    return frame_names(output, T + (T - 2 if anim.loop == "pingpong" else 0))
+
+
+def _after_frames(output: str, count: int, clean: bool, quiet: bool) -> None:
+    """Frames of ``output``'s pattern past the ``count`` just written: removed (--clean) or noted."""
+    if "%" not in output or not count:
+        return
+    from .collisions import stale_frames
+
+    stale = stale_frames(output, count)
+    if not stale:
+        return
+    if clean:
+        import contextlib
+        import os
+
+        for name in stale:
+            with contextlib.suppress(OSError):
+                os.unlink(name)
+        if not quiet:
+            click.echo(f"Note: removed {len(stale)} frames of an earlier run ({stale[0]} to {stale[-1]})",
+                       err=True)
+    elif not quiet:
+        click.echo(f"Note: {len(stale)} frames of an earlier run ({stale[0]} to {stale[-1]}) are still in "
+                   f"the folder; --clean removes them", err=True)
 
 
 #: Most frames x vertices of one job, streamed or not: the animation would hold

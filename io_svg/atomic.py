@@ -162,13 +162,20 @@ class AtomicGroup:
 
     Used for frame sequences: if any frame fails, no frame of the run is left.
     Temporary files are removed on any exception, KeyboardInterrupt included;
-    while the group is open in the main thread, SIGTERM is turned into
-    ``SystemExit(143)`` so that the same clean-up runs.
+    while the group is open in the main thread, SIGTERM, SIGHUP and SIGQUIT
+    (when nobody else handles them) become ``SystemExit(128 + signal)`` so that
+    the same clean-up runs.
+
+    Existing targets are kept until the whole group is in place: each is
+    hard-linked to a backup before it is replaced, and if a rename fails half
+    way the replaced targets get their old files back and the new ones go.
+    Every file is fsync'ed before its rename and every folder after, so a
+    landed group survives a crash of the machine too.
     """
 
     def __init__(self) -> None:
         self._pending: list[tuple[str, str]] = []
-        self._old_sigterm = None
+        self._old_handlers: dict = {}
         self._outer: AtomicGroup | None = None
         self._mine: list[str] = []  # temporary files this group (nested or not) made
 
@@ -177,8 +184,10 @@ class AtomicGroup:
         self._outer = stack[0] if stack else None
         stack.append(self)
         if self._outer is None and threading.current_thread() is threading.main_thread():
-            with contextlib.suppress(ValueError, OSError):
-                self._old_sigterm = signal.signal(signal.SIGTERM, _terminate)
+            for sig in _TERMINATING:
+                with contextlib.suppress(ValueError, OSError):
+                    if signal.getsignal(sig) in (signal.SIG_DFL, None):  # the CLI may handle them itself
+                        self._old_handlers[sig] = signal.signal(sig, _terminate)
         return self
 
     def write(self, path: str, data: str | bytes) -> None:
@@ -202,6 +211,9 @@ class AtomicGroup:
         try:
             with os.fdopen(fd, "wb") as fh:
                 yield fh
+                fh.flush()
+                if FSYNC:
+                    os.fsync(fh.fileno())  # the data is on disk before the name points at it
         except OSError as err:
             raise InputError(f"cannot write the output ({err.strerror or err})", source=path) from None
 
@@ -219,29 +231,38 @@ class AtomicGroup:
             return False
         try:
             if exc_type is None:
-                self._commit()
+                with _signals_deferred():  # no signal between the first rename and the last
+                    self._commit()
             else:
                 self._cleanup()
         finally:
-            self._restore_signal()
+            self._restore_signals()
         return False
 
     def _commit(self) -> None:
         mode = 0o666 & ~_umask()
         created: list[str] = []  # targets this group made that did not exist before
+        backups: list[tuple[str, str]] = []  # (backup, target) of targets that existed
         try:
             for tmp, path in self._pending:
                 os.chmod(tmp, mode)
-                existed = os.path.lexists(path)
-                os.replace(tmp, path)
-                if not existed:
+                if os.path.lexists(path):
+                    backups.append((_backup(path), path))
+                else:
                     created.append(path)
+                os.replace(tmp, path)
         except BaseException as err:
-            # Interrupted or failed half way through the renames: take back what
-            # this run created so that no partial group is left.
+            # Failed half way through the renames: take back what this run
+            # created and give the replaced targets their old files back, so
+            # that the group is either all new or all as before.
             for path in created:
                 with contextlib.suppress(OSError):
                     os.unlink(path)
+            for backup, path in backups:
+                with contextlib.suppress(OSError):
+                    os.replace(backup, path)
+                with contextlib.suppress(OSError):  # a link to the same file: rename left it
+                    os.unlink(backup)
             # Name the target, never the temporary file, in the message.
             target = next((p for t, p in self._pending if err is not None
                            and t == getattr(err, "filename", None)), None)
@@ -250,6 +271,12 @@ class AtomicGroup:
                 raise InputError(f"cannot write the output ({err.strerror or err})",
                                  source=target or err.filename2 or err.filename) from None
             raise
+        for backup, _ in backups:
+            with contextlib.suppress(OSError):
+                os.unlink(backup)
+        if FSYNC:
+            for folder in sorted({os.path.dirname(os.path.abspath(p)) for _, p in self._pending}):
+                _fsync_folder(folder)
         self._pending.clear()
 
     def _cleanup(self) -> None:
@@ -259,20 +286,50 @@ class AtomicGroup:
                     os.unlink(tmp)
             self._pending.clear()
 
-    def _restore_signal(self) -> None:
-        if self._old_sigterm is not None:
-            with contextlib.suppress(ValueError, OSError):
-                signal.signal(signal.SIGTERM, self._old_sigterm)
-            self._old_sigterm = None
+    def _restore_signals(self) -> None:
+        for sig, handler in self._old_handlers.items():
+            with contextlib.suppress(ValueError, OSError, TypeError):
+                signal.signal(sig, handler)
+        self._old_handlers = {}
+
+
+#: fsync every file before its rename and its folder after (off only for benchmarks of other stages).
+FSYNC = True
+
+
+def _backup(path: str) -> str:
+    """A hard link to the existing ``path`` under a temporary name."""
+    folder = os.path.dirname(os.path.abspath(path))
+    for _ in range(100):
+        backup = os.path.join(folder, f"{TEMP_PREFIX}{secrets.token_hex(6)}{TEMP_SUFFIX}")
+        try:
+            os.link(path, backup, follow_symlinks=False)
+            return backup
+        except FileExistsError:
+            continue
+        except OSError:  # no hard links here: move it aside instead (the name is briefly absent)
+            os.replace(path, backup)
+            return backup
+    raise InputError(f"cannot find a free temporary name in {folder}", source=path)
+
+
+def _fsync_folder(folder: str) -> None:
+    with contextlib.suppress(OSError):  # some file systems cannot open or sync a folder
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 _local = threading.local()
-_DEFERRED = {signal.SIGINT, signal.SIGTERM}
+_TERMINATING = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP", "SIGQUIT") if hasattr(signal, n))
+_DEFERRED = {signal.SIGINT, *_TERMINATING}
 
 
 @contextlib.contextmanager
 def _signals_deferred():
-    """Hold SIGINT and SIGTERM until the block ends (where the platform allows)."""
+    """Hold SIGINT, SIGTERM, SIGHUP and SIGQUIT until the block ends (where the platform allows)."""
     if not hasattr(signal, "pthread_sigmask"):
         yield
         return
@@ -289,7 +346,7 @@ def _open_groups() -> list:
     return _local.groups
 
 
-def _terminate(signum, frame):  # SIGTERM while temporary files exist
+def _terminate(signum, frame):  # SIGTERM, SIGHUP or SIGQUIT while temporary files exist
     raise SystemExit(128 + signum)
 
 

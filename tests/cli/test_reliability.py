@@ -323,3 +323,187 @@ def test_raster_output_without_the_extra_is_a_usage_mistake(tmp_path, monkeypatc
     assert result.exit_code == 2  # x.png is not a pattern: the kind is wrong before the extra matters
     result = run(["morph", OK, CIRCLE, "-o", tmp_path / "x.gif"])
     one_error(result, 2, r"raster output needs the raster extra")
+
+
+# ----------------------------------------------------------------------------- item 11: collisions
+
+
+def _collision_cases(tmp: Path):
+    a = tmp / "a.svg"
+    src = tmp / "src.svg"
+    src.write_text(Path(OK).read_text())
+    link = tmp / "link.svg"
+    link.symlink_to(src)
+    hard = tmp / "hard.svg"
+    import os
+
+    os.link(src, hard)
+    sub = tmp / "sub"
+    sub.mkdir()
+    (tmp / "g_2.svg").write_text(Path(CIRCLE).read_text())
+    return src, {
+        "report-is-output": (["morph", src, CIRCLE, "-o", a, "--report", a],
+                             f"Error: {a}: --report and -o name the same file; give them different names"),
+        "report-is-output-dotted": (["morph", src, CIRCLE, "-o", a, "--report", sub / ".." / "a.svg"],
+                                    f"Error: {sub / '..' / 'a.svg'}: --report and -o name the same file; "
+                                    "give them different names"),
+        "filmstrip-is-output": (["morph", src, CIRCLE, "-o", a, "--filmstrip", a],
+                                f"Error: {a}: --filmstrip and -o name the same file; give them different names"),
+        "report-is-a-frame": (["morph", src, CIRCLE, "--frames", "5", "-o", tmp / "f_%02d.svg",
+                               "--report", tmp / "f_03.svg"],
+                              f"Error: {tmp / 'f_03.svg'}: frame {tmp / 'f_03.svg'} of the -o pattern is "
+                              "--report; give them different names"),
+        "output-is-input": (["morph", src, CIRCLE, "-o", src],
+                            f"Error: {src}: -o names the input file {src}; regmorph never overwrites its "
+                            "inputs, give another name"),
+        "output-is-input-via-symlink": (["morph", src, CIRCLE, "-o", link],
+                                        f"Error: {link}: -o names the input file {src}; regmorph never "
+                                        "overwrites its inputs, give another name"),
+        "output-is-input-via-hard-link": (["morph", src, CIRCLE, "-o", hard],
+                                          f"Error: {hard}: -o names the input file {src}; regmorph never "
+                                          "overwrites its inputs, give another name"),
+        "report-is-input": (["morph", CIRCLE, src, "-o", a, "--report", src],
+                            f"Error: {src}: --report names the input file {src}; regmorph never overwrites "
+                            "its inputs, give another name"),
+        "frame-is-input": (["morph", src, tmp / "g_2.svg", "--frames", "5", "-o", tmp / "g_%d.svg"],
+                           f"Error: {tmp / 'g_2.svg'}: frame {tmp / 'g_2.svg'} of the -o pattern is the input "
+                           f"file {tmp / 'g_2.svg'}; give them different names"),
+        "compare-output-is-input": (["compare", src, CIRCLE, "--frames", "3", "-o", src],
+                                    f"Error: {src}: -o names the input file {src}; regmorph never overwrites "
+                                    "its inputs, give another name"),
+        "blend-report-is-output": (["blend", src, CIRCLE, "-o", a, "--report", a],
+                                   f"Error: {a}: --report and -o name the same file; give them different names"),
+        "blend-output-is-input": (["blend", src, CIRCLE, "-o", link],
+                                  f"Error: {link}: -o names the input file {src}; regmorph never overwrites "
+                                  "its inputs, give another name"),
+    }
+
+
+COLLISIONS = ["report-is-output", "report-is-output-dotted", "filmstrip-is-output", "report-is-a-frame",
+              "output-is-input", "output-is-input-via-symlink", "output-is-input-via-hard-link",
+              "report-is-input", "frame-is-input", "compare-output-is-input", "blend-report-is-output",
+              "blend-output-is-input"]
+
+
+@pytest.mark.parametrize("case", COLLISIONS)
+def test_colliding_paths_exit_2_and_touch_nothing(tmp_path, case):
+    src, cases = _collision_cases(tmp_path)
+    argv, line = cases[case]
+    before = sorted(p.name for p in tmp_path.iterdir())
+    result = run(argv)
+    assert result.exit_code == 2, result.output
+    assert result.stderr.strip() == line
+    assert src.read_text() == Path(OK).read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+# ----------------------------------------------------------------------------- items 12, 13: groups
+
+
+def _frames(folder: Path) -> dict[str, str]:
+    return {p.name: p.read_text() for p in sorted(folder.iterdir())}
+
+
+def test_a_failed_rename_leaves_the_old_frames_in_place(tmp_path, monkeypatch):
+    import os
+
+    import io_svg.atomic
+
+    for i in range(10):
+        (tmp_path / f"f_{i:02d}.svg").write_text(f"old {i}\n")
+    before = _frames(tmp_path)
+    real = os.replace
+    calls = []
+
+    def failing_replace(a, b, *args, **kw):
+        if str(a).startswith(str(tmp_path / io_svg.atomic.TEMP_PREFIX)) and str(b).endswith(".svg"):
+            calls.append(b)
+            if len(calls) == 8:
+                raise OSError(28, "No space left on device", str(a))
+        return real(a, b, *args, **kw)
+
+    monkeypatch.setattr(io_svg.atomic.os, "replace", failing_replace)
+    result = run(["morph", OK, CIRCLE, "--frames", "10", "-o", tmp_path / "f_%02d.svg"])
+    one_error(result, 1, r"cannot write the output \(No space left on device\)")
+    assert _frames(tmp_path) == before  # frames 0-6 got their old files back
+
+
+def test_an_animation_whose_report_fails_keeps_its_old_file(tmp_path):
+    out = tmp_path / "out.svg"
+    out.write_text("old animation\n")
+    folder = tmp_path / "report"
+    folder.mkdir()
+    result = run(["morph", OK, CIRCLE, "-o", out, "--report", folder])
+    one_error(result, 1, "is a folder")
+    assert out.read_text() == "old animation\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.svg", "report"]
+
+
+def test_stale_frames_are_noted_and_cleaned_with_clean(tmp_path):
+    pattern = tmp_path / "f_%02d.svg"
+    assert run(["morph", OK, CIRCLE, "--frames", "8", "-o", pattern]).exit_code == 0
+    result = run(["morph", OK, CIRCLE, "--frames", "5", "-o", pattern])
+    assert result.exit_code == 0
+    assert result.stderr.strip() == (f"Note: 3 frames of an earlier run ({tmp_path / 'f_05.svg'} to "
+                                     f"{tmp_path / 'f_07.svg'}) are still in the folder; --clean removes them")
+    assert len(list(tmp_path.iterdir())) == 8
+    result = run(["morph", OK, CIRCLE, "--frames", "5", "-o", pattern, "--clean"])
+    assert result.exit_code == 0
+    assert result.stderr.strip() == (f"Note: removed 3 frames of an earlier run ({tmp_path / 'f_05.svg'} to "
+                                     f"{tmp_path / 'f_07.svg'})")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"f_{i:02d}.svg" for i in range(5)]
+
+
+def test_every_file_and_its_folder_are_fsynced(tmp_path, monkeypatch):
+    import os
+
+    import io_svg.atomic
+
+    synced = []
+    real = os.fsync
+
+    def fsync(fd):
+        synced.append(os.readlink(f"/proc/self/fd/{fd}") if os.path.exists("/proc/self/fd") else fd)
+        return real(fd)
+
+    monkeypatch.setattr(io_svg.atomic.os, "fsync", fsync)
+    result = run(["morph", OK, CIRCLE, "--frames", "3", "-o", tmp_path / "f_%d.svg",
+                  "--report", tmp_path / "r.json"])
+    assert result.exit_code == 0
+    assert len(synced) == 5  # three frames, the report, and their folder
+    if os.path.exists("/proc/self/fd"):
+        assert synced[-1] == str(tmp_path)
+
+
+@pytest.mark.parametrize("sig, code", [("SIGINT", 130), ("SIGTERM", 143), ("SIGHUP", 129), ("SIGQUIT", 131)])
+def test_signals_while_writing_exit_128_plus_n_and_keep_old_files(tmp_path, sig, code):
+    """Interrupted while frames are being written: no temporary file, old frames as they were."""
+    import os
+    import signal
+    import time
+
+    from io_svg.atomic import TEMP_PREFIX
+
+    out = tmp_path / "frames"
+    out.mkdir()
+    (out / "f_0000.svg").write_text("old\n")
+    proc = subprocess.Popen(REGMORPH + ["morph", OK, CIRCLE, "--frames", "3000", "--samples", "300", "-q",
+                                        "-o", str(out / "f_%04d.svg")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env(), cwd=tmp_path)
+    deadline = time.monotonic() + 60
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if any(name.startswith(TEMP_PREFIX) for name in os.listdir(out)):
+                break
+            time.sleep(0.005)
+        assert proc.poll() is None, "the run ended before it could be interrupted"
+        proc.send_signal(getattr(signal, sig))
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == code
+    assert err.decode().strip() == f"Error: interrupted ({sig}); existing outputs were left as they were"
+    assert os.listdir(out) == ["f_0000.svg"]
+    assert (out / "f_0000.svg").read_text() == "old\n"
