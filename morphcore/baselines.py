@@ -41,6 +41,7 @@ import numpy as np
 from .errors import InputError
 from .ideal import MorphSetup, check_times, prepare
 from .placement import centre_of_mass, diameter
+from .tolerances import L_TOL_FLOOR, L_TOL_RATIO
 from .polygon import edge_lengths
 
 __all__ = [
@@ -61,10 +62,6 @@ __all__ = [
 BASELINES = ("angle-length", "angle-length-uniform", "linear")
 #: Every method ``compare`` and ``morph --method`` know, regmorph first.
 METHODS = ("regmorph",) + BASELINES
-#: Sederberg's L_tol as a fraction of the largest change of an edge length.
-L_TOL_RATIO = 1e-4
-#: Floor for S_j when no edge changes length at all (unit-perimeter units).
-L_TOL_FLOOR = 1e-12
 
 
 def sederberg_weights(L0: np.ndarray, L1: np.ndarray) -> np.ndarray:
@@ -109,7 +106,7 @@ def angle_length_lengths(Lbar: np.ndarray, phi: np.ndarray, S: np.ndarray) -> np
     det = a11 * a22 - a12 * a12
     # det > 0 unless every edge with a non-negligible weight is parallel to one line;
     # such a frame cannot be closed at all and is returned unclosed (lambda = 0).
-    ok = det > 1e-300
+    ok = det > np.finfo(np.float64).tiny
     safe = np.where(ok, det, 1.0)
     l1 = np.where(ok, (a22 * r1 - a12 * r2) / safe, 0.0)
     l2 = np.where(ok, (a11 * r2 - a12 * r1) / safe, 0.0)

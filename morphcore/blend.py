@@ -28,9 +28,9 @@ from .closing import newton_close
 from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
 from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
+from .tolerances import ANGLE_MARGIN, WEIGHT_TOL
 
 __all__ = [
-    "WEIGHT_TOL",
     "BlendSetup",
     "Blend",
     "prepare_blend",
@@ -39,10 +39,6 @@ __all__ = [
     "blend",
 ]
 
-#: Weights must sum to 1 within this tolerance (they are then rescaled exactly).
-WEIGHT_TOL = 1e-9
-#: Turning number 0: the blended angles must spread over more than pi + this.
-_SPREAD_MARGIN = 1e-9
 
 
 @dataclass(frozen=True)
@@ -227,7 +223,7 @@ def blend(polygons, weights, *, setup: BlendSetup | None = None, names=None) -> 
     phi = W @ setup.phi
     if setup.tau == 0:
         spread = phi.max(axis=1) - phi.min(axis=1)
-        bad = np.flatnonzero(spread <= np.pi + _SPREAD_MARGIN)
+        bad = np.flatnonzero(spread <= np.pi + ANGLE_MARGIN)
         if bad.size:
             b = int(bad[0])
             raise InfeasibleError(

@@ -27,11 +27,11 @@ import numpy as np
 
 from .errors import InputError, LimitError, TurningNumberError
 from .polygon import as_polygon, check_regular, edge_angles, turning_numbers
+from .tolerances import ANGLE_MARGIN
 
 __all__ = [
     "MAX_ROUNDS",
     "MAX_CONTROL_POINTS",
-    "MONOTONE_MARGIN",
     "MonotoneCheck",
     "check_monotone",
     "lemma_8_1",
@@ -47,8 +47,6 @@ __all__ = [
 MAX_ROUNDS = 8
 #: Most control points a subdivided polygon may reach.
 MAX_CONTROL_POINTS = 200_000
-#: A run counts as monotone when its angles spread over less than pi minus this.
-MONOTONE_MARGIN = 1e-9
 
 
 @dataclass(frozen=True)
@@ -85,7 +83,7 @@ def check_monotone(P: np.ndarray, degree: int) -> MonotoneCheck:
     idx = np.arange(n)[:, None] + np.arange(D)[None, :]
     win = ext[idx]
     spread = win.max(axis=1) - win.min(axis=1)
-    return MonotoneCheck(spread, np.flatnonzero(spread >= np.pi - MONOTONE_MARGIN))
+    return MonotoneCheck(spread, np.flatnonzero(spread >= np.pi - ANGLE_MARGIN))
 
 
 def lemma_8_1(P0, P1, degree: int) -> tuple[bool, str]:

@@ -27,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, SolverError
+from .newton import newton_iterate
+from .tolerances import CLOSING_CHUNK_VALUES, KKT_TOL, MAX_NEWTON_ITER, TIME_STEP_TOL
 
 __all__ = [
     "KKT_TOL",
@@ -40,19 +42,9 @@ __all__ = [
     "unconverged_message",
 ]
 
-#: Newton stops when the relative KKT residual (primal and dual) is at most this.
-KKT_TOL = 1e-12
-#: Newton iterations allowed before a frame counts as unconverged.
-MAX_NEWTON_ITER = 60
-#: Fraction of the distance to the boundary x = 0 that one step may cover.
-_FRACTION_TO_BOUNDARY = 0.995
-#: Armijo-style sufficient decrease of the residual norm in the backtracking.
-_DECREASE = 1e-4
 #: With evenly spaced times, directions are rotated chunk to chunk and recomputed
 #: exactly every this many chunks (rounding grows by ~1e-16 per rotation).
 _REANCHOR = 16
-#: Number of float64 working values (frames x n) per chunk: about 1 MiB per array.
-_CHUNK_VALUES = 1 << 15
 
 
 def _rowdot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -177,7 +169,7 @@ def newton_close(
     iters = np.zeros(T, dtype=np.int64)
     resid = np.zeros(T)
     mult = np.zeros((T, 3))
-    chunk = max(1, min(T, _CHUNK_VALUES // n))
+    chunk = max(1, min(T, CLOSING_CHUNK_VALUES // n))
     work = _Chunk(chunk, n)
     x_start, v_start = x0, v0
     for lo in range(0, T, chunk):
@@ -281,12 +273,12 @@ def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
     n = L0.shape[0]
     if T == 0:
         return
-    m = max(1, min(T, _CHUNK_VALUES // n))
+    m = max(1, min(T, CLOSING_CHUNK_VALUES // n))
     K = -(-T // m)  # number of chunks
     d = phi1 - phi0
     dL = L1 - L0
     steps = np.diff(times)
-    uniform = T > 1 and np.all(np.abs(steps - steps[0]) <= 1e-12 * max(1.0, abs(steps[0])))
+    uniform = T > 1 and np.all(np.abs(steps - steps[0]) <= TIME_STEP_TOL * max(1.0, abs(steps[0])))
     if uniform:
         cos_step, sin_step = np.cos(steps[0] * d), np.sin(steps[0] * d)
     work = _Chunk(m, n)
@@ -341,13 +333,13 @@ def _rescue(work, rows, x, v, it, r, tol):
     for f in bad:
         a = work.a[f]
         try:
-            L, it_dual, resid, v_dual = dual_close(a, cos=work.c[f], sin=work.s[f], tol=tol)
+            res = dual_close(a, cos=work.c[f], sin=work.s[f], tol=tol)
         except SolverError:
             continue
-        x[f] = L / a
-        v[f] = v_dual
-        it[f] += it_dual
-        r[f] = resid
+        x[f] = res.L / a
+        v[f] = res.v
+        it[f] += res.iterations
+        r[f] = res.residual
 
 
 def _raise_unconverged(r, it, times, tol):
@@ -431,40 +423,22 @@ class _Chunk:
         return dual, rp
 
 
-def _relative(dual, rp, v):
-    """Relative KKT residual (dual part scaled by the multipliers' size) and the norm."""
-    primal = np.sqrt(np.einsum("ij,ij->i", rp, rp))
-    return np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal), np.hypot(dual, primal)
+    def kkt(self, x: np.ndarray, v: np.ndarray):
+        """Relative KKT residual and norm of the ``self.m`` frames at (x, v) (see morphcore.newton)."""
+        dual, self.rp = self.residual(self.m, x, v)
+        return _relative(dual, self.rp, v)
 
-
-def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
-    """Newton iterations on the chunk loaded in ``w``.
-
-    Returns (x, v, iterations, relative residual); ``x`` is a view into ``w``.
-    """
-    a = w.a
-    c, s, cc, cs, ss = w.c[:m], w.s[:m], w.cc[:m], w.cs[:m], w.ss[:m]
-    inv, inv2, rho, tmp = w.inv[:m], w.inv2[:m], w.rho[:m], w.tmp[:m]
-    gpp, h, dx = w.gpp[:m], w.h[:m], w.dx[:m]
-    x, xt = w.x[:m], w.xt[:m]
-    if x0 is None:
-        x.fill(1.0)
-    else:
-        x[...] = x0
-    v = np.zeros((m, 3)) if v0 is None else np.array(np.broadcast_to(v0, (m, 3)), dtype=np.float64)
-    iters = np.zeros(m, dtype=np.int64)
-    dual, rp = w.residual(m, x, v)
-    rel, norm = _relative(dual, rp, v)
-    S = np.empty((m, 3, 3))
-    for _ in range(max_iter):
-        todo = rel > tol
-        if not np.any(todo):
-            break
-        iters += todo
+    def direction(self, x: np.ndarray, v: np.ndarray):
+        """The Newton step at the point of the last :meth:`kkt` call, through the 3x3 Schur complement."""
+        m, a = self.m, self.a
+        c, s, cc, cs, ss = self.c[:m], self.s[:m], self.cc[:m], self.cs[:m], self.ss[:m]
+        inv, inv2, rho, tmp = self.inv[:m], self.inv2[:m], self.rho[:m], self.tmp[:m]
+        gpp, h, dx = self.gpp[:m], self.h[:m], self.dx[:m]
         # g''(x) = 1 + 1/x^3 and h = a / g''
         np.multiply(inv2, inv, out=gpp)
         gpp += 1.0
         np.divide(a, gpp, out=h)
+        S = np.empty((m, 3, 3))
         S[:, 0, 0] = _rowdot(h, cc)
         S[:, 0, 1] = S[:, 1, 0] = _rowdot(h, cs)
         S[:, 0, 2] = S[:, 2, 0] = _rowdot(h, c)
@@ -472,14 +446,11 @@ def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
         S[:, 1, 2] = S[:, 2, 1] = _rowdot(h, s)
         S[:, 2, 2] = h.sum(axis=1)
         np.multiply(h, rho, out=tmp)
-        rhs = rp.copy()
+        rhs = self.rp.copy()
         rhs[:, 0] -= _rowdot(tmp, c)
         rhs[:, 1] -= _rowdot(tmp, s)
         rhs[:, 2] -= tmp.sum(axis=1)
-        try:
-            dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
-        except np.linalg.LinAlgError:
-            break  # a singular Schur complement: the angles do not span the plane
+        dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
         # dx = -(rho + q . dv) / g''
         np.multiply(c, dv[:, 0:1], out=dx)
         np.multiply(s, dv[:, 1:2], out=tmp)
@@ -488,23 +459,25 @@ def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
         dx += rho
         np.divide(dx, gpp, out=dx)
         np.negative(dx, out=dx)
-        # Fraction to the boundary: the largest step keeping every x > 0.
-        np.divide(dx, x, out=tmp)
-        worst = tmp.min(axis=1)
-        with np.errstate(divide="ignore"):
-            alpha = np.where(worst < 0, np.minimum(1.0, -_FRACTION_TO_BOUNDARY / worst), 1.0)
-        alpha[~todo] = 0.0
-        # Backtrack on the residual norm, only while some frame's step fails.
-        for _ls in range(40):
-            np.multiply(dx, alpha[:, None], out=xt)
-            xt += x
-            vt = v + alpha[:, None] * dv
-            dual_t, rp_t = w.residual(m, xt, vt)
-            rel_t, norm_t = _relative(dual_t, rp_t, vt)
-            fail = todo & ~(norm_t <= (1.0 - _DECREASE * alpha) * norm)
-            if not np.any(fail):
-                break
-            alpha[fail] *= 0.5
-        x, xt = xt, x
-        v, rp, rel, norm = vt, rp_t, rel_t, norm_t
-    return x, v, iters, rel
+        return dx, dv
+
+
+def _relative(dual, rp, v):
+    """Relative KKT residual (dual part scaled by the multipliers' size) and the norm."""
+    primal = np.sqrt(np.einsum("ij,ij->i", rp, rp))
+    return np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal), np.hypot(dual, primal)
+
+
+def _newton_chunk(w: _Chunk, m: int, x0, v0, tol, max_iter):
+    """Newton iterations (:func:`morphcore.newton.newton_iterate`) on the chunk loaded in ``w``.
+
+    Returns (x, v, iterations, relative residual); ``x`` is a view into ``w``.
+    """
+    x = w.x[:m]
+    if x0 is None:
+        x.fill(1.0)
+    else:
+        x[...] = x0
+    v = np.zeros((m, 3)) if v0 is None else np.array(np.broadcast_to(v0, (m, 3)), dtype=np.float64)
+    w.m = m
+    return newton_iterate(w, x, v, tol=tol, max_iter=max_iter, xt=w.xt[:m], ratio=w.tmp[:m])

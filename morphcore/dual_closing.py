@@ -29,19 +29,30 @@ from __future__ import annotations
 
 import numpy as np
 
+from dataclasses import dataclass
+
 from .errors import SolverError
+from .tolerances import ARMIJO, DUAL_MAX_ITER, DUAL_POLISH_BELOW, KKT_TOL, MIN_STEP
 
-__all__ = ["dual_close", "DUAL_MAX_ITER"]
+__all__ = ["DualClosing", "dual_close"]
 
-#: Outer (dual) Newton iterations allowed.
-DUAL_MAX_ITER = 200
-#: Inner per-edge Newton iterations allowed for x(u).
+#: Inner per-edge Newton iterations allowed for x(u) (quadratic from the left:
+#: a few dozen at most; the cap only guards against NaN input).
 _INNER_MAX_ITER = 100
-#: Below this closure residual a stalled iteration is finished by one
-#: correction onto the constraints (see :func:`dual_close`).
-_POLISH_BELOW = 1e-9
-#: Armijo parameter of the dual line search.
-_ARMIJO = 1e-4
+#: The inner iteration stops when a step moves x by less than this, relative
+#: (a few units in the last place).
+_INNER_STEP = 1e-15
+
+
+@dataclass(frozen=True)
+class DualClosing:
+    """Result of :func:`dual_close`: lengths ``L`` (n,), ``iterations``, the
+    closure ``residual`` |sum a x q - b| and the multipliers ``v`` (3,)."""
+
+    L: np.ndarray
+    iterations: int
+    residual: float
+    v: np.ndarray
 
 
 def _x_of_u(u: np.ndarray) -> np.ndarray:
@@ -55,7 +66,7 @@ def _x_of_u(u: np.ndarray) -> np.ndarray:
         F = x - 0.5 - 0.5 * inv2 + u
         step = F / (1.0 + inv2 * inv)
         x = x - step
-        if np.all(np.abs(step) <= 1e-15 * x):
+        if np.all(np.abs(step) <= _INNER_STEP * x):
             break
     return x
 
@@ -68,24 +79,42 @@ def _onto_constraints(L: np.ndarray, Q: np.ndarray, b: np.ndarray) -> np.ndarray
     return L - W * (Q.T @ np.linalg.solve(M, Q @ L - b))
 
 
+def _polished(L: np.ndarray, Q: np.ndarray, b: np.ndarray, resid: float, tol: float, it: int,
+              v: np.ndarray) -> DualClosing | None:
+    """Finish a stalled iteration by one correction onto the constraints, if close enough.
+
+    When Newton has stopped gaining, rounding in u = q . v (|v| can be large
+    when lengths differ by orders of magnitude) can leave a floor just above
+    tol. Below DUAL_POLISH_BELOW one correction onto the linear constraints,
+    weighted by L^2, removes it while moving each length relative to itself by
+    ~resid. Returns None when that does not reach ``tol`` with positive lengths.
+    """
+    if resid > DUAL_POLISH_BELOW:
+        return None
+    L = _onto_constraints(L, Q, b)
+    r = float(np.linalg.norm(Q @ L - b))
+    return DualClosing(L, it, r, v) if np.all(L > 0) and r <= tol else None
+
+
 def _g(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x * x - x - 1.0 + 1.0 / x)
 
 
 def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=None,
-               tol: float = 1e-12, v0: np.ndarray | None = None, max_iter: int = DUAL_MAX_ITER):
+               tol: float = KKT_TOL, v0: np.ndarray | None = None, max_iter: int = DUAL_MAX_ITER) -> DualClosing:
     """Close one polygon: ideal lengths ``a`` (sum 1) and angles ``phi``, shape (n,).
 
     The directions may be given as ``cos``/``sin`` arrays instead of ``phi``.
-    Returns ``(L, iterations, residual, v)`` with ``residual`` the closure error
-    |sum a x q - b| (the dual residual is zero by construction up to the inner
-    solve's rounding). Raises :class:`SolverError` if it does not reach ``tol``.
+    The result's ``residual`` is the closure error |sum a x q - b| (the dual
+    residual is zero by construction up to the inner solve's rounding).
+    Raises :class:`SolverError` if it does not reach ``tol``, or when the line
+    search finds no acceptable step (the iterate is never moved by a failed one).
 
     Examples
     --------
     >>> import numpy as np
-    >>> L, it, r, v = dual_close(np.array([0.4, 0.2, 0.2, 0.2]), np.pi / 2 * np.arange(4))
-    >>> bool(abs(L[0] - L[2]) < 1e-13 and r < 1e-12)
+    >>> r = dual_close(np.array([0.4, 0.2, 0.2, 0.2]), np.pi / 2 * np.arange(4))
+    >>> bool(abs(r.L[0] - r.L[2]) < 1e-13 and r.residual < 1e-12)
     True
     """
     c = np.cos(phi) if cos is None else cos
@@ -106,19 +135,11 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
         grad = Q @ (a * x) - b
         resid = float(np.sqrt(grad @ grad))
         if resid <= tol:
-            return a * x, it, resid, v
+            return DualClosing(a * x, it, resid, v)
         stalled = resid > 0.5 * prev or it == max_iter
         prev = resid
-        if resid <= _POLISH_BELOW and stalled:
-            # Newton has stopped gaining: rounding in u = q . v (|v| can be
-            # large when lengths differ by orders of magnitude) can leave a
-            # floor just above tol. One
-            # correction onto the linear constraints, weighted by L^2, removes
-            # it while moving each length relative to itself by ~resid.
-            L = _onto_constraints(a * x, Q, b)
-            r = Q @ L - b
-            if np.all(L > 0) and float(np.sqrt(r @ r)) <= tol:
-                return L, it, float(np.sqrt(r @ r)), v
+        if stalled and (done := _polished(a * x, Q, b, resid, tol, it, v)) is not None:
+            return done
         if it == max_iter:
             break
         inv = 1.0 / x
@@ -130,9 +151,9 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
             break
         slope = float(grad @ dv)  # > 0: an ascent direction
         alpha = 1.0
-        while alpha > 1e-12:
+        while alpha >= MIN_STEP:
             x_t, value_t = evaluate(v + alpha * dv)
-            if value_t >= value + _ARMIJO * alpha * slope:
+            if value_t >= value + ARMIJO * alpha * slope:
                 break
             # Near the optimum the gain in d drowns in its rounding; a step that
             # halves the closure residual is then the better test.
@@ -140,6 +161,10 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
             if alpha == 1.0 and float(np.sqrt(g_t @ g_t)) <= 0.5 * resid:
                 break
             alpha *= 0.5
+        else:  # no acceptable step: never take a failing one
+            if (done := _polished(a * x, Q, b, resid, tol, it, v)) is not None:
+                return done
+            break
         v = v + alpha * dv
         x, value = x_t, value_t
     raise SolverError(

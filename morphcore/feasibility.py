@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import RegmorphError
-from .ideal import prepare
+from .ideal import prepare, spread
 from .tolerances import ANGLE_MARGIN
 from .polygon import edge_angles, edge_lengths
 
@@ -139,17 +139,6 @@ class Feasibility:
             ],
             "reason": self.reason,
         }
-
-
-def spread(phi0: np.ndarray, phi1: np.ndarray, times) -> np.ndarray:
-    """max_j phibar_j - min_j phibar_j at each time; phi0/phi1 ``(..., n)`` broadcast with times.
-
-    >>> float(spread(np.array([0.0, 2.0]), np.array([0.0, -2.0]), [0.5])[0])
-    0.0
-    """
-    t = np.asarray(times, dtype=np.float64)[..., None]
-    phi = (1 - t) * phi0 + t * phi1
-    return phi.max(axis=-1) - phi.min(axis=-1)
 
 
 def min_spread(phi0: np.ndarray, phi1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -30,9 +30,9 @@ from .polygon import (
     remove_common_duplicates,
     turning_numbers,
 )
-from .tolerances import ANGLE_MARGIN
+from .tolerances import ANGLE_MARGIN, STREAM_VALUES
 
-__all__ = ["MorphSetup", "prepare", "ideal_curve", "check_feasible", "expected_turning_numbers",
+__all__ = ["MorphSetup", "prepare", "ideal_curve", "spread", "check_feasible", "expected_turning_numbers",
            "check_times"]
 
 
@@ -135,6 +135,20 @@ def ideal_curve(setup: MorphSetup, t: float) -> tuple[np.ndarray, np.ndarray]:
     return (1 - t) * setup.L0 + t * setup.L1, (1 - t) * setup.phi0 + t * setup.phi1
 
 
+def spread(phi0: np.ndarray, phi1: np.ndarray, times) -> np.ndarray:
+    """max_j phibar_j - min_j phibar_j at each time; phi0/phi1 ``(..., n)`` broadcast with times.
+
+    For turning number 0 the closing is feasible at t iff this exceeds pi
+    (Theorem A.1); it is convex in t (:mod:`morphcore.feasibility`).
+
+    >>> float(spread(np.array([0.0, 2.0]), np.array([0.0, -2.0]), [0.5])[0])
+    0.0
+    """
+    t = np.asarray(times, dtype=np.float64)[..., None]
+    phi = (1 - t) * phi0 + t * phi1
+    return phi.max(axis=-1) - phi.min(axis=-1)
+
+
 def check_times(times) -> np.ndarray:
     """``times`` as a float64 (T,) array of numbers in [0, 1] (:class:`InputError` if not).
 
@@ -154,16 +168,15 @@ def check_feasible(setup: MorphSetup, times: np.ndarray) -> None:
     """
     if setup.tau != 0:
         return  # Theorem 5.1: always strictly feasible
-    spread = np.empty(len(times))
-    for f, t in enumerate(times):
-        phi = (1 - t) * setup.phi0 + t * setup.phi1
-        spread[f] = phi.max() - phi.min()
-    bad = np.flatnonzero(spread <= np.pi + ANGLE_MARGIN)
+    step = max(1, STREAM_VALUES // max(1, setup.n))  # bounded temporaries
+    s = np.concatenate([spread(setup.phi0, setup.phi1, times[lo:lo + step])
+                        for lo in range(0, len(times), step)])
+    bad = np.flatnonzero(s <= np.pi + ANGLE_MARGIN)
     if bad.size:
         lo, hi = times[bad[0]], times[bad[-1]]
         raise InfeasibleError(
             f"turning number 0 and the ideal edge angles spread over only "
-            f"{spread[bad[0]]:.4f} rad <= pi at t = {lo:.4g}"
+            f"{s[bad[0]]:.4f} rad <= pi at t = {lo:.4g}"
             + (f" (infeasible for t in [{lo:.4g}, {hi:.4g}])" if hi > lo else "")
             + ": no closed polygon with these angles exists (Theorem A.1); "
             "try another correspondence or start point"

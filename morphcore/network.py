@@ -24,7 +24,8 @@ Newton. In the ratio x_e = L_e / a_e the problem is
 minimise sum c_e a_e g(x_e) subject to Q (a x) = b, with Q the (2F+1) x M
 matrix of rows sigma cos(phi), sigma sin(phi) per face (sigma = -1 where the
 face runs a diagonal backwards) and the multiplicities c; each Newton step
-solves the (2F+1) x (2F+1) Schur complement Q diag(a / (c g'')) Q^T.
+solves the (2F+1) x (2F+1) Schur complement Q diag(a / (c g'')) Q^T. The
+iteration itself is the polygons' (:mod:`morphcore.newton`).
 
 Rebuild: every face is integrated from its own edges; the faces are glued
 breadth-first on the dual tree by the rigid motion taking the child's copy of
@@ -43,14 +44,8 @@ from .errors import InputError, NotRegularError, SolverError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
 from .ideal import check_times
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
-from .tolerances import (
-    ARMIJO,
-    FLAT_FACE_TOL,
-    FRACTION_TO_BOUNDARY,
-    KKT_TOL,
-    MAX_NEWTON_ITER,
-    NETWORK_CHUNK_VALUES,
-)
+from .newton import newton_iterate
+from .tolerances import FLAT_FACE_TOL, KKT_TOL, MAX_NEWTON_ITER, NETWORK_CHUNK_VALUES
 
 __all__ = [
     "Network",
@@ -444,15 +439,35 @@ class NetworkClosing:
     multipliers: np.ndarray
 
 
-def _residuals(a, c, Q, x, v):
-    """rho = c g'(x) + Q^T v, primal Q (a x) - b, dual norm, relative residual, norm."""
-    rho = c * (x - 0.5 - 0.5 / (x * x)) + np.einsum("trm,tr->tm", Q, v)
-    rp = np.einsum("trm,tm->tr", Q, a * x)
-    rp[:, -1] -= 1.0
-    dual = np.sqrt(np.einsum("tm,tm->t", a, rho * rho))
-    primal = np.sqrt(np.einsum("tr,tr->t", rp, rp))
-    rel = np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal)
-    return rho, rp, rel, np.hypot(dual, primal)
+class _NetworkProblem:
+    """The KKT system of (8.1) for :func:`morphcore.newton.newton_iterate`.
+
+    rho = c g'(x) + Q^T v, primal Q (a x) - b; each step solves the R x R
+    Schur complement S = Q diag(a / (c g''(x))) Q^T, R = 2F + 1.
+    """
+
+    def __init__(self, a: np.ndarray, Q: np.ndarray, c: np.ndarray) -> None:
+        self.a, self.Q, self.c = a, Q, c
+
+    def kkt(self, x, v):
+        a, Q = self.a, self.Q
+        self.rho = self.c * (x - 0.5 - 0.5 / (x * x)) + np.einsum("trm,tr->tm", Q, v)
+        rp = np.einsum("trm,tm->tr", Q, a * x)
+        rp[:, -1] -= 1.0
+        self.rp = rp
+        dual = np.sqrt(np.einsum("tm,tm->t", a, self.rho * self.rho))
+        primal = np.sqrt(np.einsum("tr,tr->t", rp, rp))
+        rel = np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal)
+        return rel, np.hypot(dual, primal)
+
+    def direction(self, x, v):
+        Q = self.Q
+        cg = self.c * (1.0 + 1.0 / x ** 3)  # c g''(x)
+        h = self.a / cg
+        S = np.einsum("trm,tm,tsm->trs", Q, h, Q)
+        rhs = self.rp - np.einsum("trm,tm->tr", Q, h * self.rho)
+        dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
+        return -(self.rho + np.einsum("trm,tr->tm", Q, dv)) / cg, dv
 
 
 def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = KKT_TOL,
@@ -460,43 +475,13 @@ def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = 
     """Joint infeasible-start Newton on (8.1) for a batch of frames.
 
     ``a`` (T, M) ideal lengths with sum c a = 1; ``Q`` (T, R, M) from
-    :func:`constraint_matrix`; ``c`` (M,) multiplicities. Each step solves the
-    R x R Schur complement S = Q diag(a / (c g''(x))) Q^T, R = 2F + 1.
+    :func:`constraint_matrix`; ``c`` (M,) multiplicities. The iteration is
+    :func:`morphcore.newton.newton_iterate`, the polygons' own.
     Raises :class:`SolverError` naming the first unconverged frame.
     """
     T, M = a.shape
-    R = Q.shape[1]
-    x = np.ones((T, M))
-    v = np.zeros((T, R))
-    iters = np.zeros(T, dtype=np.int64)
-    rho, rp, rel, norm = _residuals(a, c, Q, x, v)
-    for _ in range(max_iter):
-        todo = rel > tol
-        if not np.any(todo):
-            break
-        iters += todo
-        cg = c * (1.0 + 1.0 / x ** 3)  # c g''(x)
-        h = a / cg
-        S = np.einsum("trm,tm,tsm->trs", Q, h, Q)
-        rhs = rp - np.einsum("trm,tm->tr", Q, h * rho)
-        try:
-            dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
-        except np.linalg.LinAlgError:
-            break  # singular Schur complement: some face's angles do not span the plane
-        dx = -(rho + np.einsum("trm,tr->tm", Q, dv)) / cg
-        worst = (dx / x).min(axis=1)
-        with np.errstate(divide="ignore"):
-            alpha = np.where(worst < 0, np.minimum(1.0, -FRACTION_TO_BOUNDARY / worst), 1.0)
-        alpha[~todo] = 0.0
-        for _ls in range(40):
-            xt = x + alpha[:, None] * dx
-            vt = v + alpha[:, None] * dv
-            rho_t, rp_t, rel_t, norm_t = _residuals(a, c, Q, xt, vt)
-            fail = todo & ~(norm_t <= (1.0 - ARMIJO * alpha) * norm)
-            if not np.any(fail):
-                break
-            alpha[fail] *= 0.5
-        x, v, rho, rp, rel, norm = xt, vt, rho_t, rp_t, rel_t, norm_t
+    x, v, iters, rel = newton_iterate(_NetworkProblem(a, Q, c), np.ones((T, M)), np.zeros((T, Q.shape[1])),
+                                      tol=tol, max_iter=max_iter)
     bad = np.flatnonzero(~(rel <= tol))
     if bad.size:
         b = int(bad[0])

@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .tolerances import DIAMETER_FILTER_MARGIN
+
 __all__ = ["rebuild", "diameter", "centre_of_mass", "place"]
 
 #: Rounds of the vectorised monotone chain before the frames left go to qhull.
@@ -142,7 +144,7 @@ def _diameters(P: np.ndarray) -> np.ndarray:
     W = V[:, :, None, :] - V[:, None, :, :]
     D_lo = np.sqrt((W * W).sum(axis=-1).max(axis=(1, 2)))
     # A relative margin keeps the test safe from rounding.
-    thr = np.maximum(D_lo - R - 1e-9 * D_lo, 0.0)
+    thr = np.maximum(D_lo - R - DIAMETER_FILTER_MARGIN * D_lo, 0.0)
     keep = r2 >= (thr * thr)[:, None]
     del r2
     # 1b. Akl-Toussaint: drop vertices strictly inside the octagon of extreme

@@ -24,6 +24,9 @@ __all__ = [
     "WEIGHT_TOL",
     "TIME_STEP_TOL",
     "FLIP_FEASIBILITY_SAMPLES",
+    "L_TOL_RATIO",
+    "L_TOL_FLOOR",
+    "DIAMETER_FILTER_MARGIN",
     "MAX_FRAME_VERTICES",
     "CLOSING_CHUNK_VALUES",
     "NETWORK_CHUNK_VALUES",
@@ -83,6 +86,18 @@ WEIGHT_TOL = 1e-9
 TIME_STEP_TOL = 1e-12
 #: Times at which a flip plan's direction gap is checked.
 FLIP_FEASIBILITY_SAMPLES = 1001
+
+# -- the baselines and the diameter ------------------------------------------------
+
+#: Sederberg's L_tol as a fraction of the largest change of an edge length
+#: (the angle-length method's own parameter, Sederberg et al. 1993).
+L_TOL_RATIO = 1e-4
+#: Floor for Sederberg's weights when no edge changes length at all
+#: (unit-perimeter units; MIN_EDGE_RATIO's scale).
+L_TOL_FLOOR = 1e-12
+#: The diameter's radial filter keeps vertices within this fraction of the
+#: lower bound of the diameter: rounding never drops an end of the diameter.
+DIAMETER_FILTER_MARGIN = 1e-9
 
 # -- work sizes --------------------------------------------------------------------
 

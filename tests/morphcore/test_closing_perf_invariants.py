@@ -79,7 +79,7 @@ def test_warm_start_changes_iterations_not_solutions(n, winding, seed):
 
 
 def test_small_chunks_cover_every_frame_once(monkeypatch):
-    monkeypatch.setattr(closing, "_CHUNK_VALUES", 64)  # many chunks, re-anchoring in play
+    monkeypatch.setattr(closing, "CLOSING_CHUNK_VALUES", 64)  # many chunks, re-anchoring in play
     setup = prepare(*_pair(20))
     times = np.linspace(0, 1, 257)
     seen = np.concatenate([ch.index for ch in interpolated_chunks(

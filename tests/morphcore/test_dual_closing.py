@@ -20,7 +20,8 @@ def test_dual_agrees_with_primal_dual(n, seed):
     phi = np.sort(rng.uniform(0, 2 * np.pi, n)) + 0.3 * rng.standard_normal(n) / np.sqrt(n)
     a = rng.uniform(0.2, 2.0, n)
     a /= a.sum()
-    L, it, resid, v = dual_close(a, phi)
+    res = dual_close(a, phi)
+    L, resid = res.L, res.residual
     ref = newton_close(a[None], phi[None]).lengths[0]
     assert resid <= KKT_TOL
     assert np.abs(L - ref).max() <= AGREEMENT * ref.max()
@@ -48,7 +49,8 @@ def test_property_dual_closes_far_from_closed_ideal_curves(n, seed, spread):
         return  # a gap of pi or more: the directions do not span the plane
     a = np.exp(rng.uniform(-np.log(spread), np.log(spread), n))
     a /= a.sum()
-    L, it, resid, v = dual_close(a, phi)
+    res = dual_close(a, phi)
+    L, resid = res.L, res.residual
     assert resid <= KKT_TOL
     assert np.all(L > 0)
     assert abs(np.sum(L * np.exp(1j * phi))) <= 1e-12
