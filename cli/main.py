@@ -21,6 +21,7 @@ COMMANDS = {
     "check": "cli.check:check",
     "compare": "cli.compare:compare",
     "blend": "cli.blend:blend",
+    "batch": "cli.batch:batch",
 }
 
 
