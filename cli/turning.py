@@ -19,7 +19,7 @@ import json
 
 import click
 
-from .common import read_input
+from .common import SAMPLES, quiet_option, read_input, require_stdout
 
 __all__ = ["turning", "describe_subpath", "orientation"]
 
@@ -83,13 +83,14 @@ def _text(entry: dict) -> list[str]:
 @click.command("turning")
 @click.argument("files", nargs=-1, required=True, type=click.Path(allow_dash=True))
 @click.option("--select", metavar="ID", default=None, help="Read the element with this id.")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Sample as morph --samples would (the turning number is exact and does not depend on it; "
                    "the vertex count in --json does).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON (one object, or a list for several files).")
 @click.option("--json-lines", "as_lines", is_flag=True,
               help="Print one JSON object per file and line, as each file is done (for scans).")
-def turning(files, select, samples, as_json, as_lines):
+@quiet_option
+def turning(files, select, samples, as_json, as_lines, quiet):
     """Print the turning number of each shape (and each subpath of a compound shape),
     its orientation and whether it is regular.
 
@@ -112,6 +113,7 @@ def turning(files, select, samples, as_json, as_lines):
         raise click.UsageError("standard input (-) can be read only once")
     if as_json and as_lines:
         raise click.UsageError("--json and --json-lines cannot be combined")
+    require_stdout()
     out = []
     failed = 0
     for f in files:

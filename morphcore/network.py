@@ -24,7 +24,8 @@ Newton. In the ratio x_e = L_e / a_e the problem is
 minimise sum c_e a_e g(x_e) subject to Q (a x) = b, with Q the (2F+1) x M
 matrix of rows sigma cos(phi), sigma sin(phi) per face (sigma = -1 where the
 face runs a diagonal backwards) and the multiplicities c; each Newton step
-solves the (2F+1) x (2F+1) Schur complement Q diag(a / (c g'')) Q^T.
+solves the (2F+1) x (2F+1) Schur complement Q diag(a / (c g'')) Q^T. The
+iteration itself is the polygons' (:mod:`morphcore.newton`).
 
 Rebuild: every face is integrated from its own edges; the faces are glued
 breadth-first on the dual tree by the rigid motion taking the child's copy of
@@ -39,10 +40,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .certificate import Certificate, certify
-from .closing import KKT_TOL, MAX_NEWTON_ITER
 from .errors import InputError, NotRegularError, SolverError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
-from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, external_angles
+from .ideal import check_times
+from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
+from .newton import newton_iterate
+from .tolerances import FLAT_FACE_TOL, KKT_TOL, MAX_NEWTON_ITER, NETWORK_CHUNK_VALUES
 
 __all__ = [
     "Network",
@@ -59,12 +62,6 @@ __all__ = [
     "morph_network",
 ]
 
-#: A face whose points lie on one line within this fraction of its size is flat.
-FLAT_FACE_TOL = 1e-9
-_FRACTION_TO_BOUNDARY = 0.995
-_DECREASE = 1e-4
-#: Float64 entries of the dense (frames, 2F+1, M) constraint array per chunk.
-_CHUNK_VALUES = 1 << 22
 
 
 @dataclass(frozen=True)
@@ -310,8 +307,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
         raise InputError(f"{names[0]} and {names[1]} need the same number of vertices, not {len(P0)} and {len(P1)}")
     check_regular(P0, names[0])
     check_regular(P1, names[1])
-    tau0 = int(np.rint(external_angles(P0).sum() / (2 * np.pi)))
-    tau1 = int(np.rint(external_angles(P1).sum() / (2 * np.pi)))
+    tau0, tau1 = int(turning_numbers(P0)), int(turning_numbers(P1))
     if tau0 != tau1:
         raise TurningNumberError(f"{names[0]} has turning number {tau0} and {names[1]} {tau1}: no regular "
                                  f"homotopy joins curves with different turning numbers (Whitney-Graustein)")
@@ -341,7 +337,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
                 check_regular(Pf, f"{net.face_label(f)} in the {names[m]}")
             except NotRegularError as exc:
                 raise NotRegularError(exc.message + "; move the diagonal off the boundary's direction") from None
-            tf = int(np.rint(external_angles(Pf).sum() / (2 * np.pi)))
+            tf = int(turning_numbers(Pf))
             if m == 0:
                 face_tau[f] = tf
             elif tf != face_tau[f]:
@@ -443,15 +439,35 @@ class NetworkClosing:
     multipliers: np.ndarray
 
 
-def _residuals(a, c, Q, x, v):
-    """rho = c g'(x) + Q^T v, primal Q (a x) - b, dual norm, relative residual, norm."""
-    rho = c * (x - 0.5 - 0.5 / (x * x)) + np.einsum("trm,tr->tm", Q, v)
-    rp = np.einsum("trm,tm->tr", Q, a * x)
-    rp[:, -1] -= 1.0
-    dual = np.sqrt(np.einsum("tm,tm->t", a, rho * rho))
-    primal = np.sqrt(np.einsum("tr,tr->t", rp, rp))
-    rel = np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal)
-    return rho, rp, rel, np.hypot(dual, primal)
+class _NetworkProblem:
+    """The KKT system of (8.1) for :func:`morphcore.newton.newton_iterate`.
+
+    rho = c g'(x) + Q^T v, primal Q (a x) - b; each step solves the R x R
+    Schur complement S = Q diag(a / (c g''(x))) Q^T, R = 2F + 1.
+    """
+
+    def __init__(self, a: np.ndarray, Q: np.ndarray, c: np.ndarray) -> None:
+        self.a, self.Q, self.c = a, Q, c
+
+    def kkt(self, x, v):
+        a, Q = self.a, self.Q
+        self.rho = self.c * (x - 0.5 - 0.5 / (x * x)) + np.einsum("trm,tr->tm", Q, v)
+        rp = np.einsum("trm,tm->tr", Q, a * x)
+        rp[:, -1] -= 1.0
+        self.rp = rp
+        dual = np.sqrt(np.einsum("tm,tm->t", a, self.rho * self.rho))
+        primal = np.sqrt(np.einsum("tr,tr->t", rp, rp))
+        rel = np.maximum(dual / (1.0 + np.abs(v).sum(axis=1)), primal)
+        return rel, np.hypot(dual, primal)
+
+    def direction(self, x, v):
+        Q = self.Q
+        cg = self.c * (1.0 + 1.0 / x ** 3)  # c g''(x)
+        h = self.a / cg
+        S = np.einsum("trm,tm,tsm->trs", Q, h, Q)
+        rhs = self.rp - np.einsum("trm,tm->tr", Q, h * self.rho)
+        dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
+        return -(self.rho + np.einsum("trm,tr->tm", Q, dv)) / cg, dv
 
 
 def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = KKT_TOL,
@@ -459,43 +475,13 @@ def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = 
     """Joint infeasible-start Newton on (8.1) for a batch of frames.
 
     ``a`` (T, M) ideal lengths with sum c a = 1; ``Q`` (T, R, M) from
-    :func:`constraint_matrix`; ``c`` (M,) multiplicities. Each step solves the
-    R x R Schur complement S = Q diag(a / (c g''(x))) Q^T, R = 2F + 1.
+    :func:`constraint_matrix`; ``c`` (M,) multiplicities. The iteration is
+    :func:`morphcore.newton.newton_iterate`, the polygons' own.
     Raises :class:`SolverError` naming the first unconverged frame.
     """
     T, M = a.shape
-    R = Q.shape[1]
-    x = np.ones((T, M))
-    v = np.zeros((T, R))
-    iters = np.zeros(T, dtype=np.int64)
-    rho, rp, rel, norm = _residuals(a, c, Q, x, v)
-    for _ in range(max_iter):
-        todo = rel > tol
-        if not np.any(todo):
-            break
-        iters += todo
-        cg = c * (1.0 + 1.0 / x ** 3)  # c g''(x)
-        h = a / cg
-        S = np.einsum("trm,tm,tsm->trs", Q, h, Q)
-        rhs = rp - np.einsum("trm,tm->tr", Q, h * rho)
-        try:
-            dv = np.linalg.solve(S, rhs[:, :, None])[:, :, 0]
-        except np.linalg.LinAlgError:
-            break  # singular Schur complement: some face's angles do not span the plane
-        dx = -(rho + np.einsum("trm,tr->tm", Q, dv)) / cg
-        worst = (dx / x).min(axis=1)
-        with np.errstate(divide="ignore"):
-            alpha = np.where(worst < 0, np.minimum(1.0, -_FRACTION_TO_BOUNDARY / worst), 1.0)
-        alpha[~todo] = 0.0
-        for _ls in range(40):
-            xt = x + alpha[:, None] * dx
-            vt = v + alpha[:, None] * dv
-            rho_t, rp_t, rel_t, norm_t = _residuals(a, c, Q, xt, vt)
-            fail = todo & ~(norm_t <= (1.0 - _DECREASE * alpha) * norm)
-            if not np.any(fail):
-                break
-            alpha[fail] *= 0.5
-        x, v, rho, rp, rel, norm = xt, vt, rho_t, rp_t, rel_t, norm_t
+    x, v, iters, rel = newton_iterate(_NetworkProblem(a, Q, c), np.ones((T, M)), np.zeros((T, Q.shape[1])),
+                                      tol=tol, max_iter=max_iter)
     bad = np.flatnonzero(~(rel <= tol))
     if bad.size:
         b = int(bad[0])
@@ -514,7 +500,7 @@ def close_network(setup: NetworkSetup, times, *, solver: str = "newton") -> tupl
     L = np.empty_like(a)
     iters = np.zeros(T, dtype=np.int64)
     if solver == "newton":
-        step = max(1, _CHUNK_VALUES // ((2 * net.F + 1) * net.M))
+        step = max(1, NETWORK_CHUNK_VALUES // ((2 * net.F + 1) * net.M))
         for lo in range(0, T, step):
             hi = min(T, lo + step)
             res = newton_network(a[lo:hi], constraint_matrix(net, phi[lo:hi]), net.multiplicity,
@@ -627,9 +613,7 @@ def morph_network(P0, P1, diagonals, times, *, labels=None, solver: str = "newto
     """
     if setup is None:
         setup = prepare_network(P0, P1, diagonals, labels)
-    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
-        raise InputError("times must be a list of numbers between 0 and 1")
+    times = check_times(times)
     net = setup.network
     L, phi, iters = close_network(setup, times, solver=solver)
     unit, closure, glue = rebuild_network(net, L, phi)

@@ -32,7 +32,8 @@ def test_figure8_angle_length_irregular_regmorph_not(args):
     r = run(*args, "--frames", "30")
     assert r.exit_code == 0, r.output
     rows = table(r.output)
-    assert list(rows) == ["regmorph", "angle-length", "angle-length-uniform", "linear"]
+    assert list(rows) == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform", "linear"]
+    assert rows["regmorph-avoid"][:4] == ["0", "/", "30", "0"]  # the crossing-free mode is certified too
     assert rows["regmorph"][:4] == ["0", "/", "30", "0"]  # no irregular frame, no tau change
     assert int(rows["angle-length"][0]) > 0
     assert float(rows["angle-length"][4]) < 0  # an edge ran backwards
@@ -68,7 +69,7 @@ def test_errors(tmp_path):
     r = run(*QUAD, "--methods", "regmorph,bezier")
     assert r.exit_code == 2 and "'bezier' is not a valid method" in r.output
     r = run(*QUAD, "-o", str(tmp_path / "strip.txt"))
-    assert r.exit_code == 1
+    assert r.exit_code == 2  # an output name of the wrong kind is a usage mistake
     assert r.output.strip().splitlines()[-1] == f"Error: {tmp_path / 'strip.txt'}: the filmstrip should be an .svg or .png file"
     assert run(*QUAD, "--frames", "1").exit_code == 2
     assert "min edge ratio" in run("-h").output
