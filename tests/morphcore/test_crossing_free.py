@@ -55,7 +55,9 @@ def test_named_cases_have_no_crossing_frame(name):
 
 
 def test_undo_redo_shaft_keeps_its_width():
-    P0, P1 = _pair(*NAMED["undo-redo"])
+    # 400 uniform samples, as when this was measured: with the adaptive default (221
+    # vertices) a start shift already avoids the crossings, and the shaft narrows to 0.46
+    P0, P1 = _pair(*NAMED["undo-redo"], samples=400)
     m, rep = avoid_crossings(P0, P1, TIMES)
     assert rep.method == "diagonals"
     assert width_ratio(m.frames, TIMES).min() >= UNDO_SHAFT_FRACTION
