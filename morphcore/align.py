@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["best_cyclic_shift", "best_cyclic_shift_position", "shift_cost"]
+__all__ = ["best_cyclic_shift", "best_cyclic_shift_position", "shift_cost", "shift_costs"]
 
 #: Candidates from the FFT ranking that are re-scored exactly (guards FFT rounding).
 _RESCORE = 8
@@ -47,6 +47,38 @@ def shift_cost(phi0, phi1, tau1: int, shift: int, k: int, w=None) -> float:
     wraps = idx // n  # how many laps past the end: each adds 2 pi tau1
     psi = phi1[idx % n] + 2 * np.pi * tau1 * wraps
     return float(np.sum(w * (psi + 2 * np.pi * k - phi0) ** 2))
+
+
+def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
+    """The angle cost of every shift delta (with its best real k, rounded), by FFT:
+    ``(cost (n,), k (n,))``, O(n log n). Accurate to FFT rounding; re-score the
+    shifts you pick with :func:`shift_cost`."""
+    phi0 = np.asarray(phi0, dtype=np.float64)
+    phi1 = np.asarray(phi1, dtype=np.float64)
+    n = len(phi0)
+    if phi1.shape != phi0.shape or n == 0:
+        raise ValueError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
+    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
+    c = 2 * np.pi * tau1
+    j = np.arange(n)
+    g = phi1 - (c / n) * j  # periodic part of phi1
+    h = phi0 - (c / n) * j
+    # Centre g and h to keep the correlations well conditioned; constants move into beta.
+    g0, h0 = g.mean(), h.mean()
+    g, h = g - g0, h - h0
+    W = w.sum()
+    A = _corr(w, g * g)  # sum_j w_j g_m^2
+    B = _corr(w * h, g)  # sum_j w_j h_j g_m
+    C = _corr(w, g)  # sum_j w_j g_m
+    Swh, Swhh = float(np.sum(w * h)), float(np.sum(w * h * h))
+    D = C - Swh  # sum_j w_j (g_m - h_j)
+    # beta = (c/n) delta + 2 pi k + (g0 - h0); best real beta = -D / W; k rounds it.
+    delta = np.arange(n)
+    base = (c / n) * delta + (g0 - h0)
+    k = np.rint((-D / W - base) / (2 * np.pi))
+    beta = base + 2 * np.pi * k
+    cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
+    return cost, k
 
 
 def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
@@ -80,28 +112,8 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
     phi0 = np.asarray(phi0, dtype=np.float64)
     phi1 = np.asarray(phi1, dtype=np.float64)
     n = len(phi0)
-    if phi1.shape != phi0.shape or n == 0:
-        raise ValueError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
     w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
-    c = 2 * np.pi * tau1
-    j = np.arange(n)
-    g = phi1 - (c / n) * j  # periodic part of phi1
-    h = phi0 - (c / n) * j
-    # Centre g and h to keep the correlations well conditioned; constants move into beta.
-    g0, h0 = g.mean(), h.mean()
-    g, h = g - g0, h - h0
-    W = w.sum()
-    A = _corr(w, g * g)  # sum_j w_j g_m^2
-    B = _corr(w * h, g)  # sum_j w_j h_j g_m
-    C = _corr(w, g)  # sum_j w_j g_m
-    Swh, Swhh = float(np.sum(w * h)), float(np.sum(w * h * h))
-    D = C - Swh  # sum_j w_j (g_m - h_j)
-    # beta = (c/n) delta + 2 pi k + (g0 - h0); best real beta = -D / W; k rounds it.
-    delta = np.arange(n)
-    base = (c / n) * delta + (g0 - h0)
-    k = np.rint((-D / W - base) / (2 * np.pi))
-    beta = base + 2 * np.pi * k
-    cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
+    cost, k = shift_costs(phi0, phi1, tau1, w)
     order = np.argsort(cost)[: min(_RESCORE, n)]
     best = None
     for d in order:

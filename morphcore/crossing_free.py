@@ -14,8 +14,10 @@ edge pairs than either end has), searches, cheapest first:
    aligned start and then at the other candidate shifts; then the same with
    the relaxed choice (:data:`morphcore.auto_diagonals.RELAXED`).
 
-The first candidate without a new crossing (judged on the frames asked for)
-is taken; when none has, the one with the fewest crossing frames is, and
+The first candidate without a new crossing is taken (candidates are judged
+on at most :data:`PROBE_FRAMES` of the frames asked for plus the plain
+morph's crossing ones; the one taken is then computed, and counted, at every
+time); when none has, the one with the fewest crossing frames is, and
 the frames that still cross are reported with the reason. When the plain
 morph does not cross, the cost of the mode is one detection pass
 (:func:`morphcore.intersections.self_intersections`).
@@ -30,7 +32,7 @@ import numpy as np
 from .errors import RegmorphError
 from .intersections import self_intersections
 
-__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "CrossingReport", "new_crossings",
+__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "CrossingReport", "new_crossings",
            "candidate_shifts", "avoid_crossings", "morph_as_planned"]
 
 #: ``avoid`` searches for a crossing-free morph; ``allow`` is the paper's plain morph.
@@ -39,6 +41,9 @@ CROSSING_MODES = ("avoid", "allow")
 SHIFT_COST_FACTOR = 1.25
 #: Most start shifts tried (besides the best one).
 MAX_SHIFTS = 6
+#: Candidates are judged on at most about this many frames (plus as many of the
+#: plain morph's crossing ones); the one chosen is then computed at every time.
+PROBE_FRAMES = 64
 
 
 @dataclass(frozen=True)
@@ -93,22 +98,13 @@ def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
 
 def _shift_costs(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
     """Angle work (5.6) of every cyclic shift d of the target (its vertex d to vertex 0),
-    with the best 2 pi multiple for each; O(n^2) memory in blocks of rows."""
+    with the best 2 pi multiple for each, weighted as the alignment weighs it; by FFT."""
+    from .align import shift_costs
     from .ideal import prepare
     from .polygon import edge_angles
 
     s = prepare(P0, P1)
-    n = len(P0)
-    phi0, phi1 = edge_angles(P0), edge_angles(P1)
-    w = 0.5 * (s.L0 + s.L1)
-    out = np.empty(n)
-    step = max(1, (1 << 20) // n)
-    for lo in range(0, n, step):
-        idx = np.arange(lo, min(n, lo + step))[:, None] + np.arange(n)[None, :]
-        delta = phi0[None] - (phi1[idx % n] + 2 * np.pi * s.tau1 * (idx // n))
-        k = np.rint((delta * w).sum(axis=1) / w.sum() / (2 * np.pi))
-        out[lo:lo + step] = ((delta - 2 * np.pi * k[:, None]) ** 2 * w).sum(axis=1)
-    return out
+    return shift_costs(edge_angles(P0), edge_angles(P1), s.tau1, 0.5 * (s.L0 + s.L1))[0]
 
 
 def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = MAX_SHIFTS) -> list[int]:
@@ -134,6 +130,18 @@ def _run(P0, P1, times, diagonals, solver):
     nm = morph_network(P0, P1, diagonals, times, solver=solver)
     return Morph(frames=nm.frames, times=nm.times, certificates=nm.certificates, iterations=nm.iterations,
                  setup=prepare(P0, P1), solver=solver, notes=list(nm.notes))
+
+
+def _probe(bad: np.ndarray) -> np.ndarray:
+    """Indices of the frames candidates are judged on: all of them up to
+    PROBE_FRAMES, else PROBE_FRAMES evenly spread plus up to as many crossing ones."""
+    T = len(bad)
+    if T <= PROBE_FRAMES:
+        return np.arange(T)
+    even = np.unique(np.linspace(0, T - 1, PROBE_FRAMES).round().astype(np.int64))
+    crossing = np.flatnonzero(bad)
+    crossing = crossing[np.linspace(0, len(crossing) - 1, min(len(crossing), PROBE_FRAMES)).astype(np.int64)]
+    return np.union1d(even, crossing)
 
 
 def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
@@ -173,14 +181,17 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     if not bad.any():
         rep = CrossingReport("plain", 0, (), ends, (), 0)
         return replace(plain, crossings=rep), rep
-    best = (int(bad.sum()), "plain", 0, (), plain, bad)
-    tried = [("plain", best[0])]
+    # Candidates are judged on at most PROBE_FRAMES of the frames (evenly spread, and
+    # the plain morph's crossing ones); the one taken is then computed at every time.
+    probe = _probe(bad)
+    best = (int(bad[probe].sum()), "plain", 0, (), plain, bad)
+    tried = [("plain", int(bad.sum()))]
 
     def consider(label, shift, diagonals):
         nonlocal best
         Q1 = np.roll(P1, -shift, axis=0)
         try:
-            m = _run(P0, Q1, times, diagonals, solver)
+            m = _run(P0, Q1, times[probe], diagonals, solver)
         except RegmorphError:
             tried.append((label, -1))
             return False
@@ -203,6 +214,13 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
         label = f"{len(diags)} {'relaxed ' if tier else ''}diagonals"
         done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
     count, label, shift, diags, m, b = best
+    if label != "plain" and len(probe) < len(times):
+        m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver)
+        b = new_crossings(m.frames, ends)
+        if not m.certificates.all_regular or b.sum() >= bad.sum():  # not better at every time
+            label, shift, diags, m, b = "plain", 0, (), plain, bad
+        count = int(b.sum())
+        tried.append((f"{label} at all {len(times)} times", count))
     method = "plain" if label == "plain" else ("shift+diagonals" if shift and diags else
                                                 "diagonals" if diags else "shift")
     reason = None
