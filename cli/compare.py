@@ -24,7 +24,8 @@ DEFAULT_FRAMES = 60
 #: Most frames compare accepts (every method keeps all of them in memory).
 MAX_FRAMES = 2000
 
-_COLUMNS = ("method", "irregular frames", "tau changes", "min edge ratio", "new self-crossings", "time ms")
+_COLUMNS = ("method", "irregular frames", "tau changes", "min edge ratio", "new self-crossings", "min width",
+            "time ms")
 
 
 def format_table(rows) -> str:
@@ -32,11 +33,11 @@ def format_table(rows) -> str:
     cells = []
     for r in rows:
         if r.error:
-            cells.append((r.method, "failed: " + r.error, "", "", "", f"{1e3 * r.seconds:.1f}"))
+            cells.append((r.method, "failed: " + r.error, "", "", "", "", f"{1e3 * r.seconds:.1f}"))
             continue
         T = len(r.times)
         cells.append((r.method, f"{r.n_irregular} / {T}", str(r.tau_changes), f"{r.min_edge_ratio:.3f}",
-                      f"{r.n_new_intersections} / {T}", f"{1e3 * r.seconds:.1f}"))
+                      f"{r.n_new_intersections} / {T}", f"{r.min_width_ratio:.3f}", f"{1e3 * r.seconds:.1f}"))
     widths = [max(len(h), *(len(c[i]) for c in cells if not (i == 1 and c[1].startswith("failed"))))
               for i, h in enumerate(_COLUMNS)]
     lines = ["  ".join(h.ljust(w) if i == 0 else h.rjust(w) for i, (h, w) in enumerate(zip(_COLUMNS, widths)))]
@@ -78,6 +79,8 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
       min edge ratio      smallest edge length / its interpolated length (<= 0:
                           an edge vanished or ran backwards)
       new self-crossings  frames whose edges cross more often than either input's
+      min width           smallest narrowest width / its value interpolated between
+                          the ends (near 0: a thin part collapsed)
       time ms             computing the frames
 
     \b

@@ -15,7 +15,10 @@ built it):
   t L^1_j), unit lengths, signed: 1 means an edge is as long as its ideal
   length, <= 0 that it vanished or reversed;
 - *new self-intersections*: frames with more meeting pairs of non-adjacent
-  edges than either input has.
+  edges than either input has;
+- *minimum width ratio*: min over frames of the narrowest width over the
+  width interpolated between the ends (:mod:`morphcore.width`): near 0 when a
+  thin part collapses.
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from .intersections import self_intersections
 from .ideal import prepare
 from .morph import morph
 from .polygon import MIN_EDGE_RATIO, edge_lengths
+from .width import width_ratio
 
 __all__ = ["MethodStats", "compare_methods", "combine", "CROSSING_FREE", "COMPARED"]
 
@@ -59,6 +63,7 @@ class MethodStats:
     new_intersections: np.ndarray
     seconds: float
     error: str | None = None
+    width: np.ndarray | None = None
 
     @property
     def n_irregular(self) -> int:
@@ -76,6 +81,13 @@ class MethodStats:
     def n_new_intersections(self) -> int:
         return int(self.new_intersections.sum())
 
+    @property
+    def min_width_ratio(self) -> float:
+        """Smallest narrowest-width ratio over the frames (:mod:`morphcore.width`)."""
+        if self.width is None or not np.isfinite(self.width).any():
+            return float("nan")
+        return float(np.nanmin(np.where(np.isfinite(self.width), self.width, np.nan)))
+
     def to_dict(self) -> dict:
         """Summary numbers, for JSON."""
         return {
@@ -86,6 +98,7 @@ class MethodStats:
             "turning_numbers": sorted(set(int(x) for x in self.turning)),
             "min_edge_ratio": self.min_edge_ratio,
             "frames_with_new_self_intersections": self.n_new_intersections,
+            "min_width_ratio": self.min_width_ratio,
             "seconds": self.seconds,
             "error": self.error,
         }
@@ -104,8 +117,10 @@ def _stats(method, times, frames, lengths, expected, ideal, base_cross, seconds)
     ratio = np.nan_to_num(ratio, nan=-np.inf)
     irregular = ~cert.regular | (lengths <= MIN_EDGE_RATIO).any(axis=-1)
     cross = self_intersections(frames)
+    with np.errstate(invalid="ignore"):
+        width = width_ratio(frames, times)
     return MethodStats(method, times, frames, irregular, cert.turning_number, ratio, cross,
-                       cross > base_cross, seconds)
+                       cross > base_cross, seconds, width=width)
 
 
 def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = False) -> list[MethodStats]:
@@ -199,5 +214,6 @@ def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
             np.sum([r.intersections for r in rows], axis=0),
             np.any([r.new_intersections for r in rows], axis=0),
             sum(r.seconds for r in rows),
+            width=np.min([r.width for r in rows], axis=0),
         ))
     return merged

@@ -1,8 +1,6 @@
 """The crossing-free mode (docs/crossings.md) on real shapes: the issue's three cases and a
 fixed set of same-kind corpus pairs."""
 
-import itertools
-import random
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +8,6 @@ import pytest
 
 from io_svg.inputs import prepare_inputs
 from morphcore.crossing_free import avoid_crossings, new_crossings
-from morphcore.errors import RegmorphError
 from morphcore.intersections import self_intersections
 from morphcore.morph import morph
 from morphcore.width import width_ratio
@@ -63,20 +60,13 @@ def test_undo_redo_shaft_keeps_its_width():
 
 
 def _corpus_pairs():
-    """Same-kind pairs, fixed seed: one glyph in two DejaVu fonts; two icons of one family."""
-    pairs = []
-    by = {}
-    for p in sorted(GLYPHS.glob("*.svg")):
-        by.setdefault(p.name.rsplit("_", 1)[1], []).append(p)
-    for ps in by.values():
-        pairs += [(a, b, dict(subpath=0)) for a, b in itertools.combinations(ps, 2)]
-    rng = random.Random(15)
-    for fam in ("adwaita", "fontawesome", "material", "mdi"):
-        files = sorted((ICONS / fam).glob("*.svg"))
-        cand = list(itertools.combinations(files, 2))
-        rng.shuffle(cand)
-        pairs += [(a, b, {}) for a, b in cand[:40]]
-    return pairs
+    """The fixed same-kind pair list (tests/data/crossings/pairs.txt)."""
+    out = []
+    for line in (DATA / "crossings" / "pairs.txt").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            kind, a, b = line.split()
+            out.append((DATA / a, DATA / b, dict(subpath=0) if kind == "glyph" else {}))
+    return out
 
 
 @pytest.mark.corpus
@@ -84,18 +74,11 @@ def test_corpus_pairs_lose_their_crossings():
     frames = np.linspace(0, 1, 30)
     rows = []
     for a, b, kw in _corpus_pairs():
-        try:
-            inputs = prepare_inputs(a, b, **kw)
-            if len(inputs.pairs) != 1:
-                continue  # compound icons: their parts are morphed pair by pair (issue 11, 12)
-            P0, P1 = inputs.pairs[0].P0, inputs.pairs[0].P1
-            plain = morph(P0, P1, frames)
-        except RegmorphError:
-            continue  # different turning numbers, or an infeasible turning number 0 pair
-        m, rep = avoid_crossings(P0, P1, frames, first=plain)
+        pair = prepare_inputs(a, b, **kw).pairs[0]
+        m, rep = avoid_crossings(pair.P0, pair.P1, frames)
         assert m.certificates.all_regular, (a.name, b.name)
         rows.append((a.name, b.name, rep))
-    assert len(rows) >= 100
+    assert len(rows) >= 250
     before = sum(r.plain_frames for _, _, r in rows)
     after = sum(len(r.frames) for _, _, r in rows)
     still = [(a, b, len(r.frames), r.reason) for a, b, r in rows if r.frames]
