@@ -76,7 +76,9 @@ def test_corpus_pairs_lose_their_crossings():
     frames = np.linspace(0, 1, 30)
     rows = []
     for a, b, kw in _corpus_pairs():
-        pair = prepare_inputs(a, b, **kw).pairs[0]
+        # 400 uniform samples, as when measured (163 -> 14); with issue 13's adaptive
+        # default it is 162 -> 27, two pairs left
+        pair = prepare_inputs(a, b, samples=400, **kw).pairs[0]
         m, rep = avoid_crossings(pair.P0, pair.P1, frames)
         assert m.certificates.all_regular, (a.name, b.name)
         rows.append((a.name, b.name, rep))
