@@ -14,7 +14,7 @@ import re
 import click
 import numpy as np
 
-from morphcore.errors import InputError, RegmorphError
+from morphcore.errors import RegmorphError
 
 from .common import SAMPLES, UsageProblem, quiet_option, read_input
 

@@ -9,11 +9,11 @@ import sys
 
 import click
 
-from morphcore.errors import InputError, LimitError
+from morphcore.errors import InputError, LimitError, RegmorphError
 
 __all__ = ["read_input", "read_stdin", "check_vertex_limit", "UsageProblem", "FiniteFloatRange",
            "quiet_option", "check_frame_pattern", "MAX_PATTERN_WIDTH", "LimitedInt", "SAMPLES",
-           "require_raster_usage", "require_stdout"]
+           "require_raster_usage", "require_stdout", "check_certified"]
 
 
 class UsageProblem(click.ClickException):
@@ -195,5 +195,20 @@ def check_vertex_limit(frames: int, vertices: int, limit: int, source: str, what
         raise LimitError(
             f"{frames} frames of {vertices} vertices is {total} vertices, above the limit "
             f"of {limit}{what}; use fewer --frames or --samples",
+            source=source,
+        )
+
+
+def check_certified(certificates, times, source: str) -> None:
+    """A regmorph frame that fails its certificate is a bug: say so, naming t (RegmorphError)."""
+    import json
+
+    import numpy as np
+
+    if not certificates.all_regular:
+        bad = int(np.flatnonzero(~certificates.regular)[0])
+        raise RegmorphError(
+            f"frame at t = {times[bad]:.4g} failed its regularity certificate "
+            f"({json.dumps(certificates.frame(bad))}); this is a bug, please report it",
             source=source,
         )

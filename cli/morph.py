@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-import json
 import time
 
 import click
 import numpy as np
 
-from morphcore.errors import LimitError, RegmorphError
+from morphcore.errors import RegmorphError
 
-from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_vertex_limit, quiet_option,
-                     read_input)
+from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
+                     quiet_option, read_input)
 from .methods import allow_flips_option, extra_notes, method_option
-from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
+from .outputs import animation_options, check_filmstrip_path, resolve_animation
 from .report import build_report
 
 __all__ = ["morph"]
@@ -99,15 +98,27 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     from io_svg.inputs import read_input_shape
 
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
+    from .outputs import Rendering, frames_at, write_rendering
+    from .progress import Progress
 
+    bar = Progress(enabled=not quiet)
+    write = dict(clock=clock, filmstrip=animation["filmstrip"], filmstrip_frames=animation["filmstrip_frames"],
+                 report=report, progress=bar)
     # Read the source once: extended_morph looks at it for data-diagonals, and
     # the ordinary morph below samples the same Shape.
     shape0 = read_input_shape(src, select=select, subpath=subpath)
-    if extended_morph(shape0, tgt, output=output, frames=frames, times=anim.times, samples=samples,
-                      duration=duration, solver=solver, correspondence=correspondence, align=align,
-                      select=select, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
-                      show_diagonals=show_diagonals, bspline=bspline, animation=animation):
-        return _after_frames(output, len(anim.times), clean, quiet)
+    extended = extended_morph(shape0, tgt, anim.times, output=output, samples=samples, solver=solver,
+                              correspondence=correspondence, align=align, select=select, subpath=subpath,
+                              quiet=quiet, diagonals=diagonal, show_diagonals=show_diagonals, bspline=bspline,
+                              method=method, allow_flips=allow_flips)
+    if extended is not None:
+        rendering, notes = extended
+        clock["read_sample"] = clock["morph"] = time.perf_counter()
+        if not quiet:
+            for note in notes:
+                click.echo(f"Note: {note}", err=True)
+        write_rendering(output, rendering, anim, **write)
+        return _after_frames(output, len(frame_files), clean, quiet)
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
     clock["read_sample"] = time.perf_counter()
@@ -115,15 +126,13 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         for note in inputs.notes:
             click.echo(f"Note: {note}", err=True)
     times = anim.times
-    from .progress import Progress
     from .stream import stream_morph, streamable
 
     check_job_limit(inputs, frames)
     if animation["filmstrip"]:  # its frames are held in memory too: count them before morphing
-        from morphcore.morph import MAX_FRAME_VERTICES
+        from morphcore.tolerances import MAX_FRAME_VERTICES
 
         _check_vertices(inputs, animation["filmstrip_frames"], MAX_FRAME_VERTICES, " for the filmstrip")
-    bar = Progress(enabled=not quiet)
     if streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
         # A big job: frames computed and written block by block (cli/stream.py).
@@ -146,28 +155,22 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                 click.echo(f"Note: {note}", err=True)
     for line in parts_warnings(parts, times, inputs.target_name):  # warnings, even with -q
         click.echo(f"Warning: {line}", err=True)
-    shapes = build_shapes(inputs, results, times)
-    from io_svg.atomic import AtomicGroup, atomic_write
+    from io_svg.sample import DEFAULT_SAMPLES
 
-    with AtomicGroup():  # every file of the run lands together, or none does
-        write_output(output, shapes, anim, progress=bar)
-        clock["write"] = time.perf_counter()
-        if animation["filmstrip"]:
-            from .outputs import write_morph_filmstrip
+    def recompute(ts):  # the filmstrip's frames when the animation does not hold them
+        again = run_pairs(inputs, ts, solver=solver, method=method, allow_flips=allow_flips)
+        return [m.frames for m in _settled(inputs, again, method)]
 
-            write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
-                                  results, times, lambda ts: _settled(inputs, run_pairs(
-                                      inputs, ts, solver=solver, method=method, allow_flips=allow_flips),
-                                      method),
-                                  precision=anim.precision)
-            clock["filmstrip"] = time.perf_counter()
-        if report is not None:
-            from io_svg.sample import DEFAULT_SAMPLES
-
-            data = build_report(inputs, results, times, solver=solver, clock=clock, output=output,
-                                options=anim.as_report(), sources=(src, tgt),
-                                samples_used=DEFAULT_SAMPLES if samples is None else samples, parts=parts)
-            atomic_write(report, json.dumps(data, indent=2) + "\n")
+    rendering = Rendering(
+        shapes=build_shapes(inputs, results, times),
+        strip=lambda want: frames_at(times, want, [m.frames for m in results], recompute),
+        strip_s=[p.s for p in inputs.pairs],
+        report=lambda clock: build_report(inputs, results, times, solver=solver, clock=clock, output=output,
+                                          options=anim.as_report(), sources=(src, tgt),
+                                          samples_used=DEFAULT_SAMPLES if samples is None else samples,
+                                          parts=parts),
+    )
+    write_rendering(output, rendering, anim, **write)  # every file of the run lands together, or none does
     _after_frames(output, len(frame_files), clean, quiet)
 
 
@@ -225,7 +228,7 @@ def check_job_limit(inputs, frames):
 
 def check_frame_limit(inputs, frames):
     """Refuse jobs whose frames would not fit in memory (LimitError, with the limit)."""
-    from morphcore.morph import MAX_FRAME_VERTICES
+    from morphcore.tolerances import MAX_FRAME_VERTICES
 
     _check_vertices(inputs, frames, MAX_FRAME_VERTICES, "")
 
@@ -256,13 +259,8 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
                             n=len(pair.P0), solver=solver, progress=progress)
         except RegmorphError as exc:
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)
-        if method == "regmorph" and not m.certificates.all_regular:  # baselines may fail: they show it
-            bad = int(np.flatnonzero(~m.certificates.regular)[0])
-            raise RegmorphError(
-                f"frame at t = {times[bad]:.4g} failed its regularity certificate "
-                f"({json.dumps(m.certificates.frame(bad))}); this is a bug, please report it",
-                source=name,
-            )
+        if method == "regmorph":  # baselines may fail: they show it
+            check_certified(m.certificates, times, name)
         results.append(m)
     return results
 
@@ -271,15 +269,10 @@ def build_shapes(inputs, results, times):
     """One output path holding every pair's frames, in the source's style."""
     from io_svg.write import ShapeFrames
 
+    from .outputs import output_style
+
     st = inputs.style
-    style = {"fill": st.fill0, "fill-rule": st.fill_rule}
-    if st.stroke and st.stroke != "none":
-        style["stroke"] = st.stroke
-        style["stroke-width"] = f"{st.stroke_width:g}"
-    if st.opacity != 1:
-        style["opacity"] = f"{st.opacity:g}"
-    fills = fill_values(st.fill0, st.fill1, times)
-    return [ShapeFrames([m.frames for m in results], style, fills)]
+    return [ShapeFrames([m.frames for m in results], output_style(st), fill_values(st.fill0, st.fill1, times))]
 
 
 def fill_values(fill0, fill1, times):

@@ -28,7 +28,8 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import click
 import numpy as np
@@ -48,8 +49,10 @@ __all__ = [
     "resolve_animation",
     "write_output",
     "write_filmstrip",
-    "filmstrip_rows",
-    "write_morph_filmstrip",
+    "frames_at",
+    "Rendering",
+    "write_rendering",
+    "output_style",
     "check_filmstrip_path",
 ]
 
@@ -190,13 +193,11 @@ def resolve_animation(ctx: click.Context, output: str, frames: int, duration: fl
 
 def _pingpong_shapes(shapes):
     """Shapes whose frames go forward then back (end frames not repeated)."""
-    from io_svg.write import ShapeFrames
-
     out = []
     for s in shapes:
         subpaths = [np.concatenate([F, F[-2::-1]]) for F in s.subpaths]
         fills = None if not s.fill_values else list(s.fill_values) + list(s.fill_values[-2::-1])
-        out.append(ShapeFrames(subpaths, s.style, fills, s.id))
+        out.append(replace(s, subpaths=subpaths, fill_values=fills))
     return out
 
 
@@ -291,19 +292,17 @@ def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None
             bar.close()
 
 
-def filmstrip_rows(results, columns: int, times, recompute):
-    """Frames at t = 0, 1/(K-1), ..., 1 for a filmstrip of K columns.
+def frames_at(times, want, frames: list, recompute) -> list:
+    """``frames`` (one (T, ...) array per subpath, at ``times``) at the times ``want``.
 
-    Reuses the morph's own frames when ``times`` contains all of them (e.g.
-    61 frames and K = 7), else calls ``recompute(filmstrip_times)``, which
-    must return morphs like ``results``. Returns ``(frames per subpath, times)``.
+    Picks the morph's own frames when ``times`` holds every wanted time (e.g.
+    61 frames and a 7-column filmstrip), else returns ``recompute(want)``.
     """
-    want = np.linspace(0.0, 1.0, columns)
     times = np.asarray(times)
     idx = np.searchsorted(times, want)
     if np.all(idx < len(times)) and np.all(np.abs(times[np.minimum(idx, len(times) - 1)] - want) <= 1e-12):
-        return [m.frames[idx] for m in results], times[idx]
-    return [m.frames for m in recompute(want)], want
+        return [F[idx] for F in frames]
+    return recompute(want)
 
 
 def write_filmstrip(path: str, rows, s, times, *, precision=None, width=None, flags=None) -> None:
@@ -338,11 +337,62 @@ def write_filmstrip(path: str, rows, s, times, *, precision=None, width=None, fl
         atomic_write(path, svg)
 
 
-def write_morph_filmstrip(path: str, columns: int, inputs, results, times, recompute, *,
-                          precision=None) -> None:
-    """The filmstrip of ``morph``: one row, K frames from t = 0 to 1, coloured by each pair's s."""
-    frames, ftimes = filmstrip_rows(results, columns, times, recompute)
-    write_filmstrip(path, [("", frames)], [p.s for p in inputs.pairs], ftimes, precision=precision)
+@dataclass
+class Rendering:
+    """A finished morph in the form the one output path writes, whatever the mode.
+
+    Every mode of ``morph`` (plain, flips, baselines, networks, B-splines)
+    builds one, and :func:`write_rendering` writes it, so every output option
+    applies to every mode.
+
+    Attributes
+    ----------
+    shapes : list of io_svg.write.ShapeFrames
+        The drawing, one frame per morph time of the animation.
+    strip : callable
+        ``strip(times)``: polygons per subpath, (K, n_i, 2) each, at the
+        filmstrip's times.
+    strip_s : list of (n_i,) arrays
+        The correspondence parameter that colours each subpath's vertices.
+    report : callable
+        ``report(clock)``: the JSON report, given the clock's readings.
+    """
+
+    shapes: list
+    strip: Callable[[np.ndarray], list]
+    strip_s: list
+    report: Callable[[dict], dict]
+
+
+def write_rendering(output: str, rendering: Rendering, anim: Animation, *, clock: dict, filmstrip=None,
+                    filmstrip_frames: int = 7, report=None, progress=None) -> None:
+    """The one output path: ``-o``, the filmstrip and the report, landing together or not at all."""
+    import json
+    import time
+
+    from io_svg.atomic import AtomicGroup, atomic_write
+
+    with AtomicGroup():
+        write_output(output, rendering.shapes, anim, progress=progress)
+        clock["write"] = time.perf_counter()
+        if filmstrip:
+            want = np.linspace(0.0, 1.0, filmstrip_frames)
+            write_filmstrip(filmstrip, [("", rendering.strip(want))], rendering.strip_s, want,
+                            precision=anim.precision)
+            clock["filmstrip"] = time.perf_counter()
+        if report is not None:
+            atomic_write(report, json.dumps(rendering.report(clock), indent=2) + "\n")
+
+
+def output_style(st) -> dict:
+    """SVG presentation attributes of the output path from the source's style (``io_svg`` Style)."""
+    style = {"fill": st.fill0, "fill-rule": st.fill_rule}
+    if st.stroke and st.stroke != "none":
+        style["stroke"] = st.stroke
+        style["stroke-width"] = f"{st.stroke_width:g}"
+    if st.opacity != 1:
+        style["opacity"] = f"{st.opacity:g}"
+    return style
 
 
 def check_filmstrip_path(path: str | None) -> None:

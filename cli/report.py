@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import os
 
-__all__ = ["REPORT_VERSION", "build_report", "input_info"]
+__all__ = ["REPORT_VERSION", "build_report", "input_info", "timings"]
 
 #: Bumped when a field changes meaning or disappears (adding fields keeps it).
 REPORT_VERSION = 1
@@ -122,7 +122,7 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         "all_regular": all(m.certificates.all_regular for m in results),
         **_parts(parts, times),
         "pairs": pairs,
-        "timings_s": _timings(clock),
+        "timings_s": timings(clock),
     }
     return report
 
@@ -135,7 +135,8 @@ def _parts(parts, times) -> dict:
             "new_self_crossing_frames": None}
 
 
-def _timings(clock: dict) -> dict:
+def timings(clock: dict) -> dict:
+    """``timings_s``: seconds per stage from the clock's readings (the report's only nondeterminism)."""
     out = {
         "read_and_sample": clock["read_sample"] - clock["start"],
         "morph": clock["morph"] - clock["read_sample"],

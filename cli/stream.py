@@ -28,6 +28,8 @@ import numpy as np
 
 from morphcore.errors import RegmorphError
 
+from .common import check_certified
+
 __all__ = ["streamable", "stream_morph"]
 
 
@@ -88,13 +90,7 @@ def stream_morph(inputs, anim, output: str, *, shapes_for, clock: dict, report=N
     results = []
     for k, setup in enumerate(setups):
         cert = concat_certificates(certs[k])
-        if not cert.all_regular:
-            bad = int(np.flatnonzero(~cert.regular)[0])
-            raise RegmorphError(
-                f"frame at t = {times[bad]:.4g} failed its regularity certificate "
-                f"({json.dumps(cert.frame(bad))}); this is a bug, please report it",
-                source=inputs.target_name,
-            )
+        check_certified(cert, times, inputs.target_name)
         results.append(SimpleNamespace(frames=firsts[k], times=times, certificates=cert,
                                        iterations=np.concatenate(iters[k]), setup=setup,
                                        solver="newton", notes=[], fallback=()))

@@ -213,9 +213,10 @@ def _merge_style(parent: dict[str, str], elem) -> dict[str, str]:
             continue
         if key == "opacity":
             try:
-                op = min(max(_finite_number(key, float(value)), 0.0), 1.0)
+                number = float(value)
             except ValueError:
                 continue
+            op = min(max(_finite_number(key, number), 0.0), 1.0)
             merged["opacity"] = repr(float(merged.get("opacity", "1")) * op)
         else:
             merged[key] = value
@@ -514,6 +515,8 @@ def _segments(raw: RawSubpath, M: np.ndarray, where: str) -> list:
                     s = QuadraticBezier(*pts)
                 else:
                     s = CubicBezier(*pts)
+        except InputError:  # already worded (InputError is a ValueError too)
+            raise
         except (ValueError, ZeroDivisionError, ArithmeticError) as exc:
             raise InputError(f"{where} has a segment that cannot be built ({exc})") from None
         if s is not None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -39,13 +40,22 @@ class ShapeFrames:
 
     ``subpaths[i]`` is ``(T, n_i, 2)``; ``style`` holds SVG presentation
     attributes (fill, stroke, stroke-width, fill-rule, ...); ``fill_values``
-    optionally gives a fill colour per frame (interpolated fills).
+    optionally gives a fill colour per frame (interpolated fills). ``draw``
+    turns one frame's subpaths and the decimals into ``d`` (default
+    :func:`path_d`, closed polygons); other geometry, such as the Bezier
+    pieces of a B-spline ``(T, n, D+1, 2)``, comes with its own ``draw``. The
+    viewBox covers every point of ``subpaths`` either way.
     """
 
     subpaths: list
     style: dict = field(default_factory=dict)
     fill_values: list | None = None
     id: str | None = None
+    draw: Callable[[list, int], str] | None = None
+
+    def d(self, frame: int, decimals: int) -> str:
+        """``d`` of frame ``frame``."""
+        return (self.draw or path_d)([F[frame] for F in self.subpaths], decimals)
 
 
 def decimals_for(extent: float, precision: int = DEFAULT_PRECISION) -> int:
@@ -143,7 +153,7 @@ def animated_svg(
     key_times = _times_list(np.asarray(times))
     for shape in shapes:
         T = shape.subpaths[0].shape[0]
-        ds = [path_d([F[f] for F in shape.subpaths], dec) for f in range(T)]
+        ds = [shape.d(f, dec) for f in range(T)]
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
@@ -170,7 +180,7 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
         style = dict(shape.style)
         if shape.fill_values:
             style["fill"] = shape.fill_values[frame]
-        path = dwg.path(d=path_d([F[frame] for F in shape.subpaths], dec), **_style_attrs(style))
+        path = dwg.path(d=shape.d(frame, dec), **_style_attrs(style))
         if shape.id:
             path["id"] = shape.id
         dwg.add(path)

@@ -4,21 +4,21 @@ Builds on :mod:`io_svg.write` (same number formatting and display size):
 
 - :func:`grid_svg`: shapes laid out in an R x C grid of equal cells (Figure 13);
 - :func:`spline_d`: ``d`` of closed Bezier pieces (``C`` for cubic, ``Q`` for quadratic);
-- :func:`segments_d`: ``d`` of straight segments (the diagonals of a network);
-- :func:`animated_layers_svg`: several animated paths, each with its own ``d``
-  per frame (the morphed outline plus, optionally, its diagonals).
+- :func:`segments_d`: ``d`` of straight segments (the diagonals of a network).
+
+Animated and static output of splines and diagonals goes through
+:mod:`io_svg.write` like every other morph: a ``ShapeFrames`` whose ``draw``
+is :func:`spline_d` or :func:`segments_d`.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass, field
 
 import numpy as np
 import svgwrite
 
 from .write import DISPLAY_SIZE, DEFAULT_PRECISION, decimals_for, path_d
 
-__all__ = ["Layer", "spline_d", "segments_d", "grid_svg", "animated_layers_svg", "static_layers_svg"]
+__all__ = ["spline_d", "segments_d", "grid_svg"]
 
 
 def _fmt(values: np.ndarray, decimals: int) -> list[str]:
@@ -72,13 +72,6 @@ def _attrs(style: dict) -> dict:
     return {k.replace("-", "_"): str(v) for k, v in style.items() if v is not None}
 
 
-def bounding_box(points: np.ndarray, margin: float = 0.02) -> tuple[float, float, float, float]:
-    P = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    lo, hi = P.min(axis=0), P.max(axis=0)
-    pad = margin * max(float((hi - lo).max()), 1e-12)
-    return float(lo[0] - pad), float(lo[1] - pad), float(hi[0] - lo[0] + 2 * pad), float(hi[1] - lo[1] + 2 * pad)
-
-
 def grid_svg(cells: list, rows: int, cols: int, style: dict, *, gap: float = 0.08,
              precision: int = DEFAULT_PRECISION) -> str:
     """Static SVG of ``rows * cols`` shapes in reading order, each centred in an equal cell.
@@ -103,53 +96,3 @@ def grid_svg(cells: list, rows: int, cols: int, style: dict, *, gap: float = 0.0
         shift = np.array([c * cw + cw / 2, r * ch + ch / 2]) - (lo + hi) / 2
         dwg.add(dwg.path(d=path_d([np.asarray(P) + shift for P in polys], dec), **_attrs(style)))
     return dwg.tostring() + "\n"
-
-
-@dataclass
-class Layer:
-    """One animated path: ``d`` strings per frame (same commands in every frame)."""
-
-    ds: list
-    style: dict = field(default_factory=dict)
-
-
-def _times_list(times) -> str:
-    return ";".join(f"{t:.6f}".rstrip("0").rstrip(".") if t else "0" for t in np.asarray(times))
-
-
-def animated_layers_svg(layers: list[Layer], times, box, *, duration: float = 2.0,
-                        repeat: str = "indefinite", precision: int = DEFAULT_PRECISION) -> str:
-    """SVG whose paths step through their ``d`` strings with SMIL ``<animate>``.
-
-    ``box`` (x, y, w, h) should cover every frame (e.g. from the frames' points);
-    empty layers are skipped.
-    """
-    dec = decimals_for(max(box[2], box[3]), precision)
-    dwg = _drawing(box, dec)
-    key_times = _times_list(times)
-    for layer in layers:
-        if not layer.ds or not layer.ds[0]:
-            continue
-        path = dwg.path(d=layer.ds[0], **_attrs(layer.style))
-        path.add(dwg.animate(attributeName="d", values=";".join(layer.ds), keyTimes=key_times,
-                             dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
-        dwg.add(path)
-    return dwg.tostring() + "\n"
-
-
-def static_layers_svg(layers: list[Layer], frame: int, box, *, precision: int = DEFAULT_PRECISION) -> str:
-    """One frame of every layer as a static SVG."""
-    dec = decimals_for(max(box[2], box[3]), precision)
-    dwg = _drawing(box, dec)
-    for layer in layers:
-        if layer.ds and layer.ds[frame]:
-            dwg.add(dwg.path(d=layer.ds[frame], **_attrs(layer.style)))
-    return dwg.tostring() + "\n"
-
-
-def layers_decimals(box, precision: int = DEFAULT_PRECISION) -> int:
-    """Decimals used for coordinates in a drawing of this box."""
-    return decimals_for(max(box[2], box[3]), precision)
-
-
-__all__ += ["layers_decimals", "bounding_box"]

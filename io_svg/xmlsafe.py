@@ -135,6 +135,8 @@ def parse_xml(data: bytes, name: str = "<input>", *, limit: int = MAX_FILE_BYTES
         raise InputError("file is empty; expected an SVG document", source=name)
     try:
         return _parse_counted(data, name)
+    except InputError:  # a limit, already worded (InputError is a ValueError too)
+        raise
     except InternalSubsetForbidden:
         raise InputError(
             "refused: the document declares XML entities, external references, attribute defaults or "

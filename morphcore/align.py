@@ -25,7 +25,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["best_cyclic_shift", "best_cyclic_shift_position", "shift_cost"]
+from .errors import InputError
+from .polygon import edge_angles, turning_numbers
+
+__all__ = ["ALIGNMENTS", "best_cyclic_shift", "best_cyclic_shift_position", "shift_cost", "start_shift"]
+
+#: The ways to choose the target's start point (``--align``).
+ALIGNMENTS = ("angle", "position", "none")
 
 #: Candidates from the FFT ranking that are re-scored exactly (guards FFT rounding).
 _RESCORE = 8
@@ -81,7 +87,7 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
     phi1 = np.asarray(phi1, dtype=np.float64)
     n = len(phi0)
     if phi1.shape != phi0.shape or n == 0:
-        raise ValueError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
+        raise InputError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
     w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
     c = 2 * np.pi * tau1
     j = np.arange(n)
@@ -139,7 +145,7 @@ def best_cyclic_shift_position(P0, P1) -> tuple[int, float]:
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     if P0.shape != P1.shape:
-        raise ValueError(f"P0 and P1 should have the same shape, not {P0.shape} and {P1.shape}")
+        raise InputError(f"P0 and P1 should have the same shape, not {P0.shape} and {P1.shape}")
     z0 = (P0[:, 0] - P0[:, 0].mean()) + 1j * (P0[:, 1] - P0[:, 1].mean())
     z1 = (P1[:, 0] - P1[:, 0].mean()) + 1j * (P1[:, 1] - P1[:, 1].mean())
     # sum_j |z1_{j+d} - z0_j|^2 = |z0|^2 + |z1|^2 - 2 Re sum_j conj(z0_j) z1_{j+d}
@@ -148,3 +154,29 @@ def best_cyclic_shift_position(P0, P1) -> tuple[int, float]:
     d = int(np.argmin(cost))
     exact = float(np.sum(np.abs(np.roll(z1, -d) - z0) ** 2))
     return d, exact
+
+
+def start_shift(P0, P1, align: str = "angle") -> int:
+    """The target vertex that should correspond to source vertex 0.
+
+    ``align`` is ``"angle"`` (least work in angle space, :func:`best_cyclic_shift`
+    with the target's turning number), ``"position"`` (least squared distance
+    after centring, :func:`best_cyclic_shift_position`) or ``"none"`` (0).
+    Roll the target by it: ``np.roll(P1, -shift, axis=0)``.
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> start_shift(sq, np.roll(sq, -1, axis=0), "position"), start_shift(sq, sq, "none")
+    (3, 0)
+    """
+    if align == "angle":
+        P1 = np.asarray(P1, dtype=np.float64)
+        return best_cyclic_shift(edge_angles(np.asarray(P0, dtype=np.float64)), edge_angles(P1),
+                                 int(turning_numbers(P1)))[0]
+    if align == "position":
+        return best_cyclic_shift_position(P0, P1)[0]
+    if align == "none":
+        return 0
+    raise InputError(f"{align!r} is not a valid alignment, must be one of "
+                     f"{', '.join(repr(a) for a in ALIGNMENTS)}")

@@ -40,8 +40,15 @@ class RegmorphError(Exception):
         return f"{self.source}: {self.message}" if self.source else self.message
 
 
-class InputError(RegmorphError):
-    """The input cannot be read or is not a shape regmorph can morph."""
+class InputError(RegmorphError, ValueError):
+    """The input cannot be read or is not a shape regmorph can morph.
+
+    Also a :class:`ValueError`, so that ``except ValueError`` catches a bad
+    argument as Python users expect.
+
+    >>> issubclass(InputError, ValueError)
+    True
+    """
 
 
 class NotRegularError(InputError):

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InputError
 from .tolerances import DIAMETER_FILTER_MARGIN
 
 __all__ = ["rebuild", "diameter", "centre_of_mass", "place"]
@@ -85,7 +86,7 @@ def diameter(P: np.ndarray) -> float | np.ndarray:
     """
     P = np.asarray(P, dtype=np.float64)
     if P.ndim not in (2, 3) or P.shape[-1] != 2:
-        raise ValueError(f"diameter needs points of shape (n, 2) or (T, n, 2), not {P.shape}")
+        raise InputError(f"diameter needs points of shape (n, 2) or (T, n, 2), not {P.shape}")
     if P.ndim == 2:
         return float(_diameters(P[None])[0])
     return _diameters(P)
