@@ -7,6 +7,7 @@ import time
 import click
 import numpy as np
 
+from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import RegmorphError
 
 from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
@@ -56,6 +57,10 @@ MAX_FRAMES = 100_000
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
 @click.option("--bspline", type=click.IntRange(2, 3), default=None, metavar="D",
               help="Read the nodes as control polygons of closed uniform B-splines of degree D (2 or 3).")
+@click.option("--crossings", type=click.Choice(CROSSING_MODES), default="avoid", show_default=True,
+              help="avoid: when frames would cross themselves (and the ends do not), look for a start "
+                   "shift or automatic diagonals that keep every frame from crossing (docs/crossings.md); "
+                   "allow: the paper's morph as it is.")
 @click.option("--clean", is_flag=True,
               help="With a frame pattern: remove the pattern's frames numbered past the last one "
                    "(left by an earlier, longer run).")
@@ -63,8 +68,8 @@ MAX_FRAMES = 100_000
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
-          clean, **animation):
+          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, crossings, method,
+          allow_flips, clean, **animation):
     """Morph the closed shape of SOURCE into that of TARGET; every frame is regular.
 
     \b
@@ -144,7 +149,8 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                                       samples_used=DEFAULT_SAMPLES if samples is None else samples))
         return _after_frames(output, len(frame_files), clean, quiet)
     check_frame_limit(inputs, frames)
-    results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
+    results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips,
+                        crossings=crossings)
     from .parts import parts_warnings, settle_parts
 
     parts = settle_parts(inputs, results, repair=method == "regmorph")  # nesting kept, crossings counted
@@ -153,12 +159,13 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         for m in results:
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
                 click.echo(f"Note: {note}", err=True)
-    for line in parts_warnings(parts, times, inputs.target_name):  # warnings, even with -q
+    # warnings, even with -q; with --crossings avoid, why the frames that still cross do
+    for line in parts_warnings(parts, times, inputs.target_name, reasons=crossing_reasons(inputs, results)):
         click.echo(f"Warning: {line}", err=True)
     from io_svg.sample import DEFAULT_SAMPLES
 
     def recompute(ts):  # the filmstrip's frames when the animation does not hold them
-        again = run_pairs(inputs, ts, solver=solver, method=method, allow_flips=allow_flips)
+        again = run_pairs(inputs, ts, solver=solver, method=method, allow_flips=allow_flips, plans=results)
         return [m.frames for m in _settled(inputs, again, method)]
 
     rendering = Rendering(
@@ -238,11 +245,16 @@ def _check_vertices(inputs, frames, limit, what):
     check_vertex_limit(frames, vertices, limit, inputs.source_name, what)
 
 
-def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False):
+def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph", allow_flips=False,
+              crossings="allow", plans=None):
     """Morph every pair of ``inputs``; returns a list of ``morphcore.Morph``.
 
     With a ``cli.progress.Progress`` the work is split into chunks (the same
     split with or without a visible bar) and the bar advances per chunk.
+    ``crossings="avoid"`` runs the crossing-free mode on each pair
+    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph without flips);
+    ``plans``, earlier results of this run, makes every pair the homotopy
+    chosen then, evaluated at ``times`` (a filmstrip).
     """
     from .methods import morph_with
 
@@ -251,8 +263,14 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     if progress is not None:
         progress.stage("morph", sum(len(morph_chunks(len(p.P0), times, solver)) for p in inputs.pairs))
     results = []
-    for pair in inputs.pairs:
+    for k, pair in enumerate(inputs.pairs):
         name = inputs.target_name if pair.kind != "shrink" else inputs.source_name
+        plan = plans[k].crossings if plans is not None else None
+        if plan is not None and (plan.shift or plan.diagonals):
+            from morphcore.crossing_free import morph_as_planned
+
+            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver))
+            continue
         try:
             m = run_chunked(lambda ts, P0=pair.P0, P1=pair.P1: morph_with(
                                 method, P0, P1, ts, solver=solver, allow_flips=allow_flips), times,
@@ -261,8 +279,27 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)
         if method == "regmorph":  # baselines may fail: they show it
             check_certified(m.certificates, times, name)
+        if crossings == "avoid" and method == "regmorph" and not m.setup.flips:
+            from morphcore.crossing_free import avoid_crossings
+
+            try:
+                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver)
+            except RegmorphError as exc:
+                raise exc.with_source(name)
         results.append(m)
     return results
+
+
+def crossing_reasons(inputs, results) -> list[str]:
+    """Why frames still cross themselves, per pair the crossing-free mode could not fix."""
+    out = []
+    for pair, m in zip(inputs.pairs, results):
+        rep = m.crossings
+        if rep is None or not rep.frames:
+            continue
+        where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
+        out.append(f"{where}{rep.reason}")
+    return out
 
 
 def build_shapes(inputs, results, times):

@@ -38,6 +38,8 @@ class Morph:
     fallback : tuple of dict
         Frames the Newton solver could not close and the ECOS reference closed
         instead: ``{"t": ..., "newton": "<why Newton failed>"}`` each.
+    crossings : CrossingReport or None
+        What the crossing-free mode did (:mod:`morphcore.crossing_free`), when it ran.
     """
 
     frames: np.ndarray
@@ -48,6 +50,7 @@ class Morph:
     solver: str
     notes: list = field(default_factory=list)
     fallback: tuple = ()
+    crossings: object = None
 
 
 def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
