@@ -53,7 +53,7 @@ __all__ = [
 #: is, so that the correspondence does not depend on the sampling (SPEC 3); sampling
 #: itself is adaptive by default (:data:`DEFAULT_TOLERANCE`).
 DEFAULT_SAMPLES = 400
-ALIGN_SAMPLES = 1024
+ALIGN_SAMPLES = DEFAULT_SAMPLES
 #: Default Hausdorff tolerance between each curve and its polygon, relative to the
 #: drawing's size: a pixel at four times the default display size
 #: (io_svg.write.DISPLAY_SIZE, 400 px), so invisible even when zoomed in.
@@ -64,10 +64,9 @@ BASE_SAMPLES = 0
 #: Largest angle between an edge and the tangents it replaces: polygon turns away from
 #: corners stay below pi/4, far from wrapping.
 MAX_CHORD_ANGLE = math.pi / 8
-#: The edges on either side of a corner may each deviate from its tangents by this share
-#: of min(|theta|, pi - |theta|): together less than either, so the turn keeps its sign
-#: and stays away from +-pi.
-CORNER_SHARE = 0.45
+#: The polygon's turn at a corner theta keeps at least this share of |theta| (same sign)
+#: and of pi - |theta| (no cusp): its edges are refined until it does.
+CORNER_SHARE = 0.5
 #: Refinement rounds (each halves the failing edges) and vertices per polygon at most.
 MAX_ROUNDS = 80
 MAX_VERTICES = 1_000_000
@@ -295,16 +294,31 @@ def _bad_pieces(track: Track, u: np.ndarray) -> np.ndarray:
     bad = D > MAX_CHORD_ANGLE
     if math.isfinite(track.eps):
         bad |= hausdorff_bound(c.segments, g, g_next, z, chord, D) > track.eps
-    # Both edges at a corner stay close enough to its tangents to keep the corner's sign
-    # and to keep its turn away from +-pi.
+    # At a corner theta the polygon turns by theta + d_in + d_out exactly, d_in the angle
+    # from the incoming chord to the arriving tangent and d_out from the leaving tangent to
+    # the outgoing chord (both below pi/2: D < pi/2). It must keep the corner's sign and
+    # stay away from +-pi: at least CORNER_SHARE of |theta| and of pi - |theta| are kept.
     gm = np.mod(g, c.m)
     joint = np.flatnonzero(gm == np.rint(gm))
-    theta = c.turning.turns[np.rint(gm[joint]).astype(np.int64) % c.m]
+    j = np.rint(gm[joint]).astype(np.int64) % c.m
+    theta = c.turning.turns[j]
     corner = np.abs(theta) > CORNER_TOL
-    v = joint[corner]
-    limit = CORNER_SHARE * np.minimum(np.abs(theta[corner]), np.pi - np.abs(theta[corner]))
-    bad[v] |= D[v] > limit
-    bad[v - 1] |= D[v - 1] > limit
+    v, j, theta = joint[corner], j[corner], theta[corner]
+    if v.size:
+        start, end = c.tangents()
+        with np.errstate(invalid="ignore", divide="ignore"):
+            d_in = np.angle(end[j - 1] / chord[v - 1])
+            d_out = np.angle(chord[v] / start[j])
+        turn = theta + d_in + d_out
+        keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
+        lost = ~(np.sign(turn) == np.sign(theta)) | ~(np.abs(turn) >= keep) | ~(np.abs(turn) <= np.pi - keep)
+        lost |= ~np.isfinite(D[v]) | ~np.isfinite(D[v - 1])
+        # refine the side that strays more (both when they stray alike)
+        side_in = np.abs(d_in) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
+        side_out = np.abs(d_out) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
+        bad[v[lost & side_out]] = True
+        bad[v[lost & side_in] - 1] = True
+        bad[v[lost & ~side_in & ~side_out]] = True  # not finite: split the outgoing side
     return bad
 
 
