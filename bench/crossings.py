@@ -26,7 +26,7 @@ def crossings_table(sizes=(512, 2000), T: int = 60, repeats: int = 3) -> Table:
     from io_svg.inputs import prepare_inputs
     from morphcore.crossing_free import avoid_crossings
     from morphcore.intersections import self_intersections
-    from morphcore.morph import morph
+    from morphcore.pipeline import morph
 
     tab = Table(["pair", "n", "T", "plain / frame", "detect / frame", "avoid / frame", "avoid / plain",
                  "method", "crossing frames plain -> avoid"])

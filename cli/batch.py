@@ -43,7 +43,7 @@ __all__ = ["batch", "Job", "read_jobs", "run_job"]
 INTERRUPT_GRACE_S = 10.0
 #: Modules every job needs, imported before the workers fork (each then pays nothing).
 PRELOAD = ("cli.morph", "cli.network_opts", "cli.outputs", "cli.report", "cli.stream",
-           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.morph")
+           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline")
 
 
 @dataclass

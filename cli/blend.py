@@ -21,7 +21,7 @@ from .common import SAMPLES, UsageProblem, quiet_option, read_input
 __all__ = ["blend", "parse_weights", "parse_grid", "run_blend", "MAX_GRID_SIDE"]
 
 #: Most rows (and most columns) of ``--grid``; the cells x vertices of a grid
-#: also count against the frame-vertex limit (morphcore.morph.MAX_FRAME_VERTICES).
+#: also count against the frame-vertex limit (morphcore.tolerances.MAX_FRAME_VERTICES).
 MAX_GRID_SIDE = 50
 
 
@@ -63,8 +63,8 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
     from io_svg.read import read_shape
     from io_svg.write import ShapeFrames, static_svg
     from io_svg.write_ext import grid_svg
-    from morphcore.blend import blend as blend_polys
-    from morphcore.blend import check_weights, grid_weights, prepare_blend
+    from morphcore.blending import blend as blend_polys
+    from morphcore.blending import check_weights, grid_weights, prepare_blend
 
     shapes = []
     for src in sources:
@@ -85,7 +85,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
     else:
         W = np.full((1, m), 1.0 / m)
     groups = sample_shapes(shapes, samples=samples, correspondence=correspondence, align=align)
-    from morphcore.morph import MAX_FRAME_VERTICES
+    from morphcore.tolerances import MAX_FRAME_VERTICES
 
     from .common import check_vertex_limit
 

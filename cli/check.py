@@ -15,7 +15,7 @@ import json
 
 import click
 
-from .common import quiet_option, read_input, require_stdout
+from .common import cli_message, quiet_option, read_input, require_stdout
 from .methods import allow_flips_option, input_options
 
 __all__ = ["check", "verdicts"]
@@ -90,6 +90,7 @@ def check(source, target, samples, correspondence, align, select, subpath, unpai
     records = []
     for index, (pair, v) in enumerate(results):
         rec = {"pair": pair.label, "vertices": len(pair.P0), **v.to_dict()}
+        rec["reason"] = cli_message(rec["reason"])  # the library names parameters, the CLI its flags
         if v.case == "zero" and not v.feasible and correspondence == "arclength":
             rec["feasible_with_align"] = _other_aligns(src, tgt, options, index, align)
         records.append(rec)
@@ -103,7 +104,7 @@ def check(source, target, samples, correspondence, align, select, subpath, unpai
             click.echo(f"Note: {note}", err=True)
         for (pair, v), rec in zip(results, records):
             head = f"{pair.label}: " if len(results) > 1 else ""
-            click.echo(f"{head}{'feasible' if v.feasible else 'not feasible'}: {v.reason}.")
+            click.echo(f"{head}{'feasible' if v.feasible else 'not feasible'}: {cli_message(v.reason)}.")
             if v.case == "zero" and v.alternatives and not v.feasible:
                 click.echo("  correspondences that work (target vertex that should match source vertex 0):")
                 for a in v.alternatives:

@@ -13,7 +13,7 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 
 __all__ = ["read_input", "read_stdin", "check_vertex_limit", "UsageProblem", "FiniteFloatRange",
            "quiet_option", "check_frame_pattern", "MAX_PATTERN_WIDTH", "LimitedInt", "SAMPLES",
-           "require_raster_usage", "require_stdout", "check_certified"]
+           "require_raster_usage", "require_stdout", "check_certified", "cli_message", "PARAMETER_FLAGS"]
 
 
 class UsageProblem(click.ClickException):
@@ -212,3 +212,17 @@ def check_certified(certificates, times, source: str) -> None:
             f"({json.dumps(certificates.frame(bad))}); this is a bug, please report it",
             source=source,
         )
+
+
+#: Library messages name parameters (for notebook users); the CLI names its flags.
+PARAMETER_FLAGS = {
+    "pass allow_flips=True": "use --allow-flips",
+    "allow_flips=True": "--allow-flips",
+}
+
+
+def cli_message(text: str) -> str:
+    """A library error message on one line, with parameters replaced by the CLI's flags."""
+    for parameter, flag in PARAMETER_FLAGS.items():
+        text = text.replace(parameter, flag)
+    return " ".join(text.split())

@@ -111,7 +111,7 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
     src, tgt = read_input(source), read_input(target)
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
-    from morphcore.morph import MAX_FRAME_VERTICES
+    from morphcore.tolerances import MAX_FRAME_VERTICES
 
     # Every method keeps all its frames: count them all before any is computed.
     check_vertex_limit(frames * len(names), sum(len(p.P0) for p in inputs.pairs), MAX_FRAME_VERTICES,
@@ -123,7 +123,8 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
     per_pair = []
     for pair in inputs.pairs:
         try:
-            per_pair.append(compare_methods(pair.P0, pair.P1, times, names, allow_flips=allow_flips))
+            per_pair.append(compare_methods(pair.P0, pair.P1, times, names, allow_flips=allow_flips,
+                                            timed=timed))
         except InputError as exc:
             raise exc.with_source(inputs.target_name)
     rows = combine(per_pair)
@@ -155,3 +156,12 @@ def _filmstrip(path, names, per_pair, rows, inputs, times, columns):
     if not strip:
         return
     write_filmstrip(path, strip, [p.s for p in inputs.pairs], times[picks], flags=flags)
+
+
+def timed(work):
+    """``(work(), seconds)``: the clock of the "time ms" column (morphcore keeps none)."""
+    import time
+
+    start = time.perf_counter()
+    value = work()
+    return value, time.perf_counter() - start

@@ -19,6 +19,7 @@ import signal
 import click
 
 from . import __version__
+from .common import cli_message
 
 #: name -> "module:attribute" of each subcommand.
 COMMANDS = {
@@ -29,19 +30,6 @@ COMMANDS = {
     "blend": "cli.blend:blend",
     "batch": "cli.batch:batch",
 }
-
-
-#: Library messages name parameters (for notebook users); the CLI names its flags.
-PARAMETER_FLAGS = {
-    "pass allow_flips=True": "use --allow-flips",
-}
-
-
-def cli_message(text: str) -> str:
-    """A library error message on one line, with parameters replaced by the CLI's flags."""
-    for parameter, flag in PARAMETER_FLAGS.items():
-        text = text.replace(parameter, flag)
-    return " ".join(text.split())
 
 
 class LazyGroup(click.Group):

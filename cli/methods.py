@@ -14,7 +14,7 @@ from morphcore.baselines import METHODS
 
 from .common import SAMPLES
 
-__all__ = ["method_option", "allow_flips_option", "input_options", "run_method", "morph_with", "flip_notes",
+__all__ = ["method_option", "allow_flips_option", "input_options", "morph_with",
            "extra_notes"]
 
 
@@ -56,29 +56,6 @@ def input_options(f):
     return f
 
 
-def run_method(name: str, P0, P1, times, *, allow_flips: bool = False, solver: str = "newton") -> np.ndarray:
-    """Frames ``(T, n, 2)`` of method ``name`` for one corresponding pair.
-
-    ``regmorph`` raises like :func:`morphcore.morph` (and its frames are
-    certified); the baselines never raise on bad frames, they are what they show.
-    """
-    if name == "regmorph":
-        from morphcore.morph import morph
-
-        return morph(P0, P1, times, solver=solver, allow_flips=allow_flips).frames
-    from morphcore.baselines import baseline
-    from morphcore.morph import prepare
-
-    return baseline(name, None, None, times, setup=prepare(P0, P1, check_turning=False)).frames
-
-
-def flip_notes(morph_result) -> list[str]:
-    """The stderr notes of a morph with flips (one per flip), empty otherwise."""
-    from morphcore.flips import describe_flips
-
-    return describe_flips(morph_result.setup) if morph_result.setup.flips else []
-
-
 def morph_with(name: str, P0, P1, times, *, solver: str = "newton", allow_flips: bool = False):
     """A ``morphcore.Morph`` of method ``name`` (what ``morph --method`` animates).
 
@@ -86,13 +63,13 @@ def morph_with(name: str, P0, P1, times, *, solver: str = "newton", allow_flips:
     (against the source's turning number), so reports show its failures;
     ``solver`` is then the method's name and ``iterations`` are zeros.
     """
-    from morphcore.morph import Morph, morph
+    from morphcore.pipeline import Morph, morph
 
     if name == "regmorph":
         return morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
     from morphcore.baselines import baseline
     from morphcore.certificate import certify
-    from morphcore.morph import prepare
+    from morphcore.ideal import prepare
 
     setup = prepare(P0, P1, check_turning=False)
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
@@ -109,4 +86,6 @@ def extra_notes(m) -> list[str]:
         bad = int(np.count_nonzero(~m.certificates.regular))
         return [f"{m.solver} is a baseline without guarantees: {bad} of {len(m.times)} frames are not "
                 f"regular (a cusp, a vanished edge or another turning number)"] if bad else []
-    return flip_notes(m)
+    from morphcore.flips import describe_flips
+
+    return describe_flips(m.setup) if m.setup.flips else []

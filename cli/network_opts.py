@@ -218,7 +218,7 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
     from io_svg.write import ShapeFrames
     from io_svg.write_ext import spline_d
     from morphcore.bspline import bezier_segments, check_monotone, evaluate, subdivide_until_monotone
-    from morphcore.morph import morph as morph_pair
+    from morphcore.pipeline import morph as morph_pair
 
     from .report import timings
 

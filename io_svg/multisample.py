@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 from svgpathtools import Path
 
-from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
+from morphcore.align import start_shift
 from morphcore.errors import InputError, RegmorphError
-from morphcore.polygon import edge_angles, external_angles
+from morphcore.polygon import turning_numbers
 
 from .pairing import pair_subpaths
 from .sample import Curve, _merge, sample_count, uniform_polygon
@@ -42,10 +42,6 @@ class SampledGroup:
     shifts: list
     reversed: list
     notes: list
-
-
-def _turning(P: np.ndarray) -> int:
-    return int(np.rint(external_angles(P).sum() / (2 * np.pi)))
 
 
 def sample_many(paths: list[Path], *, samples: int | None = None, correspondence: str = "arclength",
@@ -73,24 +69,18 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
     curves = [Curve(p) for p in paths]
     n_pre = max(N, 64)
     Q = [uniform_polygon(c, n_pre) for c in curves]
-    tau0 = _turning(Q[0])
+    tau0 = int(turning_numbers(Q[0]))
     rev = [False] * m
     for l in range(1, m):
-        if tau0 * _turning(Q[l]) < 0:
+        if tau0 * int(turning_numbers(Q[l])) < 0:
             curves[l] = Curve(paths[l].reversed())
             Q[l] = uniform_polygon(curves[l], n_pre)
             rev[l] = True
             notes.append(f"{labels[l]} is drawn in the opposite direction to {labels[0]}; reversed it to match")
     offs = [0.0] * m
     if correspondence == "arclength":
-        phi0 = edge_angles(Q[0])
         for l in range(1, m):
-            if align == "angle":
-                d, _, _ = best_cyclic_shift(phi0, edge_angles(Q[l]), _turning(Q[l]))
-                offs[l] = d / n_pre
-            elif align == "position":
-                d, _ = best_cyclic_shift_position(Q[0], Q[l])
-                offs[l] = d / n_pre
+            offs[l] = start_shift(Q[0], Q[l], align) / n_pre
         knots_u = np.array([0.0])
         knots = [np.array([0.0]) for _ in range(m)]
     else:

@@ -15,7 +15,6 @@ import math
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Iterator
 
 import numpy as np
 from svgpathtools import Arc, CubicBezier, Line, Path, QuadraticBezier
@@ -781,11 +780,6 @@ def _check_not_degenerate(path: Path, where: str) -> None:
     sv = np.linalg.svd(c, compute_uv=False)
     if sv[1] <= ZERO_AREA_TOL * sv[0]:
         raise InputError(f"{where} has zero area (all its points lie on a line); expected a shape with an inside")
-
-
-def iter_closed(shape: Shape) -> Iterator[tuple[int, Path]]:
-    """(index, path) for every subpath of ``shape``."""
-    yield from enumerate(shape.subpaths)
 
 
 def read_shapes(source, *, name: str | None = None) -> list[Shape]:

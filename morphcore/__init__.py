@@ -2,8 +2,22 @@
 
 Pure numpy/scipy mathematics on arrays. Never imports svgpathtools, svgwrite or
 click; cvxpy is imported only by the reference solver.
+
+The public API is small: the entry points, the dataclasses they return, the
+turning number, the certificate and the errors. Every name below has a
+doctested example in docs/api.md; the solver internals stay in their modules
+(docs/architecture.md says where each concept lives).
+
+>>> import numpy as np
+>>> from morphcore import morph
+>>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+>>> m = morph(sq, 2 * sq, [0, 0.5, 1])
+>>> m.certificates.all_regular
+True
 """
 
+from .blending import Blend, blend
+from .certificate import Certificate
 from .errors import (
     InfeasibleError,
     InputError,
@@ -13,32 +27,26 @@ from .errors import (
     SolverError,
     TurningNumberError,
 )
-from .align import best_cyclic_shift, best_cyclic_shift_position
-from .angles import aligned_angles, k_star
-from .baselines import baseline_frames
-from .blend import blend, grid_weights, prepare_blend
-from .bspline import bezier_segments, lemma_8_1, subdivide_until_monotone
-from .certificate import Certificate, certify
-from .closing import ClosingResult, close_interpolated, close_lengths, newton_close
-from .dual_closing import dual_close
-from .feasibility import check_pair
-from .flips import prepare_with_flips
-from .frames import iter_morph, solve_frames
-from .ideal import MorphSetup, ideal_curve, prepare
-from .intersections import self_intersections
-from .morph import Morph, morph
-from .network import morph_network
-from .placement import centre_of_mass, diameter, place, rebuild
-from .polygon import (
-    check_regular,
-    edge_angles,
-    edge_lengths,
-    edge_vectors,
-    external_angles,
-    turning_number,
-)
+from .feasibility import Feasibility, check_pair
+from .flips import Flip
+from .network import NetworkMorph, morph_network
+from .pipeline import Morph, morph
+from .polygon import turning_number
 
 __all__ = [
+    # entry points and what they return
+    "morph",
+    "Morph",
+    "morph_network",
+    "NetworkMorph",
+    "blend",
+    "Blend",
+    "check_pair",
+    "Feasibility",
+    "Flip",
+    "Certificate",
+    "turning_number",
+    # errors
     "RegmorphError",
     "InputError",
     "NotRegularError",
@@ -46,43 +54,4 @@ __all__ = [
     "InfeasibleError",
     "SolverError",
     "LimitError",
-    "best_cyclic_shift",
-    "best_cyclic_shift_position",
-    "baseline_frames",
-    "blend",
-    "grid_weights",
-    "prepare_blend",
-    "bezier_segments",
-    "lemma_8_1",
-    "subdivide_until_monotone",
-    "dual_close",
-    "check_pair",
-    "prepare_with_flips",
-    "iter_morph",
-    "solve_frames",
-    "self_intersections",
-    "morph_network",
-    "aligned_angles",
-    "k_star",
-    "Certificate",
-    "certify",
-    "ClosingResult",
-    "close_interpolated",
-    "close_lengths",
-    "newton_close",
-    "Morph",
-    "MorphSetup",
-    "ideal_curve",
-    "morph",
-    "prepare",
-    "centre_of_mass",
-    "diameter",
-    "place",
-    "rebuild",
-    "check_regular",
-    "edge_angles",
-    "edge_lengths",
-    "edge_vectors",
-    "external_angles",
-    "turning_number",
 ]

@@ -112,9 +112,12 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
 
     Examples
     --------
-    >>> phi = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-    >>> best_cyclic_shift(phi, np.roll(phi, 3), 1)[0]
-    5
+    The target below is the source started at its vertex 2, so the source's
+    vertex 0 is the target's vertex 3:
+
+    >>> P = np.array([[0, 0], [3, 0], [4, 1], [2, 3], [0, 2]], float)
+    >>> best_cyclic_shift(edge_angles(P), edge_angles(np.roll(P, -2, axis=0)), 1)[0]
+    3
     """
     phi0 = np.asarray(phi0, dtype=np.float64)
     phi1 = np.asarray(phi1, dtype=np.float64)

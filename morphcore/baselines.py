@@ -55,7 +55,6 @@ __all__ = [
     "angle_length_lengths",
     "angle_length",
     "linear",
-    "baseline_frames",
 ]
 
 #: The baselines, by the names the CLI uses.
@@ -152,7 +151,7 @@ def angle_length(P0, P1, times, *, weights: str = "sederberg", setup: MorphSetup
     weights : {"sederberg", "uniform"}
         S_j = max(|L^0_j - L^1_j|, L_tol), or S_j = 1.
     setup : MorphSetup, optional
-        A prepared pair (:func:`morphcore.morph.prepare`), to share the ideal curve
+        A prepared pair (:func:`morphcore.ideal.prepare`), to share the ideal curve
         with regmorph.
 
     Returns
@@ -228,8 +227,3 @@ def baseline(name: str, P0, P1, times, *, setup: MorphSetup | None = None) -> Ba
         with np.errstate(invalid="ignore", divide="ignore"):
             return Baseline(name, frames, ell / ell.sum(axis=-1, keepdims=True))
     raise InputError(f"{name!r} is not a valid method, must be one of {', '.join(repr(m) for m in BASELINES)}")
-
-
-def baseline_frames(name: str, P0, P1, times, *, setup: MorphSetup | None = None) -> np.ndarray:
-    """Frames of the baseline called ``name`` (one of :data:`BASELINES`)."""
-    return baseline(name, P0, P1, times, setup=setup).frames

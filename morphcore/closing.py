@@ -82,7 +82,7 @@ class ClosingResult:
     edges: np.ndarray | None = None
 
 
-def close_lengths(ideal_lengths, angles, *, solver: str = "newton", return_result: bool = False):
+def close_lengths(ideal_lengths, angles, *, solver: str = "newton") -> np.ndarray:
     """Close polygons: the lengths L solving (5.1) for ideal lengths and angles.
 
     Parameters
@@ -93,8 +93,6 @@ def close_lengths(ideal_lengths, angles, *, solver: str = "newton", return_resul
         Ideal edge angles phi (radians).
     solver : {"newton", "ecos"}
         The dedicated batched Newton solver, or the cvxpy + ECOS SOCP reference.
-    return_result : bool
-        Return the full :class:`ClosingResult` (Newton only) instead of lengths.
 
     Returns
     -------
@@ -108,10 +106,13 @@ def close_lengths(ideal_lengths, angles, *, solver: str = "newton", return_resul
 
     Examples
     --------
-    >>> import numpy as np
-    >>> L = close_lengths([0.3, 0.2, 0.3, 0.2], np.pi / 2 * np.arange(4))
-    >>> np.round(L, 6).tolist()
-    [0.25, 0.25, 0.25, 0.25]
+    A rectangle's edges already close; a square's directions with unequal
+    ideal lengths close with opposite sides made equal:
+
+    >>> close_lengths([0.3, 0.2, 0.3, 0.2], np.pi / 2 * np.arange(4)).round(6).tolist()
+    [0.3, 0.2, 0.3, 0.2]
+    >>> close_lengths([0.4, 0.2, 0.2, 0.2], np.pi / 2 * np.arange(4)).round(6).tolist()
+    [0.296005, 0.203995, 0.296005, 0.203995]
     """
     a = np.asarray(ideal_lengths, dtype=np.float64)
     phi = np.asarray(angles, dtype=np.float64)
@@ -131,10 +132,7 @@ def close_lengths(ideal_lengths, angles, *, solver: str = "newton", return_resul
         raise InputError("ideal lengths must all be positive")
     a2 = a2 / a2.sum(axis=1, keepdims=True)
     if solver == "newton":
-        res = newton_close(a2, phi2)
-        if return_result:
-            return res
-        L = res.lengths
+        L = newton_close(a2, phi2).lengths
     elif solver == "ecos":
         from .reference import ecos_close  # cvxpy is imported only here
 

@@ -23,7 +23,6 @@ built it):
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +32,7 @@ from .certificate import certify
 from .errors import InputError, RegmorphError
 from .intersections import self_intersections
 from .ideal import prepare
-from .morph import morph
+from .pipeline import morph
 from .polygon import MIN_EDGE_RATIO, edge_lengths
 from .width import width_ratio
 
@@ -50,7 +49,9 @@ class MethodStats:
     """Per-frame results of one method on one pair (arrays over frames).
 
     ``error`` is set (and the arrays are empty) when the method could not run,
-    e.g. regmorph on a pair whose closing is infeasible.
+    e.g. regmorph on a pair whose closing is infeasible. ``seconds`` is the
+    method's time when the caller measured it (``compare_methods(timed=...)``),
+    else None: morphcore itself keeps no clock.
     """
 
     method: str
@@ -61,7 +62,7 @@ class MethodStats:
     min_ratio: np.ndarray
     intersections: np.ndarray
     new_intersections: np.ndarray
-    seconds: float
+    seconds: float | None
     error: str | None = None
     width: np.ndarray | None = None
 
@@ -123,7 +124,12 @@ def _stats(method, times, frames, lengths, expected, ideal, base_cross, seconds)
                        cross > base_cross, seconds, width=width)
 
 
-def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = False) -> list[MethodStats]:
+def _untimed(work):
+    return work(), None
+
+
+def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = False,
+                    timed=_untimed) -> list[MethodStats]:
     """Run each method on one corresponding pair and judge every frame.
 
     Parameters
@@ -137,6 +143,9 @@ def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = Fals
     allow_flips : bool
         regmorph morphs different turning numbers of one sign with flips
         (the baselines always get the plain ideal curve, as in Figure 12).
+    timed : callable, optional
+        ``timed(work) -> (work(), seconds)``: how to time each method (the
+        CLI passes a clock; by default nothing is timed and ``seconds`` is None).
 
     Returns
     -------
@@ -145,8 +154,8 @@ def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = Fals
     Examples
     --------
     >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
-    >>> [s.n_irregular for s in compare_methods(sq, 2 * sq, np.linspace(0, 1, 5))]
-    [0, 0, 0, 0]
+    >>> [(s.method, s.n_irregular) for s in compare_methods(sq, 2 * sq, np.linspace(0, 1, 5))]
+    [('regmorph', 0), ('regmorph-avoid', 0), ('angle-length', 0), ('angle-length-uniform', 0), ('linear', 0)]
     """
     for m in methods:
         if m not in COMPARED:
@@ -158,35 +167,42 @@ def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = Fals
     base_cross = int(max(self_intersections(plain.P0)[0], self_intersections(plain.P1)[0]))
     out: list[MethodStats] = []
     for m in methods:
-        start = time.perf_counter()
-        try:
-            if m in ("regmorph", CROSSING_FREE):
-                res = morph(plain.P0, plain.P1, times, allow_flips=allow_flips)
-                if m == CROSSING_FREE and not res.setup.flips:
-                    from .crossing_free import avoid_crossings
-
-                    res, _ = avoid_crossings(plain.P0, plain.P1, times, first=res)
-                frames = res.frames
-                seconds = time.perf_counter() - start
-                ell = edge_lengths(frames)
-                lengths = ell / ell.sum(axis=-1, keepdims=True)
-                expected = res.certificates.expected_turning_number
-            else:
-                b = baseline(m, None, None, times, setup=plain)
-                seconds = time.perf_counter() - start
-                frames, lengths = b.frames, b.lengths
-                # The baselines should keep the inputs' turning number; between different
-                # ones, any value between the two.
-                expected = plain.tau if plain.tau == plain.tau1 else (
-                    min(plain.tau, plain.tau1), max(plain.tau, plain.tau1))
-        except RegmorphError as exc:
+        frames, seconds = timed(lambda m=m: _frames_of(m, plain, times, allow_flips))
+        if isinstance(frames, RegmorphError):
             empty = np.zeros(0)
             out.append(MethodStats(m, times, None, empty.astype(bool), empty.astype(np.int64), empty,
-                                   empty.astype(np.int64), empty.astype(bool),
-                                   time.perf_counter() - start, error=" ".join(str(exc).split())))
+                                   empty.astype(np.int64), empty.astype(bool), seconds,
+                                   error=" ".join(str(frames).split())))
             continue
+        if m in ("regmorph", CROSSING_FREE):
+            res = frames
+            ell = edge_lengths(res.frames)
+            frames, lengths = res.frames, ell / ell.sum(axis=-1, keepdims=True)
+            expected = res.certificates.expected_turning_number
+        else:
+            frames, lengths = frames.frames, frames.lengths
+            # The baselines should keep the inputs' turning number; between different
+            # ones, any value between the two.
+            expected = plain.tau if plain.tau == plain.tau1 else (
+                min(plain.tau, plain.tau1), max(plain.tau, plain.tau1))
         out.append(_stats(m, times, frames, lengths, expected, ideal, base_cross, seconds))
     return out
+
+
+def _frames_of(method: str, plain, times, allow_flips: bool):
+    """What a method computes (the part ``compare`` times): a Morph, a Baseline, or
+    the RegmorphError that stopped it (returned, so that its time is measured too)."""
+    try:
+        if method in ("regmorph", CROSSING_FREE):
+            res = morph(plain.P0, plain.P1, times, allow_flips=allow_flips)
+            if method == CROSSING_FREE and not res.setup.flips:
+                from .crossing_free import avoid_crossings
+
+                res, _ = avoid_crossings(plain.P0, plain.P1, times, first=res)
+            return res
+        return baseline(method, None, None, times, setup=plain)
+    except RegmorphError as exc:
+        return exc
 
 
 def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
@@ -204,7 +220,7 @@ def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
         if err:
             merged.append(MethodStats(first.method, first.times, None, np.zeros(0, bool), np.zeros(0, np.int64),
                                       np.zeros(0), np.zeros(0, np.int64), np.zeros(0, bool),
-                                      sum(r.seconds for r in rows), error=err))
+                                      _total(r.seconds for r in rows), error=err))
             continue
         merged.append(MethodStats(
             first.method, first.times, None,
@@ -213,7 +229,13 @@ def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
             np.min([r.min_ratio for r in rows], axis=0),
             np.sum([r.intersections for r in rows], axis=0),
             np.any([r.new_intersections for r in rows], axis=0),
-            sum(r.seconds for r in rows),
+            _total(r.seconds for r in rows),
             width=np.min([r.width for r in rows], axis=0),
         ))
     return merged
+
+
+def _total(seconds) -> float | None:
+    """Sum of the pairs' times, or None when any was not measured."""
+    seconds = list(seconds)
+    return None if any(s is None for s in seconds) else sum(seconds)

@@ -121,7 +121,7 @@ def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = 
 def _run(P0, P1, times, diagonals, solver):
     """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph."""
     from .ideal import prepare
-    from .morph import Morph, morph
+    from .pipeline import Morph, morph
 
     if not diagonals:
         return morph(P0, P1, times, solver=solver)
@@ -169,7 +169,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     ('plain', (), True)
     """
     from .auto_diagonals import RELAXED, auto_diagonals
-    from .morph import morph
+    from .pipeline import morph
 
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)

@@ -324,7 +324,7 @@ def check_pair(P0, P1, *, allow_flips: bool = False, alternatives: int = 3) -> F
                           f"{', '.join(str(f.vertex) for f in flips)}")
         else:
             res.reason = (f"turning numbers {tau0} and {tau1} differ, so every morph must pass through "
-                          f"{count} cusp{'s' if count > 1 else ''} (Whitney-Graustein); --allow-flips would "
+                          f"{count} cusp{'s' if count > 1 else ''} (Whitney-Graustein); allow_flips=True would "
                           f"make {count} flip{'s' if count > 1 else ''} at vertex "
                           f"{', '.join(str(f.vertex) for f in flips)}")
         return res

@@ -196,7 +196,7 @@ def flip_plans(costs: np.ndarray, count: int, limit: int = MAX_PLANS):
 
 
 def prepare_with_flips(P0, P1) -> MorphSetup:
-    """Like :func:`morphcore.morph.prepare`, allowing different turning numbers of one sign.
+    """Like :func:`morphcore.ideal.prepare`, allowing different turning numbers of one sign.
 
     Parameters
     ----------

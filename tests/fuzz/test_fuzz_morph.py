@@ -23,7 +23,7 @@ from morphcore.errors import (
     SolverError,
     TurningNumberError,
 )
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.polygon import check_regular, external_angles
 
 from .conftest import examples

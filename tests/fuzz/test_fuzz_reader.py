@@ -24,7 +24,7 @@ from cli.main import main
 from io_svg.inputs import prepare_inputs
 from io_svg.read import read_shape
 from morphcore.errors import InputError, RegmorphError
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 
 from .conftest import examples
 

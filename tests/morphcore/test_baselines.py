@@ -13,7 +13,8 @@ from morphcore.baselines import (
 from morphcore.certificate import certify
 from morphcore.comparison import compare_methods
 from morphcore.errors import InputError
-from morphcore.morph import morph, prepare
+from morphcore.ideal import prepare
+from morphcore.pipeline import morph
 from morphcore.polygon import external_angles
 
 from .figures import SQUARE, pair

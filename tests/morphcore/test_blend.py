@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from morphcore import morph
-from morphcore.blend import blend, check_weights, grid_weights, prepare_blend
+from morphcore.blending import blend, check_weights, grid_weights, prepare_blend
 from morphcore.errors import InputError, NotRegularError, TurningNumberError
 
 from ..profiles import examples

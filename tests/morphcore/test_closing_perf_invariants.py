@@ -21,7 +21,7 @@ from morphcore.certificate import certify, concat_certificates
 from morphcore.closing import close_interpolated, interpolated_chunks, newton_close
 from morphcore.frames import STREAM_VALUES, iter_morph, solve_frames
 from morphcore.ideal import prepare
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.placement import place
 from morphcore.polygon import edge_lengths
 

@@ -9,7 +9,7 @@ import pytest
 from io_svg.inputs import prepare_inputs
 from morphcore.crossing_free import avoid_crossings, new_crossings
 from morphcore.intersections import self_intersections
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.width import width_ratio
 
 DATA = Path(__file__).resolve().parents[1] / "data"

@@ -10,7 +10,7 @@ from morphcore.feasibility import (
     sufficient_pair,
     zero_alternatives,
 )
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.polygon import edge_angles
 
 from .figures import SQUARE, figure_eight, limacon
@@ -115,7 +115,7 @@ def test_flip_plan_is_reported():
     r = check_pair(limacon(1.5), limacon(0.5))
     assert r.flips_needed == 1
     assert [f.vertex for f in r.flips] == [30]
-    assert "--allow-flips would make 1 flip at vertex 30" in r.reason
+    assert "allow_flips=True would make 1 flip at vertex 30" in r.reason  # a parameter: the CLI says --allow-flips
     assert check_pair(limacon(1.5), limacon(0.5), allow_flips=True).feasible
 
 

@@ -12,7 +12,7 @@ from morphcore.flips import (
     vertex_weights,
 )
 from morphcore.ideal import expected_turning_numbers, prepare
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.polygon import external_angles
 
 from .figures import SQUARE, limacon

@@ -6,10 +6,9 @@ import pytest
 from morphcore import (
     InfeasibleError,
     TurningNumberError,
-    close_lengths,
     morph,
 )
-from morphcore.closing import KKT_TOL, newton_close
+from morphcore.closing import KKT_TOL, close_lengths, newton_close
 
 from .common import FIGURE_EIGHT, REL_TOL, SQUARE_CCW, SQUARE_CW, wound_curve
 

@@ -27,7 +27,7 @@ from morphcore.closing import close_interpolated
 from morphcore.flips import flip_plans, prepare_with_flips
 from morphcore.frames import iter_morph, solve_frames
 from morphcore.ideal import expected_turning_numbers, prepare
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.network import (
     constraint_matrix,
     morph_network,

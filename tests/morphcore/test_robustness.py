@@ -15,7 +15,8 @@ import pytest
 
 from morphcore.closing import newton_close
 from morphcore.errors import LimitError, NotRegularError, SolverError
-from morphcore.morph import MAX_FRAME_VERTICES, morph
+from morphcore.pipeline import morph
+from morphcore.tolerances import MAX_FRAME_VERTICES
 from morphcore.polygon import external_angles
 from morphcore.tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
 
@@ -23,7 +24,7 @@ from .common import break_newton
 
 TIMES = np.linspace(0.0, 1.0, 11)
 # The package exports the function ``morph``, which hides the module of that name.
-morph_module = importlib.import_module("morphcore.morph")
+morph_module = importlib.import_module("morphcore.pipeline")
 
 
 def ellipse(n: int, sx: float = 1.0, sy: float = 1.0) -> np.ndarray:
