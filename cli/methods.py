@@ -43,10 +43,11 @@ def input_options(f):
                      help="Which points correspond (as for morph)."),
         click.option("--align", type=click.Choice(["angle", "position", "none"]), default="angle",
                      show_default=True, help="How to choose the target's start point (as for morph)."),
-        click.option("--select", metavar="ID", default=None, help="Use the element with this id."),
+        click.option("--select", metavar="SEL", default=None,
+                     help="What to use in both files: an element or group id, or N for the N-th visible shape."),
         click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
                      help="Use only subpath K (0-based) of each shape."),
-        click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+        click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
                      show_default=True, help="Subpaths without a partner (as for morph)."),
     ]
     for opt in reversed(opts):

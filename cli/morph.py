@@ -41,10 +41,17 @@ MAX_FRAMES = 100_000
                    "arc length between data-anchor points.")
 @click.option("--align", type=click.Choice(["angle", "position", "none"]), default="angle",
               show_default=True, help="How to choose the target's start point.")
-@click.option("--select", metavar="ID", default=None, help="Morph the element with this id.")
+@click.option("--select", metavar="SEL", default=None,
+              help="What to morph in both files: an element or group id (#id or id), or N for the "
+                   "N-th visible shape (1-based). Default: every visible shape.")
+@click.option("--source-select", metavar="SEL", default=None, help="Like --select, for the source only.")
+@click.option("--target-select", metavar="SEL", default=None, help="Like --select, for the target only.")
+@click.option("--fit", type=click.Choice(["viewbox", "bbox", "none"]), default="viewbox", show_default=True,
+              help="Place the target in the source's box: its viewBox onto the source's (xMidYMid meet), "
+                   "its drawing's bounding box onto the source drawing's, or document units as they are.")
 @click.option("--subpath", type=click.IntRange(0, None), default=None, metavar="K",
               help="Morph only subpath K (0-based) of each shape.")
-@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="refuse",
+@click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
               show_default=True,
               help="Subpaths without a partner: refuse, or shrink to / grow from a point.")
 @click.option("--report", "report", metavar="FILE", default=None,
@@ -59,9 +66,12 @@ MAX_FRAMES = 100_000
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
+          select, source_select, target_select, fit, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
           **animation):
-    """Morph the closed shape of SOURCE into that of TARGET; every frame is regular.
+    """Morph the drawing of SOURCE into that of TARGET; every frame is regular.
+
+    Every visible shape is read, grouped by paint into layers; each layer
+    morphs into its partner in TARGET, drawn in SOURCE's viewBox and size.
 
     \b
     Examples:
@@ -94,14 +104,16 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
     # Read the source once: extended_morph looks at it for data-diagonals, and
     # the ordinary morph below samples the same Shape.
-    shape0 = read_input_shape(src, select=select, subpath=subpath)
+    sel0 = source_select if source_select is not None else select
+    sel1 = target_select if target_select is not None else select
+    shape0 = read_input_shape(src, select=sel0, subpath=subpath)
     if extended_morph(shape0, tgt, output=output, frames=frames, times=anim.times, samples=samples,
                       duration=duration, solver=solver, correspondence=correspondence, align=align,
-                      select=select, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
+                      select=sel1, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
                       show_diagonals=show_diagonals, bspline=bspline, animation=animation):
         return
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
-                            select=select, subpath=subpath, unpaired=unpaired)
+                            target_select=sel1, subpath=subpath, unpaired=unpaired, fit=fit)
     clock["read_sample"] = time.perf_counter()
     if not quiet:
         for note in inputs.notes:
@@ -112,7 +124,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
     check_job_limit(inputs, frames)
     bar = Progress(enabled=not quiet)
-    if streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
+    if len(inputs.layers) <= 1 and streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
         # A big job: frames computed and written block by block (cli/stream.py).
         from io_svg.sample import DEFAULT_SAMPLES
@@ -207,50 +219,14 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
 
 
 def build_shapes(inputs, results, times):
-    """One output path holding every pair's frames, in the source's style."""
+    """One output path per layer, in the source's box, its paint animated when the files differ."""
+    from io_svg.styles import paint_frames
     from io_svg.write import ShapeFrames
 
-    st = inputs.style
-    style = {"fill": st.fill0, "fill-rule": st.fill_rule}
-    if st.stroke and st.stroke != "none":
-        style["stroke"] = st.stroke
-        style["stroke-width"] = f"{st.stroke_width:g}"
-    if st.opacity != 1:
-        style["opacity"] = f"{st.opacity:g}"
-    fills = fill_values(st.fill0, st.fill1, times)
-    return [ShapeFrames([m.frames for m in results], style, fills)]
-
-
-def fill_values(fill0, fill1, times):
-    """Per-frame fill colours from ``fill0`` to ``fill1`` (None when not both colours)."""
-    c0, c1 = _rgb(fill0), _rgb(fill1)
-    if c0 is None or c1 is None or c0 == c1:
-        return None
-    a, b = np.array(c0, float), np.array(c1, float)
     out = []
-    for t in times:
-        r, g, bl = np.rint((1 - t) * a + t * b).astype(int)
-        out.append(f"#{r:02x}{g:02x}{bl:02x}")
+    for layer in inputs.layers:
+        style, values = paint_frames(layer.paint0, layer.paint1, times)
+        fills = values.pop("fill", None)
+        out.append(ShapeFrames([results[k].frames for k in layer.pairs], style, fills,
+                               values=values or None, box=inputs.box))
     return out
-
-
-_NAMED = {"black": (0, 0, 0), "white": (255, 255, 255), "red": (255, 0, 0), "green": (0, 128, 0),
-          "blue": (0, 0, 255), "yellow": (255, 255, 0), "gray": (128, 128, 128),
-          "grey": (128, 128, 128), "orange": (255, 165, 0), "purple": (128, 0, 128)}
-
-
-def _rgb(colour):
-    if not colour:
-        return None
-    c = colour.strip().lower()
-    if c in _NAMED:
-        return _NAMED[c]
-    if c.startswith("#") and len(c) in (4, 7):
-        h = c[1:]
-        if len(h) == 3:
-            h = "".join(ch * 2 for ch in h)
-        try:
-            return tuple(int(h[i:i + 2], 16) for i in (0, 2, 4))
-        except ValueError:
-            return None
-    return None

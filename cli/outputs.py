@@ -180,13 +180,14 @@ def resolve_animation(ctx: click.Context, output: str, frames: int, duration: fl
 
 def _pingpong_shapes(shapes):
     """Shapes whose frames go forward then back (end frames not repeated)."""
-    from io_svg.write import ShapeFrames
+    from dataclasses import replace
 
     out = []
     for s in shapes:
         subpaths = [np.concatenate([F, F[-2::-1]]) for F in s.subpaths]
         fills = None if not s.fill_values else list(s.fill_values) + list(s.fill_values[-2::-1])
-        out.append(ShapeFrames(subpaths, s.style, fills, s.id))
+        values = {k: list(v) + list(v[-2::-1]) for k, v in (s.values or {}).items()} or None
+        out.append(replace(s, subpaths=subpaths, fill_values=fills, values=values))
     return out
 
 

@@ -87,6 +87,7 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "max_closure_error": float(cert.closure.max()),
             "all_regular": cert.all_regular,
             "fallback": [_plain(dict(rec)) for rec in getattr(m, "fallback", ())],
+            "layer": int(getattr(pair, "layer", 0)),
         })
     src = sources or (inputs.source_name, inputs.target_name)
     report = {
@@ -104,6 +105,8 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "samples": samples_used,
             "vertices": [int(m.setup.n) for m in results],
         },
+        "fit": inputs.fit.as_report() if getattr(inputs, "fit", None) is not None else None,
+        "layers": [_layer(layer) for layer in getattr(inputs, "layers", [])],
         "correspondence": inputs.correspondence,
         "align": inputs.align,
         "solver": solver,
@@ -119,6 +122,18 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         "timings_s": _timings(clock),
     }
     return report
+
+
+def _layer(layer) -> dict:
+    """``layers[]``: one output path, its paints at both ends and its pairs."""
+    return {
+        "kind": layer.kind,
+        "source_layer": layer.source_layer,
+        "target_layer": layer.target_layer,
+        "paint_source": layer.paint0.attributes(),
+        "paint_target": layer.paint1.attributes(),
+        "pairs": list(layer.pairs),
+    }
 
 
 def _timings(clock: dict) -> dict:

@@ -100,7 +100,7 @@ def stream_morph(inputs, anim, output: str, *, shapes_for, clock: dict, report=N
                                        solver="newton", notes=[], fallback=()))
     clock["morph"] = time.perf_counter()
     shapes = shapes_for(results)
-    box = bounds_box(bounds)
+    box = shapes[0].box if shapes and shapes[0].box is not None else bounds_box(bounds)  # the source's frame
     bar = progress.stage("write", n_blocks) if progress is not None else None
 
     def blocks_of(shape_index):

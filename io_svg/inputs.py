@@ -9,11 +9,12 @@ and checks every polygon is regular, so that each pair can go straight to
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from morphcore.errors import InputError, RegmorphError
+from morphcore.errors import InputError, NotRegularError, RegmorphError
 from morphcore.polygon import check_regular
 
 from .pairing import UNPAIRED_MODES, pair_subpaths
@@ -24,6 +25,7 @@ __all__ = [
     "CORRESPONDENCE_MODES",
     "SHRINK_SCALE",
     "Pair",
+    "LayerPair",
     "InputStyle",
     "MorphInputs",
     "prepare_inputs",
@@ -73,6 +75,20 @@ class Pair:
     reversed: bool = False
     k: int = 0
     point: np.ndarray | None = None
+    layer: int = 0
+
+
+@dataclass
+class LayerPair:
+    """A source layer and its partner: their paints, indices (None: no partner),
+    ``kind`` ("morph", "shrink" or "grow") and the indices of its pairs."""
+
+    paint0: object
+    paint1: object
+    source_layer: int | None
+    target_layer: int | None
+    kind: str
+    pairs: list[int]
 
 
 @dataclass(frozen=True)
@@ -102,6 +118,9 @@ class MorphInputs:
     target_shape: Shape = field(repr=False)
     correspondence: str = "arclength"
     align: str = "angle"
+    layers: list[LayerPair] = field(default_factory=list)
+    fit: object = None
+    box: object = None
 
 
 def read_input_shape(src, *, select=None, subpath=None, name: str | None = None) -> Shape:
@@ -119,18 +138,19 @@ def _read(src, name: str | None, select, subpath) -> Shape:
     return read_shape(src, select=select, subpath=subpath, name=name or os.fspath(src))
 
 
-def _assign_anchors(shape: Shape, k: int) -> list[tuple[str, np.ndarray]]:
-    """Anchors of ``shape`` lying nearest to subpath ``k`` (all of them for one subpath)."""
+def _assign_anchors(shape: Shape, path) -> list[tuple[str, np.ndarray]]:
+    """Anchors of ``shape`` lying nearest to ``path`` among its subpaths (all of them for one subpath)."""
     if len(shape.subpaths) == 1:
         return [(a.name, a.point) for a in shape.anchors]
     from .sample import Curve
 
+    mine = Curve(path)
     curves = [Curve(p) for p in shape.subpaths]
     out = []
     for a in shape.anchors:
         z = complex(a.point[0], a.point[1])
         dist = [float(np.min(np.abs(c.table_points - z))) for c in curves]
-        if int(np.argmin(dist)) == k:
+        if float(np.min(np.abs(mine.table_points - z))) <= min(dist):
             out.append((a.name, a.point))
     return out
 
@@ -147,8 +167,11 @@ def prepare_inputs(
     unpaired: str = "refuse",
     source_name: str | None = None,
     target_name: str | None = None,
+    source_select: str | None = None,
+    target_select: str | None = None,
+    fit: str = "viewbox",
 ) -> MorphInputs:
-    """Read, pair and sample two SVG shapes into polygon pairs ready to morph.
+    """Read, pair and sample two SVG drawings into polygon pairs ready to morph.
 
     Parameters
     ----------
@@ -161,21 +184,28 @@ def prepare_inputs(
     align : {"angle", "position", "none"}
         Start-point choice for ``arclength``.
     select : str, optional
-        Element id to read in both files.
+        What to read in both files (see :func:`io_svg.read.read_shape`);
+        ``source_select``/``target_select`` override it for one file.
     subpath : int, optional
         Morph only this (0-based) subpath of each shape.
     unpaired : {"refuse", "shrink"}
-        Subpaths without partner: refuse (InputError) or shrink/grow.
+        Subpaths without partner within a layer: refuse (InputError) or shrink/grow.
+    fit : {"viewbox", "bbox", "none"}
+        How the target is placed in the source's coordinates (:mod:`io_svg.fit`).
 
     Returns
     -------
     MorphInputs
+        ``pairs`` in layer order; ``layers`` say which pairs draw each layer.
 
     Raises
     ------
     InputError
         Any problem with either input; ``.source`` names the file.
     """
+    from .fit import fit_target, output_box
+    from .layers import pair_layers
+
     if correspondence not in CORRESPONDENCE_MODES:
         raise InputError(f"{correspondence!r} is not a valid correspondence option, must be one of "
                          f"{', '.join(CORRESPONDENCE_MODES)}")
@@ -183,8 +213,8 @@ def prepare_inputs(
         raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
-    shape0 = _read(source, source_name, select, subpath)
-    shape1 = _read(target, target_name, select, subpath)
+    shape0 = _read(source, source_name, source_select if source_select is not None else select, subpath)
+    shape1 = _read(target, target_name, target_select if target_select is not None else select, subpath)
     if correspondence == "anchors":
         for shape in (shape0, shape1):  # name the file that repeats an anchor
             names = [a.name for a in shape.anchors]
@@ -192,57 +222,185 @@ def prepare_inputs(
             if dup is not None:
                 raise InputError(f"two anchors are named {dup!r}; anchor names must be unique",
                                  source=shape.source)
+    try:
+        shape1, fitted = fit_target(shape0, shape1, fit)
+    except RegmorphError as exc:
+        raise exc.with_source(shape1.source)
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
+    groups0, groups1 = _layer_groups(shape0), _layer_groups(shape1)
+    if len(groups0) == 1 and len(groups1) == 1:
+        layer_pairs = [(0, 0)]
+    else:
+        layer_pairs = pair_layers(shape0.layers, shape1.layers)
+    compound = len(shape0.subpaths) > 1 or len(shape1.subpaths) > 1 or len(layer_pairs) > 1
+    pairs: list[Pair] = []
+    layers: list[LayerPair] = []
+    for a, b in layer_pairs:
+        first = len(pairs)
+        if a is not None and b is not None:
+            pairs.extend(_morph_layer(shape0, shape1, groups0[a], groups1[b], samples, correspondence,
+                                      align, unpaired, compound, notes, len(layers)))
+            kind = "morph"
+        else:
+            side = 0 if b is None else 1
+            shape = shape0 if side == 0 else shape1
+            idx = groups0[a] if side == 0 else groups1[b]  # type: ignore[index]
+            pairs.extend(_vanishing_layer(shape, idx, side, samples, len(layers)))
+            lab = _layer_label(shape, a if side == 0 else b)
+            notes.append(f"{shape.source}: {lab} has no partner in the {'target' if side == 0 else 'source'}; "
+                         f"it {'shrinks into' if side == 0 else 'grows from'} its centre")
+            kind = "shrink" if side == 0 else "grow"
+        p0 = shape0.layers[a].paint if a is not None and shape0.layers else None
+        p1 = shape1.layers[b].paint if b is not None and shape1.layers else None
+        layers.append(LayerPair(p0 if p0 is not None else p1, p1 if p1 is not None else p0, a, b, kind,
+                                list(range(first, len(pairs)))))
+    st0, st1 = shape0.style, shape1.style
+    style = InputStyle(st0.fill, st1.fill, st0.stroke, st0.stroke_width, st0.fill_rule, st0.opacity)
+    return MorphInputs(pairs, style, notes, shape0.document, shape1.document, n0, n1, shape0, shape1,
+                       correspondence, align, layers, fitted, output_box(shape0))
+
+
+@dataclass
+class _Sub:
+    """A subpath to morph: its number in messages, its Path and where it is in the file."""
+
+    index: int
+    path: object
+    outline: object = None
+
+
+def _layer_groups(shape: Shape) -> list[list[_Sub]]:
+    """The subpaths each layer of ``shape`` morphs (one group when it has no layers),
+    numbered through the layers."""
+    if not shape.layers:
+        return [[_Sub(k, p) for k, p in enumerate(shape.subpaths)]]
+    out, k = [], 0
+    for layer in shape.layers:
+        out.append([_Sub(k + i, o.as_path(), o) for i, o in enumerate(layer.oriented)])
+        k += len(layer.oriented)
+    return out
+
+
+def _layer_label(shape: Shape, k: int | None) -> str:
+    layer = shape.layers[k] if k is not None and shape.layers else None
+    if layer is None:
+        return "the drawing"
+    from .styles import hex_colour
+
+    labels = ", ".join(layer.labels[:3]) + (" ..." if len(layer.labels) > 3 else "")
+    return f"the layer painted {hex_colour(layer.paint.fill)} ({labels})"
+
+
+def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaired, compound, notes,
+                 layer: int) -> list[Pair]:
+    """The pairs of one source layer and its partner: subpaths matched by io_svg.pairing."""
+    n0, n1 = shape0.source, shape1.source
+    if len(g0) == 1 and len(g1) > 1 and g0[0].outline is not None and all(x.outline is not None for x in g1):
+        from .layers import orientation, reversed_outline
+
+        # A compound target is oriented for the nonzero rule with outer contours
+        # positive; against a single negative source subpath, turn it all round
+        # (nonzero draws it the same) so that no subpath is reversed alone.
+        if orientation(g0[0].outline) < 0:
+            g1 = [_Sub(x.index, reversed_outline(x.outline).as_path(), reversed_outline(x.outline)) for x in g1]
+    for shape, group in ((shape0, g0), (shape1, g1)):
+        _refuse_cusps(shape, group)
     try:
-        pairings = pair_subpaths(shape0.subpaths, shape1.subpaths, unpaired=unpaired)
+        pairings = pair_subpaths([x.path for x in g0], [x.path for x in g1], unpaired=unpaired)
     except RegmorphError as exc:
         raise exc.with_source(n1)
-    compound = len(pairings) > 1
-    pairs: list[Pair] = []
-    for i, j in pairings:
-        if i is not None and j is not None:
+    out: list[Pair] = []
+    for li, lj in pairings:
+        a = g0[li] if li is not None else None
+        b = g1[lj] if lj is not None else None
+        if a is not None and b is not None:
+            i, j = a.index, b.index
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
             tlabel = f"target subpath {j}" if compound else "target"
-            a0 = _assign_anchors(shape0, i) if correspondence == "anchors" else None
-            a1 = _assign_anchors(shape1, j) if correspondence == "anchors" else None
+            a0 = _assign_anchors(shape0, a.path) if correspondence == "anchors" else None
+            a1 = _assign_anchors(shape1, b.path) if correspondence == "anchors" else None
             try:
-                smp = sample_pair(shape0.subpaths[i], shape1.subpaths[j], samples=samples,
+                smp = sample_pair(a.path, b.path, samples=samples,
                                   correspondence=correspondence, align=align, anchors0=a0, anchors1=a1,
                                   label=tlabel)
             except RegmorphError as exc:
                 raise exc.with_source(n1)
-            _check(smp.P0, f"source subpath {i}" if compound else "source", n0)
-            _check(smp.P1, tlabel, n1)
+            _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
+            _check(smp.P1, tlabel, n1, b.outline)
             notes.extend(f"{n1}: {m}" for m in smp.notes)
-            pairs.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
-                              smp.shift, smp.reversed, smp.k))
+            out.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
+                            smp.shift, smp.reversed, smp.k, layer=layer))
         else:
-            side = 0 if j is None else 1
-            idx = i if side == 0 else j
+            side = 0 if b is None else 1
+            sub = a if side == 0 else b
             shape = shape0 if side == 0 else shape1
-            path = shape.subpaths[idx]  # type: ignore[index]
-            smp = sample_pair(path, path, samples=samples, align="none")
+            smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
             P = smp.P0
-            _check(P, f"{'source' if side == 0 else 'target'} subpath {idx}", shape.source)
+            idx = sub.index
+            _check(P, f"{'source' if side == 0 else 'target'} subpath {idx}", shape.source, sub.outline)
             centre = P.mean(axis=0)
             tiny = centre + SHRINK_SCALE * (P - centre)
             if side == 0:
-                pairs.append(Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None,
-                                  point=centre))
+                out.append(Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None,
+                                point=centre, layer=layer))
                 notes.append(f"{n0}: subpath {idx} has no partner in the target; it shrinks to a point")
             else:
-                pairs.append(Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx,
-                                  point=centre))
+                out.append(Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx,
+                                point=centre, layer=layer))
                 notes.append(f"{n1}: subpath {idx} has no partner in the source; it grows from a point")
-    st0, st1 = shape0.style, shape1.style
-    style = InputStyle(st0.fill, st1.fill, st0.stroke, st0.stroke_width, st0.fill_rule, st0.opacity)
-    return MorphInputs(pairs, style, notes, shape0.document, shape1.document, n0, n1, shape0, shape1,
-                       correspondence, align)
+    return out
 
 
-def _check(P: np.ndarray, what: str, source: str) -> None:
+def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:
+    """NotRegularError at the first joint where a subpath turns back on itself."""
+    from .outline import find_cusp
+
+    for sub in group:
+        where = find_cusp(sub.outline) if sub.outline is not None else None
+        if where is not None:
+            raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
+                                  f"morphs outlines without cusps: round the point or remove the "
+                                  f"back-and-forth", source=shape.source)
+
+
+def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer: int) -> list[Pair]:
+    """A layer without partner: every subpath shrinks into (or grows from) the layer's centre."""
+    _refuse_cusps(shape, group)
+    polys = []
+    for sub in group:
+        smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
+        _check(smp.P0, f"{'source' if side == 0 else 'target'} subpath {sub.index}", shape.source, sub.outline)
+        polys.append((sub.index, smp))
+    allpts = np.concatenate([smp.P0 for _, smp in polys])
+    centre = (allpts.min(axis=0) + allpts.max(axis=0)) / 2
+    out = []
+    for k, smp in polys:
+        P = smp.P0
+        tiny = centre + SHRINK_SCALE * (P - centre)
+        if side == 0:
+            out.append(Pair(P, tiny, smp.s, "shrink", f"source subpath {k} (shrinks)", k, None,
+                            point=centre, layer=layer))
+        else:
+            out.append(Pair(tiny, P, smp.s, "grow", f"target subpath {k} (grows)", None, k,
+                            point=centre, layer=layer))
+    return out
+
+
+def _check(P: np.ndarray, what: str, source: str, outline=None) -> None:
+    """check_regular, with a failure located in the file (element, segment, coordinates)."""
     try:
         check_regular(P, name=what)
+    except NotRegularError as exc:
+        m = re.search(r"vertex (\d+)", str(exc))
+        if outline is None or m is None:
+            raise exc.with_source(source)
+        from .outline import locate
+
+        where = locate(outline, P[int(m.group(1))])
+        reason = "a cusp, where the outline turns back on itself" if "cusp" in str(exc) else \
+            "two points closer than the sampling can separate"
+        raise NotRegularError(f"{where} is not regular: {reason}; regmorph morphs outlines without cusps: "
+                              f"round the point or remove the back-and-forth", source=source) from None
     except RegmorphError as exc:
         raise exc.with_source(source)

@@ -39,13 +39,18 @@ class ShapeFrames:
 
     ``subpaths[i]`` is ``(T, n_i, 2)``; ``style`` holds SVG presentation
     attributes (fill, stroke, stroke-width, fill-rule, ...); ``fill_values``
-    optionally gives a fill colour per frame (interpolated fills).
+    optionally gives a fill colour per frame (interpolated fills), ``values``
+    per-frame values of other attributes (``{"fill-opacity": [...]}``).
+    ``box``, when set, is the output's frame (an :class:`io_svg.fit.OutputBox`:
+    the source's viewBox, width and height) and :func:`view_box` returns it.
     """
 
     subpaths: list
     style: dict = field(default_factory=dict)
     fill_values: list | None = None
     id: str | None = None
+    values: dict | None = None
+    box: tuple | None = None
 
 
 def decimals_for(extent: float, precision: int = DEFAULT_PRECISION) -> int:
@@ -90,7 +95,11 @@ def _polygon_template(n: int, decimals: int) -> str:
 
 
 def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, float, float, float]:
-    """(x, y, width, height) covering every frame of every shape, plus a margin."""
+    """(x, y, width, height) covering every frame of every shape, plus a margin;
+    the shapes' own ``box`` (the source's frame) when they carry one."""
+    for shape in shapes:
+        if getattr(shape, "box", None) is not None:
+            return shape.box
     lo = np.array([np.inf, np.inf])
     hi = -lo
     for shape in shapes:
@@ -107,6 +116,16 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
 
 def _drawing(box, decimals):
     x, y, w, h = box
+    if hasattr(box, "preserve_aspect_ratio"):  # the source's frame (io_svg.fit.OutputBox), as written
+        g = "{:.10g}".format
+        extra = {"preserveAspectRatio": box.preserve_aspect_ratio} if box.preserve_aspect_ratio else {}
+        dwg = svgwrite.Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
+                               **extra)
+        if box.width is not None:
+            dwg["width"] = box.width
+        if box.height is not None:
+            dwg["height"] = box.height
+        return dwg
     f = f"{{:.{decimals}f}}".format
     k = DISPLAY_SIZE / max(w, h)
     dwg = svgwrite.Drawing(
@@ -156,6 +175,9 @@ def animated_svg(
             path.add(dwg.animate(attributeName="fill", values=";".join(shape.fill_values),
                                  keyTimes=key_times, dur=f"{duration:g}s", repeatCount=repeat,
                                  fill="freeze"))
+        for name, vals in (shape.values or {}).items():  # the layer's paint, animated
+            path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
+                                 dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
     return dwg.tostring() + "\n"
 
@@ -170,6 +192,8 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
         style = dict(shape.style)
         if shape.fill_values:
             style["fill"] = shape.fill_values[frame]
+        for name, vals in (shape.values or {}).items():
+            style[name] = vals[frame]
         path = dwg.path(d=path_d([F[frame] for F in shape.subpaths], dec), **_style_attrs(style))
         if shape.id:
             path["id"] = shape.id

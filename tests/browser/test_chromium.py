@@ -205,7 +205,12 @@ CASES = [
 @pytest.mark.parametrize("options,times", CASES, ids=["linear", "ease-once", "pingpong"])
 def test_chromium_draws_the_frame_of_each_time(tmp_path, options, times):
     out = tmp_path / "anim.svg"
-    result = CliRunner().invoke(main, ["morph", str(SAMPLES / "bootstrap-star-fill.svg"),
+    # The output takes the source's width and height (issue 11): a 400 px copy of
+    # the 16 px icon gives silhouettes large enough to compare pixel by pixel.
+    star = tmp_path / "star.svg"
+    star.write_text((SAMPLES / "bootstrap-star-fill.svg").read_text()
+                    .replace('width="16" height="16"', 'width="400" height="400"'))
+    result = CliRunner().invoke(main, ["morph", str(star),
                                        str(SAMPLES / "bootstrap-pentagon-fill.svg"), "-o", str(out),
                                        "-q", *options])
     assert result.exit_code == 0, result.output

@@ -157,9 +157,11 @@ def test_dejavu_o_holes_stay_holes_in_every_frame(tmp_path):
 # ------------------------------------------------------- simple-icons, 2 vs 3 subpaths
 
 
-def test_simple_icons_different_subpath_counts_are_refused_without_unpaired(tmp_path):
+def test_simple_icons_different_subpath_counts_are_refused_with_unpaired_refuse(tmp_path):
+    # Unpaired subpaths shrink and grow by default since issue 11 (whole drawings
+    # rarely have equal counts); --unpaired refuse keeps the strict behaviour.
     out = tmp_path / "si.svg"
-    line = error_line(SI_2, SI_3, "-o", str(out))
+    line = error_line(SI_2, SI_3, "--unpaired", "refuse", "-o", str(out))
     assert line == (
         f"Error: {SI_3}: the source has 2 subpaths and the target 3; target subpath 2 has no partner "
         "(paired by nesting, position and size). Use --unpaired shrink to shrink unpaired source "
@@ -197,7 +199,8 @@ def test_simple_icons_reversed_in_reverse_direction_shrinks(tmp_path):
 
 def test_anchors_by_hand_land_on_corresponding_vertices(tmp_path):
     out = tmp_path / "s.svg"
-    ok(S_ANCH_SANS, S_ANCH_SERIF, "--correspondence", "anchors", "-o", str(out), "--frames", "9")
+    # --fit none: the anchors are compared in the files' own units
+    ok(S_ANCH_SANS, S_ANCH_SERIF, "--correspondence", "anchors", "--fit", "none", "-o", str(out), "--frames", "9")
     frames = frames_of(out)
     assert_every_frame_regular(frames, 1)
     first, last = frames[0][0], frames[-1][0]
@@ -285,7 +288,8 @@ def test_select_on_the_anchor_samples(tmp_path):
 
 def test_select_unknown_id_lists_the_ids(tmp_path):
     line = error_line(S_ANCH_SANS, S_ANCH_SERIF, "--select", "nope", "-o", str(tmp_path / "s.svg"))
-    assert line == f"Error: {S_ANCH_SANS}: no shape element with id 'nope'; shape ids in the file: glyph"
+    assert line == (f"Error: {S_ANCH_SANS}: no element with id 'nope' draws a shape; the file has ids glyph "
+                    f"and 1 visible shape")
 
 
 @pytest.mark.parametrize("k, bar", [(0, (4.6035, 9.5352, 1.019, 4.868)), (1, (14.4648, 19.3965, 9.962, 13.812))])
@@ -317,7 +321,7 @@ def test_subpath_of_a_compound_glyph_keeps_just_the_hole(tmp_path):
 
 def test_align_none_keeps_the_files_start_points(tmp_path):
     out = tmp_path / "s.svg"
-    ok(S_SANS, S_SERIF, "--align", "none", "-o", str(out), "--frames", "5", "-q")
+    ok(S_SANS, S_SERIF, "--align", "none", "--fit", "none", "-o", str(out), "--frames", "5", "-q")
     frames = frames_of(out)
     assert_every_frame_regular(frames, 1)
     assert frames[0][0][0] == pytest.approx((1096, 457), abs=0.01)  # M1096 457 of the Sans 'S'
@@ -337,8 +341,8 @@ def test_align_position_and_angle(tmp_path, align):
 def test_nodes_on_contours_with_equal_segment_counts(tmp_path):
     # the counters of the two 'O's: 8 quadratic segments each
     out = tmp_path / "nodes.svg"
-    ok(O_SANS, O_SERIF, "--subpath", "0", "--correspondence", "nodes", "-o", str(out), "--frames", "5",
-       "-q")
+    ok(O_SANS, O_SERIF, "--subpath", "0", "--correspondence", "nodes", "--fit", "none", "-o", str(out),
+       "--frames", "5", "-q")
     frames = frames_of(out)
     assert_every_frame_regular(frames, 1)
     first, last = frames[0][0], frames[-1][0]
@@ -372,13 +376,18 @@ def _square_and_circle(tmp_path: Path, fill0: str, fill1: str) -> tuple[Path, Pa
     return a, b
 
 
-def test_fill_is_animated_between_two_colours_and_stroke_is_kept(tmp_path):
+def test_fill_and_stroke_are_animated_between_the_two_files(tmp_path):
     a, b = _square_and_circle(tmp_path, "#ff0000", "#0000ff")
     out = tmp_path / "out.svg"
     ok(str(a), str(b), "-o", str(out), "--frames", "5", "-q")
     path = output_path(out)
     assert path.get("fill") == "#ff0000"
     assert path.get("stroke") == "#00aa00" and path.get("stroke-width") == "0.5"  # the source's
+    # the target's stroke counts too (issue 11): colour and width go to the target's
+    stroke = path.find(f"{SVG}animate[@attributeName='stroke']")
+    assert stroke.get("values").split(";") == ["#00aa00", "#26a626", "#4ca24c", "#739d73", "#999999"]
+    width = path.find(f"{SVG}animate[@attributeName='stroke-width']")
+    assert width.get("values").split(";") == ["0.5", "1.125", "1.75", "2.375", "3"]
     fill = path.find(f"{SVG}animate[@attributeName='fill']")
     assert fill is not None
     assert fill.get("values").split(";") == ["#ff0000", "#bf0040", "#800080", "#4000bf", "#0000ff"]
@@ -387,7 +396,7 @@ def test_fill_is_animated_between_two_colours_and_stroke_is_kept(tmp_path):
     # frame files carry the interpolated colour as a plain fill
     ok(str(a), str(b), "-o", str(tmp_path / "f_%d.svg"), "--frames", "3", "-q")
     mid = ET.fromstring((tmp_path / "f_1.svg").read_text()).find(f"{SVG}path")
-    assert mid.get("fill") == "#800080" and mid.get("stroke") == "#00aa00"
+    assert mid.get("fill") == "#800080" and mid.get("stroke") == "#4ca24c"
 
 
 def test_current_color_is_kept_and_not_animated(tmp_path):
@@ -398,9 +407,9 @@ def test_current_color_is_kept_and_not_animated(tmp_path):
     path = output_path(out)
     assert path.get("fill") == "currentColor"
     assert path.find(f"{SVG}animate[@attributeName='fill']") is None
-    # a colour on one side only: nothing to interpolate from, the source's fill is kept
+    # currentColor on one side only: its colour (black here) is animated to the target's
     a, b = _square_and_circle(tmp_path, "currentColor", "#0000ff")
     ok(str(a), str(b), "-o", str(out), "--frames", "3", "-q")
     path = output_path(out)
-    assert path.get("fill") == "currentColor"
-    assert path.find(f"{SVG}animate[@attributeName='fill']") is None
+    assert path.get("fill") == "#000000"
+    assert path.find(f"{SVG}animate[@attributeName='fill']").get("values") == "#000000;#000080;#0000ff"

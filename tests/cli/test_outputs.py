@@ -299,7 +299,7 @@ def test_filmstrip_bad_name(tmp_path, name, line):
 def test_gif_output(tmp_path):
     morph(tmp_path, "a.gif", "--frames", "7", "--fps", "30", "--width", "100")
     with Image.open(tmp_path / "a.gif") as im:
-        assert im.size == (100, 98) and im.n_frames == 7
+        assert im.size == (100, 100) and im.n_frames == 7  # the source's 16 x 16 box
         assert im.info["loop"] == 0
         delays = []
         for k in range(im.n_frames):
@@ -324,7 +324,7 @@ def test_png_frames(tmp_path):
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == ["f_00.png", "f_01.png", "f_02.png"]
     with Image.open(tmp_path / "f_01.png") as im:
-        assert im.size == (50, 49)
+        assert im.size == (50, 50)
         grey = np.asarray(im.convert("L"))
     assert 0.3 < (grey < 128).mean() < 0.9  # a filled shape on white
 

@@ -8,6 +8,7 @@ from io_svg.inputs import SHRINK_SCALE
 from io_svg.pairing import describe, pair_subpaths
 from io_svg.read import read_shape
 from morphcore.errors import InputError, NotRegularError
+from morphcore.polygon import turning_number
 
 from .iosvg_common import path_svg, svg
 
@@ -58,9 +59,14 @@ def test_unpaired_shrink_and_grow():
 
 
 def test_hole_orientations_fixed_per_pair():
+    # Compound layers are oriented for the nonzero rule when read (issue 11: outer
+    # contours positive, holes negative), so a ring drawn the other way round
+    # pairs without reversing anything.
     m = prepare_inputs(path_svg(RING), path_svg("M20 20 V30 H30 V20 Z M23 23 H27 V27 H23 Z"))
-    assert [p.reversed for p in m.pairs] == [True, True]
-    assert len(m.notes) == 2
+    assert [p.reversed for p in m.pairs] == [False, False]
+    assert m.notes == []
+    for p in m.pairs:
+        assert np.sign(turning_number(p.P0)) == np.sign(turning_number(p.P1))
 
 
 def test_prepare_inputs_style_and_documents():
@@ -69,7 +75,7 @@ def test_prepare_inputs_style_and_documents():
     b = svg('<path fill="blue" d="M0 0 H2 V1 Z"/>', 'viewBox="0 0 20 20"')
     m = prepare_inputs((("a.svg", a)), ("b.svg", b))
     assert (m.style.fill0, m.style.fill1, m.style.stroke, m.style.stroke_width, m.style.fill_rule) == (
-        "#ff0000", "blue", "#000", 2.0, "evenodd")
+        "#ff0000", "#0000ff", "#000000", 2.0, "evenodd")
     assert m.source_name == "a.svg" and m.target_name == "b.svg"
     assert m.source_document.viewbox == (0, 0, 10, 10) and m.target_document.viewbox == (0, 0, 20, 20)
 
@@ -88,7 +94,7 @@ def test_errors_name_the_right_file():
 def test_non_regular_target_named():
     # a spike: the path goes out and comes straight back (a cusp at (20, 5))
     spike = "M0 0 H10 V5 H20 H10 V10 H0 Z"
-    with pytest.raises(NotRegularError, match="target is not regular: cusp") as info:
+    with pytest.raises(NotRegularError, match=r'^b.svg: <path id="p">, segment 4 at \(20, 5\) is a cusp') as info:
         prepare_inputs(("a.svg", path_svg("M0 0 H10 V10 H0 Z")), ("b.svg", path_svg(spike)))
     assert info.value.source == "b.svg"
 

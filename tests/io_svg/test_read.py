@@ -142,12 +142,15 @@ def test_units_and_percent():
     np.testing.assert_allclose(vertices(path)[2], (96, 50))
 
 
-def test_first_closed_shape_and_select():
+def test_the_drawing_and_select():
+    # The drawing is every visible shape (issue 11): the unstroked line draws nothing.
     body = '<line x1="0" y1="0" x2="5" y2="5"/><rect id="a" width="1" height="1"/><circle id="b" r="2"/>'
-    first = read_shape(svg(body))
-    assert first.id == "a"
-    assert any("open" in n for n in first.notes)
-    assert read_shape(svg(body), select="b").tag == "circle"
+    whole = read_shape(svg(body))
+    assert (whole.id, whole.element, len(whole.subpaths)) == (None, "the drawing (2 shapes)", 2)
+    assert whole.notes == []
+    assert read_shape(svg(body), select="a").id == "a"
+    assert read_shape(svg(body), select="#b").tag == "circle"
+    assert read_shape(svg(body), select="2").tag == "circle"
 
 
 def test_subpath_selection():
@@ -179,13 +182,13 @@ def test_style_inheritance():
     body = ('<g fill="red" stroke="blue" style="stroke-width:3" opacity="0.5">'
             '<g fill-rule="evenodd"><path opacity="0.5" style="fill:#00ff00" d="M0 0 h1 v1 z"/></g></g>')
     st = read_shape(svg(body)).style
-    assert (st.fill, st.stroke, st.stroke_width, st.fill_rule) == ("#00ff00", "blue", 3.0, "evenodd")
+    assert (st.fill, st.stroke, st.stroke_width, st.fill_rule) == ("#00ff00", "#0000ff", 3.0, "evenodd")
     assert st.opacity == pytest.approx(0.25)
 
 
 def test_default_style():
     st = read_shape(path_svg("M0 0 h1 v1 z")).style
-    assert (st.fill, st.fill_rule, st.stroke) == ("black", "nonzero", "none")
+    assert (st.fill, st.fill_rule, st.stroke) == ("#000000", "nonzero", "none")
 
 
 def test_document_size():
@@ -201,10 +204,11 @@ BAD = [
     (path_svg("M0 0 L10 0 L5 5 Z 3 4"), "numbers after Z"),
     (path_svg("M0 0 A5 5 0 2 1 10 0 Z"), "arc flag"),
     (path_svg("M0 0 L1e999 0 L5 5 Z"), "NaN or infinite"),
-    (path_svg("M0 0 L10 0 L10 10"), "open path.*closing it silently would change the shape"),
-    (path_svg("M0 0 h10 v10 h-10 z M20 0 h5 v5"), "subpath 1 does not end where it starts"),
-    (svg('<polyline points="0,0 10,0 5,8"/>'), "open path"),
-    (svg('<line x1="0" y1="0" x2="1" y2="1"/>'), "open path"),
+    (svg('<path d="M0 0 L10 0 L10 10" fill="none" stroke="red"/>'),
+     "open path that is only stroked.*closing it silently would change the shape"),
+    (svg('<polyline points="0,0 10,0 5,8" fill="none" stroke="red"/>'), "open path"),
+    (svg('<line x1="0" y1="0" x2="1" y2="1" stroke="red"/>'), r"a <line> \(an open path\)"),
+    (svg('<line x1="0" y1="0" x2="1" y2="1"/>'), "no visible shape: line #1 draws nothing"),
     (path_svg(""), "no closed shape"),
     (svg(""), "no closed shape"),
     (path_svg("M5 5 Z"), "no closed shape"),
@@ -236,7 +240,8 @@ def test_bad_inputs(doc, match):
 
 def test_select_errors():
     doc = svg('<rect id="a" width="1" height="1"/><text id="t">x</text>')
-    with pytest.raises(InputError, match="no shape element with id 'zz'; shape ids in the file: a"):
+    with pytest.raises(InputError, match="no element with id 'zz' draws a shape; the file has ids a, t "
+                                         "and 1 visible shape"):
         read_shape(doc, select="zz")
     with pytest.raises(InputError, match="<text> element"):
         read_shape(doc, select="t")
@@ -248,7 +253,11 @@ def test_error_names_element_by_id_or_position():
     with pytest.raises(InputError, match='<path id="p">'):
         read_shape(path_svg("M 10"))
     with pytest.raises(InputError, match="path #2"):
-        read_shape(svg('<path d="M0 0 h1 v1"/><path d="M 10"/>'))
+        read_shape(svg('<path d="M0 0 h1 v1"/><path d="M 10"/>'), select="2")
+    # in the whole drawing, an element that cannot be read is left out, as a renderer does
+    shape = read_shape(svg('<path d="M0 0 h1 v1"/><path d="M 10"/>'))
+    assert shape.element == "path #1"
+    assert shape.notes[1].startswith("skipped path #2: path #2 has path data that cannot be parsed")
 
 
 def test_segment_limit():

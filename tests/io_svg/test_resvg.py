@@ -65,7 +65,7 @@ def _single_filled_shape(path: Path):
     except InputError:
         return None
     filled = [s for s in shapes if s.style.fill.strip() != "none"]
-    if len(filled) != 1 or filled[0].style.fill.strip() != "green":
+    if len(filled) != 1 or filled[0].style.fill != "#008000":  # green
         return None
     return filled[0]
 

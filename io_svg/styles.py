@@ -1,0 +1,354 @@
+"""Presentation properties as a browser computes them, and the paint they give.
+
+The cascade, lowest to highest: presentation attributes (``fill="red"``),
+rules of the document's ``<style>`` sheets (type, class, id, attribute and
+descendant selectors, by specificity then order; parsed by tinycss2 and
+matched by cssselect2), the ``style=""`` attribute, then ``!important``
+declarations. Inherited properties (fill, stroke, their opacities, widths and
+rules, visibility, color) flow down the tree; ``opacity`` multiplies down the
+tree (a group's opacity applied to each child: exact for children that do not
+overlap); ``display`` does not inherit but ``display="none"`` hides the whole
+subtree. Colours are every CSS syntax tinycss2 reads (named, ``#rgb``,
+``#rgba``, ``#rrggbb``, ``#rrggbbaa``, ``rgb()``, ``hsl()``, ``currentColor``,
+``transparent``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from morphcore.errors import InputError
+
+__all__ = ["DEFAULTS", "Paint", "StyleSheet", "cascade", "hex_colour", "paint_frames", "parse_colour", "paint_of"]
+
+#: Initial values of the properties regmorph reads (SVG 2 / CSS).
+DEFAULTS = {
+    "fill": "black", "fill-opacity": "1", "fill-rule": "nonzero", "stroke": "none",
+    "stroke-opacity": "1", "stroke-width": "1", "visibility": "visible", "color": "black",
+    "display": "inline", "opacity": "1",
+}
+_INHERITED = ("fill", "fill-opacity", "fill-rule", "stroke", "stroke-opacity", "stroke-width",
+              "visibility", "color")
+_PROPS = set(DEFAULTS) | {"transform-origin"}
+#: Paint values equal to this many decimals of a colour channel count as the same paint.
+_CHANNEL_DECIMALS = 3
+
+
+def parse_colour(text: str):
+    """(r, g, b, alpha) with channels in 0..255 and alpha in 0..1; ``"currentcolor"``; or None.
+
+    >>> parse_colour("hsl(120, 100%, 25%)")
+    (0.0, 127.5, 0.0, 1.0)
+    >>> parse_colour("#f008")[3] == 0x88 / 255
+    True
+    >>> parse_colour("nonsense") is None
+    True
+    """
+    from tinycss2.color4 import parse_color
+
+    c = parse_color(text.strip())
+    if c is None or isinstance(c, str):
+        return c
+    r, g, b = c.to("srgb").coordinates
+    return (255.0 * _clamp(r), 255.0 * _clamp(g), 255.0 * _clamp(b), _clamp(c.alpha))
+
+
+def _clamp(v: float) -> float:
+    return min(max(float(v), 0.0), 1.0)
+
+
+def _number(text: str | None, default: float) -> float:
+    """An opacity-like number (``0.5`` or ``50%``), clamped to [0, 1]."""
+    if text is None:
+        return default
+    t = text.strip()
+    try:
+        v = float(t[:-1]) / 100 if t.endswith("%") else float(t)
+    except ValueError:
+        return default
+    return _clamp(v) if v == v else default
+
+
+class StyleSheet:
+    """The declarations every element gets from the document's ``<style>`` sheets."""
+
+    def __init__(self, root) -> None:
+        self._by_element: dict[int, list[tuple[str, str, bool]]] = {}
+        texts = [_text_of(e) for e in root.iter() if _local(e.tag) == "style"
+                 and (e.get("type") or "text/css").strip().lower() in ("text/css", "")]
+        texts = [t for t in texts if t.strip()]
+        if texts:
+            self._match(root, "\n".join(texts))
+
+    def _match(self, root, css: str) -> None:
+        import cssselect2
+        import tinycss2
+
+        matcher = cssselect2.Matcher()
+        order = 0
+        for rule in tinycss2.parse_stylesheet(css, skip_whitespace=True, skip_comments=True):
+            if rule.type != "qualified-rule":
+                continue  # @media, @font-face, @import: not applied
+            try:
+                selectors = cssselect2.compile_selector_list(rule.prelude)
+            except cssselect2.SelectorError:
+                continue  # a selector a browser would also drop
+            decls = []
+            for d in tinycss2.parse_blocks_contents(rule.content, skip_whitespace=True, skip_comments=True):
+                if d.type == "declaration" and d.lower_name in _PROPS:
+                    decls.append((d.lower_name, tinycss2.serialize(d.value).strip(), bool(d.important)))
+            if not decls:
+                continue
+            for sel in selectors:
+                matcher.add_selector(sel, (order, decls))
+            order += 1
+        for wrapper in cssselect2.ElementWrapper.from_xml_root(root).iter_subtree():
+            found = matcher.match(wrapper)
+            if found:
+                found.sort(key=lambda m: (m[0], m[3][0]))  # specificity, then rule order
+                self._by_element[id(wrapper.etree_element)] = [d for m in found for d in m[3][1]]
+
+    def declarations(self, elem) -> list[tuple[str, str, bool]]:
+        """(property, value, important) from the sheets for ``elem``, lowest priority first."""
+        return self._by_element.get(id(elem), [])
+
+
+def _local(tag) -> str:
+    return tag.rpartition("}")[2] if isinstance(tag, str) else ""
+
+
+def _text_of(elem) -> str:
+    return "".join(elem.itertext())
+
+
+def _style_attr(text: str | None) -> list[tuple[str, str, bool]]:
+    out = []
+    for decl in (text or "").split(";"):
+        key, sep, value = decl.partition(":")
+        if sep:
+            important = "!important" in value
+            out.append((key.strip().lower(), value.replace("!important", "").strip(), important))
+    return out
+
+
+def own_declarations(elem, sheet: StyleSheet | None) -> dict[str, str]:
+    """The element's specified values, the cascade applied (no inheritance yet)."""
+    out: dict[str, str] = {}
+    for key in _PROPS:
+        v = elem.get(key)
+        if v is not None:
+            out[key] = v.strip()
+    rules = sheet.declarations(elem) if sheet is not None else []
+    inline = _style_attr(elem.get("style"))
+    for important in (False, True):
+        for key, value, imp in (*rules, *inline):
+            if imp == important and key in _PROPS:
+                out[key] = value
+    return out
+
+
+def cascade(parent: dict[str, str], elem, sheet: StyleSheet | None) -> dict[str, str]:
+    """Computed properties of ``elem`` given its parent's (``{}`` at the root).
+
+    ``opacity`` in the result is the product along the ancestors (group
+    opacity); ``display`` is the element's own.
+    """
+    own = own_declarations(elem, sheet)
+    out = {k: parent.get(k, DEFAULTS[k]) for k in _INHERITED}
+    out["transform-origin"] = own.get("transform-origin", "")
+    for key, value in own.items():
+        low = value.lower()
+        if key not in _INHERITED:
+            continue
+        if low == "inherit":
+            continue
+        if low in ("initial", "unset"):
+            out[key] = parent.get(key, DEFAULTS[key]) if low == "unset" else DEFAULTS[key]
+            continue
+        if key in ("fill", "stroke", "color") and not _valid_paint(value, key):
+            continue  # an invalid value is ignored, as a browser does
+        out[key] = value
+    display = own.get("display", "inline").lower()
+    out["display"] = "none" if display == "none" else "inline"
+    op = own.get("opacity")
+    inherited = float(parent.get("opacity", "1"))
+    out["opacity"] = repr(inherited * (_number(op, 1.0) if op and op.lower() != "inherit" else 1.0))
+    return out
+
+
+def _valid_paint(value: str, key: str) -> bool:
+    low = value.strip().lower()
+    if key != "color" and (low == "none" or low.startswith("url(")):
+        return True
+    return parse_colour(value) is not None
+
+
+@dataclass(frozen=True)
+class Paint:
+    """What a layer is painted with; equal paints make one layer.
+
+    ``fill``/``stroke`` are (r, g, b) in 0..255 or None for no paint;
+    ``fill_opacity``/``stroke_opacity`` include the colour's own alpha;
+    ``opacity`` is the element's opacity times its ancestors'.
+    """
+
+    fill: tuple[float, float, float] | None = (0.0, 0.0, 0.0)
+    fill_opacity: float = 1.0
+    stroke: tuple[float, float, float] | None = None
+    stroke_opacity: float = 1.0
+    stroke_width: float = 1.0
+    opacity: float = 1.0
+    fill_rule: str = "nonzero"
+    #: The file paints with ``currentColor`` (kept in the output, so the page's colour applies).
+    fill_current: bool = False
+    stroke_current: bool = False
+
+    @property
+    def fills(self) -> bool:
+        """True when the fill draws something."""
+        return self.fill is not None and self.fill_opacity > 0 and self.opacity > 0
+
+    @property
+    def strokes(self) -> bool:
+        """True when the stroke draws something."""
+        return self.stroke is not None and self.stroke_opacity > 0 and self.stroke_width > 0 and self.opacity > 0
+
+    @property
+    def visible(self) -> bool:
+        return self.fills or self.strokes
+
+    def key(self) -> tuple:
+        """Hashable, rounded: paints with equal keys form one layer.
+
+        The fill rule is not part of it: a layer's subpaths are oriented so
+        that the nonzero rule draws what each part's own rule drew
+        (:mod:`io_svg.layers`), so parts of one colour share a layer whatever
+        their rules.
+        """
+        r = lambda c: None if c is None else tuple(round(v, _CHANNEL_DECIMALS) for v in c)
+        return (r(self.fill), round(self.fill_opacity, 4), r(self.stroke) if self.strokes else None,
+                round(self.stroke_opacity, 4) if self.strokes else None,
+                round(self.stroke_width, 6) if self.strokes else None, round(self.opacity, 4),
+                self.fill_current, self.stroke_current and self.strokes)
+
+    def attributes(self) -> dict[str, str]:
+        """SVG presentation attributes that draw this paint (defaults left out)."""
+        out = {"fill": "currentColor" if self.fill_current and self.fill is not None else hex_colour(self.fill)}
+        if self.fill is not None and self.fill_opacity != 1:
+            out["fill-opacity"] = f"{self.fill_opacity:.4g}"
+        out["fill-rule"] = self.fill_rule
+        if self.strokes:
+            out["stroke"] = "currentColor" if self.stroke_current else hex_colour(self.stroke)
+            out["stroke-width"] = f"{self.stroke_width:.6g}"
+            if self.stroke_opacity != 1:
+                out["stroke-opacity"] = f"{self.stroke_opacity:.4g}"
+        if self.opacity != 1:
+            out["opacity"] = f"{self.opacity:.4g}"
+        return out
+
+
+def hex_colour(rgb) -> str:
+    """``#rrggbb`` for (r, g, b) in 0..255; ``none`` for None."""
+    if rgb is None:
+        return "none"
+    r, g, b = (int(round(min(max(v, 0.0), 255.0))) for v in rgb)
+    return f"#{r:02x}{g:02x}{b:02x}"
+
+
+def paint_of(props: dict[str, str], resolve_url=None) -> Paint:
+    """The :class:`Paint` of computed properties ``props`` (see :func:`cascade`).
+
+    ``resolve_url(text)`` turns a ``url(#id) [fallback]`` paint into a colour
+    text or ``"none"`` (gradients: their first stop); without it, such paints
+    use their fallback, else black.
+    """
+    colour = parse_colour(props.get("color", "black"))
+    if not isinstance(colour, tuple):
+        colour = (0.0, 0.0, 0.0, 1.0)
+
+    def resolve(text: str):
+        low = text.strip().lower()
+        if low == "none":
+            return None, 1.0
+        if low == "currentcolor":
+            return colour[:3], colour[3]
+        if low.startswith("url("):
+            text = resolve_url(text) if resolve_url is not None else (text.partition(")")[2].strip() or "black")
+            if text.strip().lower() == "none":
+                return None, 1.0
+        c = parse_colour(text)
+        if c == "currentcolor":
+            c = colour
+        if not isinstance(c, tuple):
+            c = (0.0, 0.0, 0.0, 1.0)
+        return c[:3], c[3]
+
+    fill, fa = resolve(props.get("fill", "black"))
+    stroke, sa = resolve(props.get("stroke", "none"))
+    from .units import length
+
+    try:
+        width = length(props.get("stroke-width", "1"), "", "stroke-width", 100.0, 1.0)
+    except InputError:  # an unreadable width is ignored, as a browser does
+        width = 1.0
+    rule = props.get("fill-rule", "nonzero").strip().lower()
+    current = lambda key: props.get(key, "").strip().lower() == "currentcolor"
+    return Paint(
+        fill_current=current("fill"), stroke_current=current("stroke"),
+        fill=fill, fill_opacity=fa * _number(props.get("fill-opacity"), 1.0),
+        stroke=stroke, stroke_opacity=sa * _number(props.get("stroke-opacity"), 1.0),
+        stroke_width=max(float(width or 0.0), 0.0), opacity=_number(props.get("opacity"), 1.0),
+        fill_rule=rule if rule in ("nonzero", "evenodd") else "nonzero",
+    )
+
+
+def _mix(a, b, t):
+    return tuple((1 - t) * x + t * y for x, y in zip(a, b))
+
+
+def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str, list[str]]]:
+    """A layer's paint from ``p0`` to ``p1`` over ``times`` in [0, 1].
+
+    Returns (attributes at the first frame, per-frame values of the
+    attributes that change). Colours are mixed in sRGB; a paint missing on one side ("none")
+    fades: the other side's colour with its opacity going to 0.
+    """
+    frames = []
+    for t in times:
+        t = float(t)
+        attrs = {}
+        for what in ("fill", "stroke"):
+            c0, c1 = getattr(p0, what), getattr(p1, what)
+            o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
+            if what == "stroke":
+                c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
+            if c0 is None and c1 is None:
+                attrs[what] = "none"
+                continue
+            if c0 is None:
+                c0, o0 = c1, 0.0
+            if c1 is None:
+                c1, o1 = c0, 0.0
+            same_current = getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current")
+            attrs[what] = "currentColor" if same_current else hex_colour(_mix(c0, c1, t))
+            attrs[f"{what}-opacity"] = f"{(1 - t) * o0 + t * o1:.4g}"
+            if what == "stroke":
+                w0 = p0.stroke_width if p0.strokes else p1.stroke_width
+                w1 = p1.stroke_width if p1.strokes else p0.stroke_width
+                attrs["stroke-width"] = f"{(1 - t) * w0 + t * w1:.6g}"
+        attrs["opacity"] = f"{(1 - t) * p0.opacity + t * p1.opacity:.4g}"
+        attrs["fill-rule"] = p0.fill_rule if t < 0.5 else p1.fill_rule  # not interpolable: switches halfway
+        frames.append(attrs)
+    keys = list(dict.fromkeys(k for f in frames for k in f))
+    const: dict[str, str] = {}
+    varying: dict[str, list[str]] = {}
+    defaults = {"fill-opacity": "1", "stroke-opacity": "1", "opacity": "1", "stroke": "none", "fill-rule": "-"}
+    for k in keys:
+        vals = [f.get(k, defaults.get(k, "")) for f in frames]
+        if all(v == vals[0] for v in vals):
+            if defaults.get(k) != vals[0]:
+                const[k] = vals[0]
+        else:
+            varying[k] = vals
+            const[k] = vals[0]  # the static value: what a renderer without SMIL shows
+    return const, varying
