@@ -10,7 +10,8 @@ import numpy as np
 
 from morphcore.errors import LimitError, RegmorphError
 
-from .common import check_vertex_limit, read_input
+from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_vertex_limit, quiet_option,
+                     read_input)
 from .methods import allow_flips_option, extra_notes, method_option
 from .outputs import animation_options, check_filmstrip_path, resolve_animation, write_output
 from .report import build_report
@@ -27,11 +28,11 @@ MAX_FRAMES = 100_000
 @click.option("-o", "--output", "output", required=True, metavar="OUT",
               help="Output: an .svg file (animated), a frame pattern like "
                    "'frames/frame_%04d.svg', or - for standard output.")
-@click.option("--frames", type=click.IntRange(2, None), default=60, show_default=True,
+@click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=60, show_default=True,
               help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
-@click.option("--samples", type=click.IntRange(3, None), default=None,
+@click.option("--samples", type=SAMPLES, default=None,
               help="Uniform samples per curve (corners of both curves are always added).")
-@click.option("--duration", type=click.FloatRange(0, None, min_open=True), default=2.0,
+@click.option("--duration", type=FiniteFloatRange(0, None, min_open=True), default=2.0,
               show_default=True, help="Animation length in seconds.")
 @click.option("--solver", type=click.Choice(["newton", "ecos"]), default="newton",
               show_default=True, help="Closing solver: the dedicated Newton method or cvxpy + ECOS.")
@@ -53,21 +54,25 @@ MAX_FRAMES = 100_000
               help="Morph only subpath K (0-based) of each shape.")
 @click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
               show_default=True,
-              help="Subpaths without a partner: refuse, or shrink to / grow from a point.")
+              help="Parts without a partner: shrink away / grow inside the part they belong to, "
+                   "or refuse (stop with a message saying how the two shapes differ).")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
-@click.option("-q", "--quiet", is_flag=True, help="No notes or progress on stderr.")
+@quiet_option
 @click.option("--diagonal", "diagonal", multiple=True, metavar="A:B",
               help="Join anchors A and B by a diagonal (repeatable); the faces morph as a network (8.1).")
 @click.option("--show-diagonals", is_flag=True, help="Draw the diagonals in the output.")
 @click.option("--bspline", type=click.IntRange(2, 3), default=None, metavar="D",
               help="Read the nodes as control polygons of closed uniform B-splines of degree D (2 or 3).")
+@click.option("--clean", is_flag=True,
+              help="With a frame pattern: remove the pattern's frames numbered past the last one "
+                   "(left by an earlier, longer run).")
 @method_option
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, source_select, target_select, fit, subpath, unpaired, report, quiet, diagonal, show_diagonals, bspline, method, allow_flips,
-          **animation):
+          select, source_select, target_select, fit, subpath, unpaired, report, quiet, diagonal, show_diagonals,
+          bspline, method, allow_flips, clean, **animation):
     """Morph the drawing of SOURCE into that of TARGET; every frame is regular.
 
     Every visible shape is read, grouped by paint into layers; each layer
@@ -88,16 +93,19 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
-    if frames > MAX_FRAMES:
-        raise LimitError(f"{frames} frames is above the limit of {MAX_FRAMES}", source="--frames")
+    frame_files = _frame_files(output, anim)
+    from .collisions import check_collisions
+
+    check_collisions([source, target], [("-o", None if frame_files else output), ("--report", report),
+                                        ("--filmstrip", animation["filmstrip"])], frame_files)
     clock = {"start": time.perf_counter()}
     src = read_input(source)  # small files are checked for XML safety here, before the heavy imports
     tgt = read_input(target)
     from io_svg.inputs import prepare_inputs
     from io_svg.sample import MAX_SAMPLES
 
-    if samples is not None and samples > MAX_SAMPLES:
-        raise LimitError(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
+    if samples is not None and samples > MAX_SAMPLES:  # pragma: no cover - the option's type refuses it
+        raise UsageProblem(f"{samples} samples is above the limit of {MAX_SAMPLES}", source="--samples")
     from io_svg.inputs import read_input_shape
 
     from .network_opts import extended_morph  # --diagonal, data-diagonals, --bspline (section 8)
@@ -111,7 +119,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                       duration=duration, solver=solver, correspondence=correspondence, align=align,
                       select=sel1, subpath=subpath, report=report, quiet=quiet, diagonals=diagonal,
                       show_diagonals=show_diagonals, bspline=bspline, animation=animation):
-        return
+        return _after_frames(output, len(anim.times), clean, quiet)
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
                             target_select=sel1, subpath=subpath, unpaired=unpaired, fit=fit)
     clock["read_sample"] = time.perf_counter()
@@ -123,6 +131,10 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     from .stream import stream_morph, streamable
 
     check_job_limit(inputs, frames)
+    if animation["filmstrip"]:  # its frames are held in memory too: count them before morphing
+        from morphcore.morph import MAX_FRAME_VERTICES
+
+        _check_vertices(inputs, animation["filmstrip_frames"], MAX_FRAME_VERTICES, " for the filmstrip")
     bar = Progress(enabled=not quiet)
     if len(inputs.layers) <= 1 and streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
@@ -133,14 +145,19 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                      clock=clock, report=report, progress=bar,
                      report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
                                       samples_used=DEFAULT_SAMPLES if samples is None else samples))
-        return
+        return _after_frames(output, len(frame_files), clean, quiet)
     check_frame_limit(inputs, frames)
     results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips)
+    from .parts import parts_warnings, settle_parts
+
+    parts = settle_parts(inputs, results, repair=method == "regmorph")  # nesting kept, crossings counted
     clock["morph"] = time.perf_counter()
     if not quiet:
         for m in results:
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
                 click.echo(f"Note: {note}", err=True)
+    for line in parts_warnings(parts, times, inputs.target_name):  # warnings, even with -q
+        click.echo(f"Warning: {line}", err=True)
     shapes = build_shapes(inputs, results, times)
     from io_svg.atomic import AtomicGroup, atomic_write
 
@@ -151,8 +168,9 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
             from .outputs import write_morph_filmstrip
 
             write_morph_filmstrip(animation["filmstrip"], animation["filmstrip_frames"], inputs,
-                                  results, times, lambda ts: run_pairs(inputs, ts, solver=solver, method=method,
-                                                                  allow_flips=allow_flips),
+                                  results, times, lambda ts: _settled(inputs, run_pairs(
+                                      inputs, ts, solver=solver, method=method, allow_flips=allow_flips),
+                                      method),
                                   precision=anim.precision)
             clock["filmstrip"] = time.perf_counter()
         if report is not None:
@@ -160,8 +178,51 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
             data = build_report(inputs, results, times, solver=solver, clock=clock, output=output,
                                 options=anim.as_report(), sources=(src, tgt),
-                                samples_used=DEFAULT_SAMPLES if samples is None else samples)
+                                samples_used=DEFAULT_SAMPLES if samples is None else samples, parts=parts)
             atomic_write(report, json.dumps(data, indent=2) + "\n")
+    _after_frames(output, len(frame_files), clean, quiet)
+
+
+def _frame_files(output: str, anim) -> list[str]:
+    """The files a frame pattern ``-o`` will write (ping-pong adds the way back), else []."""
+    if anim.kind not in ("frames", "png"):
+        return []
+    from .outputs import frame_names
+
+    T = len(anim.times)
+    return frame_names(output, T + (T - 2 if anim.loop == "pingpong" else 0))
+
+
+def _after_frames(output: str, count: int, clean: bool, quiet: bool) -> None:
+    """Frames of ``output``'s pattern past the ``count`` just written: removed (--clean) or noted."""
+    if "%" not in output or not count:
+        return
+    from .collisions import stale_frames
+
+    stale = stale_frames(output, count)
+    if not stale:
+        return
+    if clean:
+        import contextlib
+        import os
+
+        for name in stale:
+            with contextlib.suppress(OSError):
+                os.unlink(name)
+        if not quiet:
+            click.echo(f"Note: removed {len(stale)} frames of an earlier run ({stale[0]} to {stale[-1]})",
+                       err=True)
+    elif not quiet:
+        click.echo(f"Note: {len(stale)} frames of an earlier run ({stale[0]} to {stale[-1]}) are still in "
+                   f"the folder; --clean removes them", err=True)
+
+
+def _settled(inputs, results, method):
+    """``results`` with the nesting of their frames kept (the filmstrip's frames too)."""
+    from .parts import settle_parts
+
+    settle_parts(inputs, results, repair=method == "regmorph", crossings=False)
+    return results
 
 
 #: Most frames x vertices of one job, streamed or not: the animation would hold

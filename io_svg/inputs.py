@@ -17,7 +17,7 @@ import numpy as np
 from morphcore.errors import InputError, NotRegularError, RegmorphError
 from morphcore.polygon import check_regular
 
-from .pairing import UNPAIRED_MODES, pair_subpaths
+from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pair
 
@@ -33,7 +33,8 @@ __all__ = [
 ]
 
 CORRESPONDENCE_MODES = ("arclength", "nodes", "anchors")
-#: A subpath without partner shrinks to this fraction of its size (about its centre).
+#: A part without partner shrinks to (or grows from) this fraction of its size,
+#: about the seed point chosen by :mod:`io_svg.pairing` (inside the part it belongs to).
 SHRINK_SCALE = 1e-3
 
 
@@ -61,7 +62,10 @@ class Pair:
     k : int
         2 pi multiple found by ``--align angle`` (informational; morph recomputes k*).
     point : (2,) array or None
-        Where a shrinking/growing subpath vanishes.
+        Where a shrinking/growing subpath vanishes (its seed, see :mod:`io_svg.pairing`).
+    parent : int or None
+        Index in ``MorphInputs.pairs`` of the pair holding this part (the contour
+        of a hole), or None for an outer part: the nesting every frame must keep.
     """
 
     P0: np.ndarray
@@ -75,6 +79,7 @@ class Pair:
     reversed: bool = False
     k: int = 0
     point: np.ndarray | None = None
+    parent: int | None = None
     layer: int = 0
 
 
@@ -164,7 +169,7 @@ def prepare_inputs(
     align: str = "angle",
     select: str | None = None,
     subpath: int | None = None,
-    unpaired: str = "refuse",
+    unpaired: str = "shrink",
     source_name: str | None = None,
     target_name: str | None = None,
     source_select: str | None = None,
@@ -189,7 +194,8 @@ def prepare_inputs(
     subpath : int, optional
         Morph only this (0-based) subpath of each shape.
     unpaired : {"refuse", "shrink"}
-        Subpaths without partner within a layer: refuse (InputError) or shrink/grow.
+        Parts without partner within a layer: born and dying inside the part
+        they belong to (default), or refused (InputError).
     fit : {"viewbox", "bbox", "none"}
         How the target is placed in the source's coordinates (:mod:`io_svg.fit`).
 
@@ -240,7 +246,7 @@ def prepare_inputs(
         first = len(pairs)
         if a is not None and b is not None:
             pairs.extend(_morph_layer(shape0, shape1, groups0[a], groups1[b], samples, correspondence,
-                                      align, unpaired, compound, notes, len(layers)))
+                                      align, unpaired, compound, notes, len(layers), first))
             kind = "morph"
         else:
             side = 0 if b is None else 1
@@ -293,8 +299,9 @@ def _layer_label(shape: Shape, k: int | None) -> str:
 
 
 def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaired, compound, notes,
-                 layer: int) -> list[Pair]:
-    """The pairs of one source layer and its partner: subpaths matched by io_svg.pairing."""
+                 layer: int, first: int) -> list[Pair]:
+    """The pairs of one source layer and its partner (subpaths matched as trees by
+    :func:`io_svg.pairing.matched_parts`); ``first`` is the index its first pair gets."""
     n0, n1 = shape0.source, shape1.source
     if len(g0) == 1 and len(g1) > 1 and g0[0].outline is not None and all(x.outline is not None for x in g1):
         from .layers import orientation, reversed_outline
@@ -307,13 +314,20 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
     for shape, group in ((shape0, g0), (shape1, g1)):
         _refuse_cusps(shape, group)
     try:
-        pairings = pair_subpaths([x.path for x in g0], [x.path for x in g1], unpaired=unpaired)
+        matching = matched_parts([x.path for x in g0], [x.path for x in g1], unpaired=unpaired)
     except RegmorphError as exc:
         raise exc.with_source(n1)
     out: list[Pair] = []
-    for li, lj in pairings:
+    at0: dict[int, int] = {}  # local source / target index -> position in out
+    at1: dict[int, int] = {}
+    for part in matching.pairs:
+        li, lj = part.source, part.target
         a = g0[li] if li is not None else None
         b = g1[lj] if lj is not None else None
+        if li is not None:
+            at0[li] = first + len(out)
+        if lj is not None:
+            at1[lj] = first + len(out)
         if a is not None and b is not None:
             i, j = a.index, b.index
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
@@ -332,24 +346,35 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
             out.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
                             smp.shift, smp.reversed, smp.k, layer=layer))
         else:
-            side = 0 if b is None else 1
-            sub = a if side == 0 else b
-            shape = shape0 if side == 0 else shape1
-            smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
-            P = smp.P0
-            idx = sub.index
-            _check(P, f"{'source' if side == 0 else 'target'} subpath {idx}", shape.source, sub.outline)
-            centre = P.mean(axis=0)
-            tiny = centre + SHRINK_SCALE * (P - centre)
-            if side == 0:
-                out.append(Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None,
-                                point=centre, layer=layer))
-                notes.append(f"{n0}: subpath {idx} has no partner in the target; it shrinks to a point")
-            else:
-                out.append(Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx,
-                                point=centre, layer=layer))
-                notes.append(f"{n1}: subpath {idx} has no partner in the source; it grows from a point")
+            out.append(_born_or_dying(part, a if b is None else b, shape0 if b is None else shape1, samples,
+                                      layer))
+    for k, p in enumerate(out):  # Pair.parent: the pair holding the contour of each hole
+        li = next((x for x, at in at0.items() if at == first + k), None)
+        lj = next((x for x, at in at1.items() if at == first + k), None)
+        if li is not None and matching.source[li].parent >= 0:
+            p.parent = at0[matching.source[li].parent]
+        elif lj is not None and matching.target[lj].parent >= 0:
+            p.parent = at1[matching.target[lj].parent]
+    for side, name in ((0, n0), (1, n1)):  # one note per file: what dies there, what is born
+        said = [text for s, text in matching.notes if s == side]
+        if said:
+            notes.append(f"{name}: {'; '.join(said)}")
     return out
+
+
+def _born_or_dying(part, sub: _Sub, shape: Shape, samples, layer: int) -> Pair:
+    """A part without partner as a pair: itself and its tiny copy about the seed."""
+    dying = part.target is None
+    idx = sub.index
+    smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
+    P = smp.P0
+    _check(P, f"{'source' if dying else 'target'} subpath {idx}", shape.source, sub.outline)
+    seed = np.asarray(part.seed, dtype=np.float64)
+    tiny = seed + SHRINK_SCALE * (P - seed)
+    if dying:
+        return Pair(P, tiny, smp.s, "shrink", f"source subpath {idx} (shrinks)", idx, None, point=seed,
+                    layer=layer)
+    return Pair(tiny, P, smp.s, "grow", f"target subpath {idx} (grows)", None, idx, point=seed, layer=layer)
 
 
 def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:

@@ -15,6 +15,7 @@ subtree. Colours are every CSS syntax tinycss2 reads (named, ``#rgb``,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from morphcore.errors import InputError
@@ -57,8 +58,15 @@ def _clamp(v: float) -> float:
     return min(max(float(v), 0.0), 1.0)
 
 
-def _number(text: str | None, default: float) -> float:
-    """An opacity-like number (``0.5`` or ``50%``), clamped to [0, 1]."""
+def _finite(key: str, value: float) -> float:
+    """``value``, or an InputError when a style number is NaN or infinite (``1e999``)."""
+    if not math.isfinite(value):
+        raise InputError(f"{key}=\"{value:g}\" is not a finite number; fix or remove it")
+    return value
+
+
+def _number(text: str | None, default: float, key: str = "opacity") -> float:
+    """An opacity-like number (``0.5`` or ``50%``), clamped to [0, 1]; NaN or inf is an InputError."""
     if text is None:
         return default
     t = text.strip()
@@ -66,7 +74,7 @@ def _number(text: str | None, default: float) -> float:
         v = float(t[:-1]) / 100 if t.endswith("%") else float(t)
     except ValueError:
         return default
-    return _clamp(v) if v == v else default
+    return _clamp(_finite(key, v))
 
 
 class StyleSheet:
@@ -287,16 +295,21 @@ def paint_of(props: dict[str, str], resolve_url=None) -> Paint:
     stroke, sa = resolve(props.get("stroke", "none"))
     from .units import length
 
+    text = props.get("stroke-width", "1")
     try:
-        width = length(props.get("stroke-width", "1"), "", "stroke-width", 100.0, 1.0)
+        width = length(text, "", "stroke-width", 100.0, 1.0)
     except InputError:  # an unreadable width is ignored, as a browser does
+        try:
+            _finite("stroke-width", float(text.strip().rstrip("%").rstrip("px")))
+        except ValueError:
+            pass
         width = 1.0
     rule = props.get("fill-rule", "nonzero").strip().lower()
     current = lambda key: props.get(key, "").strip().lower() == "currentcolor"
     return Paint(
         fill_current=current("fill"), stroke_current=current("stroke"),
-        fill=fill, fill_opacity=fa * _number(props.get("fill-opacity"), 1.0),
-        stroke=stroke, stroke_opacity=sa * _number(props.get("stroke-opacity"), 1.0),
+        fill=fill, fill_opacity=fa * _number(props.get("fill-opacity"), 1.0, "fill-opacity"),
+        stroke=stroke, stroke_opacity=sa * _number(props.get("stroke-opacity"), 1.0, "stroke-opacity"),
         stroke_width=max(float(width or 0.0), 0.0), opacity=_number(props.get("opacity"), 1.0),
         fill_rule=rule if rule in ("nonzero", "evenodd") else "nonzero",
     )

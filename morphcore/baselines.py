@@ -39,8 +39,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError
-from .morph import MorphSetup, prepare
+from .ideal import MorphSetup, check_times, prepare
 from .placement import centre_of_mass, diameter
+from .tolerances import L_TOL_FLOOR, L_TOL_RATIO
 from .polygon import edge_lengths
 
 __all__ = [
@@ -61,10 +62,6 @@ __all__ = [
 BASELINES = ("angle-length", "angle-length-uniform", "linear")
 #: Every method ``compare`` and ``morph --method`` know, regmorph first.
 METHODS = ("regmorph",) + BASELINES
-#: Sederberg's L_tol as a fraction of the largest change of an edge length.
-L_TOL_RATIO = 1e-4
-#: Floor for S_j when no edge changes length at all (unit-perimeter units).
-L_TOL_FLOOR = 1e-12
 
 
 def sederberg_weights(L0: np.ndarray, L1: np.ndarray) -> np.ndarray:
@@ -109,18 +106,11 @@ def angle_length_lengths(Lbar: np.ndarray, phi: np.ndarray, S: np.ndarray) -> np
     det = a11 * a22 - a12 * a12
     # det > 0 unless every edge with a non-negligible weight is parallel to one line;
     # such a frame cannot be closed at all and is returned unclosed (lambda = 0).
-    ok = det > 1e-300
+    ok = det > np.finfo(np.float64).tiny
     safe = np.where(ok, det, 1.0)
     l1 = np.where(ok, (a22 * r1 - a12 * r2) / safe, 0.0)
     l2 = np.where(ok, (a11 * r2 - a12 * r1) / safe, 0.0)
     return Lbar + S2 * (l1[..., None] * c + l2[..., None] * s)
-
-
-def _times(times) -> np.ndarray:
-    times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any((times < 0) | (times > 1)):
-        raise InputError("times must be a list of numbers between 0 and 1")
-    return times
 
 
 def _place_signed(unit: np.ndarray, setup: MorphSetup, times: np.ndarray) -> np.ndarray:
@@ -183,7 +173,7 @@ def angle_length(P0, P1, times, *, weights: str = "sederberg", setup: MorphSetup
 def _angle_length(P0, P1, times, weights, setup):
     if setup is None:
         setup = prepare(P0, P1, check_turning=False)
-    times = _times(times)
+    times = check_times(times)
     if weights == "sederberg":
         S = sederberg_weights(setup.L0, setup.L1)
     elif weights == "uniform":
@@ -211,7 +201,7 @@ def linear(P0, P1, times) -> np.ndarray:
     P1 = np.asarray(P1, dtype=np.float64)
     if P0.shape != P1.shape:
         raise InputError(f"source and target need the same number of vertices, not {len(P0)} and {len(P1)}")
-    t = _times(times)[:, None, None]
+    t = check_times(times)[:, None, None]
     return (1 - t) * P0 + t * P1
 
 
