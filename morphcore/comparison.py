@@ -15,7 +15,10 @@ built it):
   t L^1_j), unit lengths, signed: 1 means an edge is as long as its ideal
   length, <= 0 that it vanished or reversed;
 - *new self-intersections*: frames with more meeting pairs of non-adjacent
-  edges than either input has.
+  edges than either input has;
+- *minimum width ratio*: min over frames of the narrowest width over the
+  width interpolated between the ends (:mod:`morphcore.width`): near 0 when a
+  thin part collapses.
 """
 
 from __future__ import annotations
@@ -32,8 +35,14 @@ from .intersections import self_intersections
 from .ideal import prepare
 from .morph import morph
 from .polygon import MIN_EDGE_RATIO, edge_lengths
+from .width import width_ratio
 
-__all__ = ["MethodStats", "compare_methods", "combine"]
+__all__ = ["MethodStats", "compare_methods", "combine", "CROSSING_FREE", "COMPARED"]
+
+#: regmorph's crossing-free mode (:mod:`morphcore.crossing_free`) as a row of the comparison.
+CROSSING_FREE = "regmorph-avoid"
+#: Every row compare can show: regmorph, its crossing-free mode, the baselines.
+COMPARED = ("regmorph", CROSSING_FREE) + METHODS[1:]
 
 
 @dataclass
@@ -54,6 +63,7 @@ class MethodStats:
     new_intersections: np.ndarray
     seconds: float
     error: str | None = None
+    width: np.ndarray | None = None
 
     @property
     def n_irregular(self) -> int:
@@ -71,6 +81,13 @@ class MethodStats:
     def n_new_intersections(self) -> int:
         return int(self.new_intersections.sum())
 
+    @property
+    def min_width_ratio(self) -> float:
+        """Smallest narrowest-width ratio over the frames (:mod:`morphcore.width`)."""
+        if self.width is None or not np.isfinite(self.width).any():
+            return float("nan")
+        return float(np.nanmin(np.where(np.isfinite(self.width), self.width, np.nan)))
+
     def to_dict(self) -> dict:
         """Summary numbers, for JSON."""
         return {
@@ -81,6 +98,7 @@ class MethodStats:
             "turning_numbers": sorted(set(int(x) for x in self.turning)),
             "min_edge_ratio": self.min_edge_ratio,
             "frames_with_new_self_intersections": self.n_new_intersections,
+            "min_width_ratio": self.min_width_ratio,
             "seconds": self.seconds,
             "error": self.error,
         }
@@ -99,11 +117,13 @@ def _stats(method, times, frames, lengths, expected, ideal, base_cross, seconds)
     ratio = np.nan_to_num(ratio, nan=-np.inf)
     irregular = ~cert.regular | (lengths <= MIN_EDGE_RATIO).any(axis=-1)
     cross = self_intersections(frames)
+    with np.errstate(invalid="ignore"):
+        width = width_ratio(frames, times)
     return MethodStats(method, times, frames, irregular, cert.turning_number, ratio, cross,
-                       cross > base_cross, seconds)
+                       cross > base_cross, seconds, width=width)
 
 
-def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False) -> list[MethodStats]:
+def compare_methods(P0, P1, times, methods=COMPARED, *, allow_flips: bool = False) -> list[MethodStats]:
     """Run each method on one corresponding pair and judge every frame.
 
     Parameters
@@ -112,7 +132,8 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
         Corresponding source and target vertices.
     times : array_like of floats in [0, 1]
     methods : sequence of str
-        Names from :data:`morphcore.baselines.METHODS`.
+        Names from :data:`COMPARED`: regmorph, ``regmorph-avoid`` (the
+        crossing-free mode; as regmorph with flips) and the baselines.
     allow_flips : bool
         regmorph morphs different turning numbers of one sign with flips
         (the baselines always get the plain ideal curve, as in Figure 12).
@@ -128,8 +149,8 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
     [0, 0, 0, 0]
     """
     for m in methods:
-        if m not in METHODS:
-            raise InputError(f"{m!r} is not a valid method, must be one of {', '.join(repr(x) for x in METHODS)}")
+        if m not in COMPARED:
+            raise InputError(f"{m!r} is not a valid method, must be one of {', '.join(repr(x) for x in COMPARED)}")
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
     plain = prepare(P0, P1, check_turning=False)
     t = times[:, None]
@@ -139,8 +160,12 @@ def compare_methods(P0, P1, times, methods=METHODS, *, allow_flips: bool = False
     for m in methods:
         start = time.perf_counter()
         try:
-            if m == "regmorph":
+            if m in ("regmorph", CROSSING_FREE):
                 res = morph(plain.P0, plain.P1, times, allow_flips=allow_flips)
+                if m == CROSSING_FREE and not res.setup.flips:
+                    from .crossing_free import avoid_crossings
+
+                    res, _ = avoid_crossings(plain.P0, plain.P1, times, first=res)
                 frames = res.frames
                 seconds = time.perf_counter() - start
                 ell = edge_lengths(frames)
@@ -189,5 +214,6 @@ def combine(per_pair: list[list[MethodStats]]) -> list[MethodStats]:
             np.sum([r.intersections for r in rows], axis=0),
             np.any([r.new_intersections for r in rows], axis=0),
             sum(r.seconds for r in rows),
+            width=np.min([r.width for r in rows], axis=0),
         ))
     return merged
