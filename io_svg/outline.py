@@ -222,6 +222,8 @@ def _segments(raw: RawSubpath, M: np.ndarray, where: str, first: int) -> tuple[l
                     s = QuadraticBezier(*pts)
                 else:
                     s = CubicBezier(*pts)
+        except InputError:  # already worded (InputError is a ValueError too)
+            raise
         except (ValueError, ZeroDivisionError, ArithmeticError) as exc:
             raise InputError(f"{where} has a segment that cannot be built ({exc})") from None
         if s is not None:

@@ -300,9 +300,10 @@ def paint_of(props: dict[str, str], resolve_url=None) -> Paint:
         width = length(text, "", "stroke-width", 100.0, 1.0)
     except InputError:  # an unreadable width is ignored, as a browser does
         try:
-            _finite("stroke-width", float(text.strip().rstrip("%").rstrip("px")))
+            number = float(text.strip().rstrip("%").rstrip("px"))
         except ValueError:
-            pass
+            number = 1.0
+        _finite("stroke-width", number)
         width = 1.0
     rule = props.get("fill-rule", "nonzero").strip().lower()
     current = lambda key: props.get(key, "").strip().lower() == "currentcolor"
