@@ -47,7 +47,10 @@ class ShapeFrames:
     turns one frame's subpaths and the decimals into ``d`` (default
     :func:`path_d`, closed polygons); other geometry, such as the Bezier
     pieces of a B-spline ``(T, n, D+1, 2)``, comes with its own ``draw``. The
-    viewBox covers every point of ``subpaths`` either way.
+    viewBox covers every point of ``subpaths`` either way, unless ``box`` is
+    set: the output's frame (an :class:`io_svg.fit.OutputBox`: the source's
+    viewBox, width and height), which :func:`view_box` then returns.
+    ``values`` holds per-frame values of other attributes (``{"fill-opacity": [...]}``).
     """
 
     subpaths: list
@@ -55,6 +58,8 @@ class ShapeFrames:
     fill_values: list | None = None
     id: str | None = None
     draw: Callable[[list, int], str] | None = None
+    values: dict | None = None
+    box: tuple | None = None
 
     def d(self, frame: int, decimals: int) -> str:
         """``d`` of frame ``frame``."""
@@ -106,7 +111,11 @@ def _polygon_template(n: int, decimals: int) -> str:
 
 
 def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, float, float, float]:
-    """(x, y, width, height) covering every frame of every shape, plus a margin."""
+    """(x, y, width, height) covering every frame of every shape, plus a margin;
+    the shapes' own ``box`` (the source's frame) when they carry one."""
+    for shape in shapes:
+        if getattr(shape, "box", None) is not None:
+            return shape.box
     lo = np.array([np.inf, np.inf])
     hi = -lo
     for shape in shapes:
@@ -123,6 +132,16 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
 
 def _drawing(box, decimals):
     x, y, w, h = box
+    if hasattr(box, "preserve_aspect_ratio"):  # the source's frame (io_svg.fit.OutputBox), as written
+        g = "{:.10g}".format
+        extra = {"preserveAspectRatio": box.preserve_aspect_ratio} if box.preserve_aspect_ratio else {}
+        dwg = svgwrite.Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
+                               **extra)
+        if box.width is not None:
+            dwg["width"] = box.width
+        if box.height is not None:
+            dwg["height"] = box.height
+        return dwg
     f = f"{{:.{decimals}f}}".format
     k = DISPLAY_SIZE / max(w, h)
     dwg = svgwrite.Drawing(
@@ -172,6 +191,9 @@ def animated_svg(
             path.add(dwg.animate(attributeName="fill", values=";".join(shape.fill_values),
                                  keyTimes=key_times, dur=f"{duration:g}s", repeatCount=repeat,
                                  fill="freeze"))
+        for name, vals in (shape.values or {}).items():  # the layer's paint, animated
+            path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
+                                 dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
     return dwg.tostring() + "\n"
 
@@ -186,6 +208,8 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
         style = dict(shape.style)
         if shape.fill_values:
             style["fill"] = shape.fill_values[frame]
+        for name, vals in (shape.values or {}).items():
+            style[name] = vals[frame]
         path = dwg.path(d=shape.d(frame, dec), **_style_attrs(style))
         if shape.id:
             path["id"] = shape.id
