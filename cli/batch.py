@@ -192,6 +192,15 @@ def run_job(args: list) -> dict:
         status = exc.exit_code
     except click.Abort:  # click's form of KeyboardInterrupt
         raise KeyboardInterrupt from None
+    except SystemExit as exc:  # the group ends an interrupted command with 128 + the signal
+        code = exc.code if isinstance(exc.code, int) else 1
+        if code == 128 + signal.SIGINT:
+            raise KeyboardInterrupt from None
+        if code > 128:
+            from .main import Terminated
+
+            raise Terminated(code - 128) from None
+        raise
     except Exception as exc:  # a bug: this job fails, the batch goes on
         status = 1
         error = (f"Error: {args[0]}: internal error ({type(exc).__name__}: {exc}); "
@@ -213,7 +222,13 @@ def _worker(conn) -> None:
                 return
             conn.send(run_job(args))
     except (KeyboardInterrupt, EOFError, BrokenPipeError):
-        sys.exit(130)
+        sys.exit(128 + signal.SIGINT)
+    except BaseException as exc:
+        from .main import Terminated
+
+        if isinstance(exc, Terminated):  # SIGTERM from the batch: the job has cleaned up
+            sys.exit(128 + exc.signum)
+        raise
 
 
 def _context():
@@ -379,10 +394,10 @@ def batch(jobs_file, workers, shard, skip_existing):
                 emit(job, run_job(job.args))
         else:
             _Pool(size).run(runnable, emit)
-    except KeyboardInterrupt:
-        click.echo(_summary(counts, len(jobs), started, size, interrupted=True), err=True)
-        click.echo("Aborted!", err=True)
-        raise click.exceptions.Exit(130) from None
+    except BaseException as exc:  # Ctrl-C or a terminating signal: the group prints it, exits 128 + n
+        if not isinstance(exc, Exception):
+            click.echo(_summary(counts, len(jobs), started, size, interrupted=True), err=True)
+        raise
     click.echo(_summary(counts, len(jobs), started, size), err=True)
     if counts["failed"]:
         raise click.exceptions.Exit(1)

@@ -256,15 +256,17 @@ def _env():
     return env
 
 
-@pytest.mark.parametrize("group", [False, True], ids=["batch-only", "process-group"])
-def test_ctrl_c_leaves_no_partial_file(tmp_path, group):
+@pytest.mark.parametrize("group, workers, sig", [(False, "2", signal.SIGINT), (True, "2", signal.SIGINT),
+                                                 (False, "1", signal.SIGINT), (False, "2", signal.SIGTERM)],
+                         ids=["batch-only", "process-group", "in-process", "sigterm"])
+def test_ctrl_c_leaves_no_partial_file(tmp_path, group, workers, sig):
     """SIGINT to the batch alone, or to its whole process group as Ctrl-C in a terminal sends
     it, interrupts every job: no frame, no temporary file, exit 130."""
     out = tmp_path / "frames"
     out.mkdir()
     lines = [f"{OK} {CIRCLE} {out / f'j{k}_%04d.svg'} --frames 800 --samples 200 -q" for k in range(4)]
     (tmp_path / "jobs.txt").write_text("\n".join(lines))
-    proc = subprocess.Popen(REGMORPH + ["batch", str(tmp_path / "jobs.txt"), "-j", "2"],
+    proc = subprocess.Popen(REGMORPH + ["batch", str(tmp_path / "jobs.txt"), "-j", workers],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(), cwd=tmp_path,
                             start_new_session=group)
     deadline = time.monotonic() + 60
@@ -275,18 +277,19 @@ def test_ctrl_c_leaves_no_partial_file(tmp_path, group):
             time.sleep(0.005)
         assert proc.poll() is None, "the batch ended before it could be interrupted"
         if group:
-            os.killpg(proc.pid, signal.SIGINT)
+            os.killpg(proc.pid, sig)
         else:
-            proc.send_signal(signal.SIGINT)
+            proc.send_signal(sig)
         stdout, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    assert proc.returncode == 130
+    assert proc.returncode == 128 + sig
     lines = err.decode().strip().splitlines()
-    assert lines[-1] == "Aborted!"
-    assert re.match(r"^batch: 4 jobs, interrupted after 0: 0 ok, 0 failed, 0 skipped in ", lines[-2])
+    assert lines[-1] == f"Error: interrupted ({sig.name}); existing outputs were left as they were"
+    assert re.match(rf"^batch: 4 jobs, interrupted after 0: 0 ok, 0 failed, 0 skipped in [0-9.]+ s "
+                    rf"\({workers} workers?\)$", lines[-2])
     assert b"Traceback" not in err
     assert stdout == b""
     assert os.listdir(out) == []
