@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .write import DEFAULT_PRECISION, ShapeFrames, animated_svg, decimals_for, path_d, view_box
+from .write import DEFAULT_PRECISION, ShapeFrames, animated_svg, decimals_for, path_d, path_ds, view_box
 
 __all__ = ["Bounds", "bounds_box", "write_animated_svg"]
 
@@ -63,11 +63,11 @@ def write_animated_svg(fh, shapes: list[ShapeFrames], times, blocks, *, box, dur
         fh.write(doc[pos:at])
         first = True
         for block in blocks(k):
-            B = np.asarray(block[0]).shape[0]
-            for f in range(B):
+            ds = path_ds(block, dec)  # every frame of the block formatted at once
+            if ds:
                 if not first:
                     fh.write(";")
-                fh.write(path_d([F[f] for F in block], dec))
+                fh.write(";".join(ds))
                 first = False
         pos = at + len(d0)
     fh.write(doc[pos:])

@@ -21,6 +21,7 @@ __all__ = [
     "ShapeFrames",
     "decimals_for",
     "path_d",
+    "path_ds",
     "view_box",
     "animated_svg",
     "static_svg",
@@ -64,22 +65,70 @@ def _fmt(values: np.ndarray, decimals: int) -> list[str]:
 
 def path_d(polygons, decimals: int) -> str:
     """``d`` for closed polygons (each ``(n, 2)``): ``M x y L x y ... Z`` per polygon."""
-    parts = []
-    for P in polygons:
-        P = np.asarray(P)
-        # A polygon far smaller than the drawing (a subpath shrunk to a point by
-        # --unpaired shrink) can have neighbours that round onto each other: a
-        # zero-length edge in the file. Write that polygon with more decimals.
-        dec = decimals
-        while dec < decimals + 9:
-            R = np.round(P, dec)
-            if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
-                break
-            dec += 1
-        # One %-format call per polygon (same text as _fmt: fixed decimals, -0 as 0).
-        r = np.round(P.reshape(-1), dec) + 0.0
-        parts.append(_polygon_template(len(P), dec) % tuple(r.tolist()))
-    return "".join(parts)
+    return path_ds([np.asarray(P)[None] for P in polygons], decimals)[0]
+
+
+def path_ds(subpaths, decimals: int) -> list[str]:
+    """``d`` of every frame: ``subpaths[i]`` is ``(T, n_i, 2)``; one string per frame.
+
+    The same text as :func:`path_d` frame by frame (fixed decimals, -0 as 0, a
+    polygon whose neighbours would round onto each other written with more
+    decimals), formatted for all frames at once (:mod:`io_svg.numbers`).
+    """
+    from .numbers import fixed_rows
+
+    arrays = [np.asarray(F, dtype=np.float64) for F in subpaths]
+    T = arrays[0].shape[0] if arrays else 0
+    # A polygon far smaller than the drawing (a subpath shrunk to a point by
+    # --unpaired shrink) can have neighbours that round onto each other: a
+    # zero-length edge in the file. Frames with such a polygon are written
+    # polygon by polygon, that one with more decimals.
+    slow = np.zeros(T, dtype=bool)
+    for F in arrays:
+        if F.shape[1] < 2:
+            slow[:] = True
+            break
+        R = np.round(F, decimals)
+        slow |= (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
+    out = [None] * T
+    fast = np.flatnonzero(~slow)
+    if fast.size:
+        values = np.concatenate([F[fast].reshape(fast.size, -1) for F in arrays], axis=1)
+        prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
+        suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
+        texts = fixed_rows(values, decimals, prefix, suffix)
+        if texts is None:  # non-finite or huge numbers: one by one
+            slow[:] = True
+        else:
+            for f, text in zip(fast.tolist(), texts):
+                out[f] = text
+    for f in np.flatnonzero(slow).tolist():
+        out[f] = "".join(_polygon_d(F[f], decimals) for F in arrays)
+    return out
+
+
+@functools.lru_cache(maxsize=64)
+def _marks(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Bytes before and after each of the 2n numbers of a polygon: ``Mx yLx y ... x yZ``."""
+    prefix = np.zeros(2 * n, dtype=np.uint8)
+    prefix[0] = ord("M")
+    suffix = np.full(2 * n, ord(" "), dtype=np.uint8)
+    suffix[1] = ord("L")
+    suffix[-1] = ord("Z")
+    return prefix, suffix
+
+
+def _polygon_d(P: np.ndarray, decimals: int) -> str:
+    """One polygon's ``M ... Z`` number by number, with more decimals if neighbours coincide."""
+    dec = decimals
+    while dec < decimals + 9:
+        R = np.round(P, dec)
+        if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
+            break
+        dec += 1
+    # One %-format call per polygon (same text as _fmt: fixed decimals, -0 as 0).
+    r = np.round(P.reshape(-1), dec) + 0.0
+    return _polygon_template(len(P), dec) % tuple(r.tolist())
 
 
 @functools.lru_cache(maxsize=64)
@@ -142,8 +191,7 @@ def animated_svg(
     dwg = _drawing(box, dec)
     key_times = _times_list(np.asarray(times))
     for shape in shapes:
-        T = shape.subpaths[0].shape[0]
-        ds = [path_d([F[f] for F in shape.subpaths], dec) for f in range(T)]
+        ds = path_ds(shape.subpaths, dec)
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
