@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .polygon import edge_lengths, external_angles, turns_to_turning_number
+from .polygon import turns_to_turning_number
 from .tolerances import ANGLE_MARGIN, CLOSURE_TOL, MIN_EDGE_RATIO
 
 __all__ = ["Certificate", "certify", "concat_certificates"]
@@ -67,32 +67,71 @@ class Certificate:
         }
 
 
-def certify(frames: np.ndarray, expected_turning_number, closure: np.ndarray | None = None) -> Certificate:
+def certify(frames: np.ndarray, expected_turning_number, closure: np.ndarray | None = None, *,
+            closure_ratio: np.ndarray | None = None) -> Certificate:
     """Check frames ``(T, n, 2)`` from their vertices.
 
     ``expected_turning_number`` is one int for every frame or a (T,) array.
     ``closure`` is the gap |p_n - p_0| left by rebuilding each frame from its
-    edges, in the frames' units; without it the frames count as closed (their
-    last edge is implied).
+    edges, in the frames' units; ``closure_ratio`` the same gap already
+    divided by the perimeter (the rebuild of a unit-perimeter frame knows it,
+    so no second pass over the edges is needed); without either the frames
+    count as closed (their last edge is implied).
+
+    One pass over the edges, in separate x and y planes (contiguous, so every
+    operation vectorises): lengths sqrt(x^2 + y^2) (coordinates are within
+    ``COORDINATE_LIMIT``, so squares neither overflow nor underflow), and the
+    turns theta_j = atan2(cross, dot) of consecutive edges.
     """
     frames = np.asarray(frames, dtype=np.float64)
     if frames.ndim == 2:
         frames = frames[None]
-    L = edge_lengths(frames)
+    T, n, _ = frames.shape
+    ex, ey = _edge_planes(frames)
+    L = np.sqrt(ex * ex + ey * ey)
     per = L.sum(axis=-1)
-    theta = external_angles(frames)
+    theta = _turns(ex, ey)
     with np.errstate(invalid="ignore", divide="ignore"):
-        min_edge = L.min(axis=-1) / per
-        rel_closure = np.zeros(len(frames)) if closure is None else closure / per
+        min_edge = L.min(axis=-1) / per if n else np.zeros(T)
+        if closure_ratio is not None:
+            rel_closure = np.asarray(closure_ratio, dtype=np.float64)
+        else:
+            rel_closure = np.zeros(T) if closure is None else closure / per
     tau = turns_to_turning_number(theta)
     return Certificate(
         closure=np.nan_to_num(rel_closure, nan=np.inf),
         min_edge=np.nan_to_num(min_edge, nan=0.0),
-        max_turn=np.abs(theta).max(axis=-1),
+        max_turn=np.abs(theta).max(axis=-1) if n else np.zeros(T),
         turning_number=tau,
         expected_turning_number=np.broadcast_to(
             np.asarray(expected_turning_number, dtype=np.int64), tau.shape).copy(),
     )
+
+
+def _edge_planes(frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Edge j = p_{j+1} - p_j (the last back to p_0) as contiguous x and y arrays (T, n)."""
+    T, n, _ = frames.shape
+    planes = []
+    for axis in (0, 1):
+        c = frames[:, :, axis]
+        e = np.empty((T, n))
+        np.subtract(c[:, 1:], c[:, :-1], out=e[:, :-1])
+        np.subtract(c[:, 0], c[:, -1], out=e[:, -1])
+        planes.append(e)
+    return planes[0], planes[1]
+
+
+def _turns(ex: np.ndarray, ey: np.ndarray) -> np.ndarray:
+    """theta_j, the turn at vertex j from edge j-1 to edge j: atan2(cross, dot), in [-pi, pi]."""
+    cross = np.empty_like(ex)
+    dot = np.empty_like(ex)
+    # Vertices 1 .. n-1: edges j-1 and j side by side; vertex 0: edges n-1 and 0.
+    a_x, a_y, b_x, b_y = ex[:, :-1], ey[:, :-1], ex[:, 1:], ey[:, 1:]
+    np.subtract(a_x * b_y, a_y * b_x, out=cross[:, 1:])
+    np.add(a_x * b_x, a_y * b_y, out=dot[:, 1:])
+    cross[:, 0] = ex[:, -1] * ey[:, 0] - ey[:, -1] * ex[:, 0]
+    dot[:, 0] = ex[:, -1] * ex[:, 0] + ey[:, -1] * ey[:, 0]
+    return np.arctan2(cross, dot, out=cross)
 
 
 def concat_certificates(certs: list[Certificate]) -> Certificate:

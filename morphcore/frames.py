@@ -28,7 +28,7 @@ from .closing import ClosedChunk, interpolated_chunks, unconverged_message
 from .errors import InputError, SolverError
 from .ideal import MorphSetup, expected_turning_numbers
 from .placement import place, rebuild
-from .polygon import edge_lengths
+
 from .tolerances import KKT_TOL, STREAM_VALUES
 
 __all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "SOLVERS"]
@@ -133,7 +133,7 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
         centre = (1 - t)[:, None] * setup.centre0 + t[:, None] * setup.centre1
         place(F, diam, centre, inplace=True)
         frames[idx] = F
-        cert = certify(F, expected[idx], closure=gap * edge_lengths(F).sum(axis=-1))
+        cert = certify(F, expected[idx], closure_ratio=gap)  # unit perimeter: the gap is relative
         closure[idx] = cert.closure
         min_edge[idx] = cert.min_edge
         max_turn[idx] = cert.max_turn

@@ -63,10 +63,29 @@ def centre_of_mass(P: np.ndarray) -> np.ndarray:
     This is the centroid of the polygon's boundary as a uniform wire, so it does
     not change when an edge is split. Works on ``(..., n, 2)``.
     """
-    E = np.roll(P, -1, axis=-2) - P
-    L = np.hypot(E[..., 0], E[..., 1])
-    w = 0.5 * (L + np.roll(L, 1, axis=-1))
-    return np.einsum("...n,...nk->...k", w, P) / w.sum(axis=-1)[..., None]
+    P = np.asarray(P, dtype=np.float64)
+    lead, n = P.shape[:-2], P.shape[-2]
+    F = P.reshape(-1, n, 2)
+    x, y = F[:, :, 0], F[:, :, 1]
+    # Edge lengths in contiguous x / y planes (sqrt of squares: coordinates are
+    # within COORDINATE_LIMIT, so they neither overflow nor underflow).
+    ex = np.empty((F.shape[0], n))
+    ey = np.empty((F.shape[0], n))
+    np.subtract(x[:, 1:], x[:, :-1], out=ex[:, :-1])
+    np.subtract(x[:, 0], x[:, -1], out=ex[:, -1])
+    np.subtract(y[:, 1:], y[:, :-1], out=ey[:, :-1])
+    np.subtract(y[:, 0], y[:, -1], out=ey[:, -1])
+    ex *= ex
+    ey *= ey
+    ex += ey
+    L = np.sqrt(ex, out=ex)
+    # Vertex j weighs (L_{j-1} + L_j) / 2; the common 1/2 cancels in the ratio.
+    w = np.empty_like(L)
+    np.add(L[:, 1:], L[:, :-1], out=w[:, 1:])
+    np.add(L[:, 0], L[:, -1], out=w[:, 0])
+    total = w.sum(axis=-1)
+    c = np.stack([np.einsum("tn,tn->t", w, x), np.einsum("tn,tn->t", w, y)], axis=-1) / total[:, None]
+    return c.reshape(*lead, 2)
 
 
 def diameter(P: np.ndarray) -> float | np.ndarray:
@@ -235,8 +254,9 @@ def _chain(X, Y, ends, f_id, T, sign):
         N = alive.size
         pos = np.arange(N)
         if len(offsets) > 1:
-            lo = np.searchsorted(fa, fa, side="left")  # first alive position of the frame
-            hi = np.searchsorted(fa, fa, side="right") - 1  # last
+            bounds = np.searchsorted(fa, np.arange(T + 1))  # where each frame's run starts
+            lo = bounds[fa]  # first alive position of the frame
+            hi = bounds[fa + 1] - 1  # last
         else:  # neighbours: ends never drop, so they never come from another frame
             lo, hi = 0, N - 1
         drop = np.zeros(N, dtype=bool)

@@ -107,8 +107,11 @@ def test_chunked_frames_equal_whole_array_pipeline(n, winding, seed):
     ref_cert = certify(ref, setup.tau, closure=np.hypot(gap[:, 0], gap[:, 1]) * edge_lengths(ref).sum(-1))
     np.testing.assert_array_equal(frames, ref)
     np.testing.assert_array_equal(iters, res.iterations)
-    for field in ("closure", "min_edge", "max_turn", "turning_number"):
+    for field in ("min_edge", "max_turn", "turning_number"):
         np.testing.assert_array_equal(getattr(cert, field), getattr(ref_cert, field))
+    # The pipeline passes the unit frame's gap as the closure ratio (no second pass over the
+    # edges for the perimeter); the reference multiplies by the perimeter and divides again.
+    np.testing.assert_allclose(cert.closure, ref_cert.closure, rtol=1e-13, atol=0)
     assert cert.all_regular
 
 

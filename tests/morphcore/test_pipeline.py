@@ -55,6 +55,11 @@ def _docstring_limacons(n=24):
 
 def _assert_same_certificates(a, b):
     for name in CERT_FIELDS:
+        if name == "closure":
+            # The pipeline passes the unit frame's gap as the closure ratio (issue 16: no
+            # second pass over the edges); gap * perimeter / perimeter agrees to rounding.
+            np.testing.assert_allclose(a.closure, b.closure, rtol=1e-13, atol=0, err_msg=name)
+            continue
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 
