@@ -9,6 +9,10 @@ this package; everything it hands out is numpy arrays.
 
 import importlib
 
+from . import lazy_integrate
+
+lazy_integrate.install()  # svgpathtools without scipy.integrate's half second (see the module)
+
 #: Public name -> submodule. Loaded on first use (PEP 562), so that importing
 #: one light submodule (``io_svg.xmlsafe``, ``io_svg.atomic``) does not pull in
 #: svgpathtools, scipy and svgwrite: the CLI can refuse a bad file before it

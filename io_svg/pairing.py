@@ -27,7 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 from svgpathtools import Path
 
 from morphcore.errors import InputError
@@ -181,7 +180,14 @@ def _assign(fa, fb) -> list[tuple[int, int]]:
         return []
     if na * nb <= DENSE_PAIRS:
         ia, ib = np.meshgrid(np.arange(na), np.arange(nb), indexing="ij")
-        rows, cols = linear_sum_assignment(_cost(fa, fb, ia, ib))
+        cost = _cost(fa, fb, ia, ib)
+        if na == 1 or nb == 1:  # one part on a side (most icons): the cheapest partner
+            k = int(np.argmin(cost))
+            return [(k // nb, k % nb)]
+        # scipy.optimize costs ~0.5 s to import: only when there is a real assignment to solve.
+        from scipy.optimize import linear_sum_assignment
+
+        rows, cols = linear_sum_assignment(cost)
         return sorted(zip(rows.tolist(), cols.tolist()))
     return _assign_sparse(fa, fb, na, nb)
 
