@@ -29,6 +29,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import InputError
+from .tolerances import DIAMETER_FILTER_MARGIN
+
 __all__ = ["rebuild", "diameter", "centre_of_mass", "place"]
 
 #: Rounds of the vectorised monotone chain before the frames left go to qhull.
@@ -102,7 +105,7 @@ def diameter(P: np.ndarray) -> float | np.ndarray:
     """
     P = np.asarray(P, dtype=np.float64)
     if P.ndim not in (2, 3) or P.shape[-1] != 2:
-        raise ValueError(f"diameter needs points of shape (n, 2) or (T, n, 2), not {P.shape}")
+        raise InputError(f"diameter needs points of shape (n, 2) or (T, n, 2), not {P.shape}")
     if P.ndim == 2:
         return float(_diameters(P[None])[0])
     return _diameters(P)
@@ -161,7 +164,7 @@ def _diameters(P: np.ndarray) -> np.ndarray:
     W = V[:, :, None, :] - V[:, None, :, :]
     D_lo = np.sqrt((W * W).sum(axis=-1).max(axis=(1, 2)))
     # A relative margin keeps the test safe from rounding.
-    thr = np.maximum(D_lo - R - 1e-9 * D_lo, 0.0)
+    thr = np.maximum(D_lo - R - DIAMETER_FILTER_MARGIN * D_lo, 0.0)
     keep = r2 >= (thr * thr)[:, None]
     del r2
     # 1b. Akl-Toussaint: drop vertices strictly inside the octagon of extreme
