@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from .outline import Outline
 from .styles import Paint
@@ -175,6 +174,8 @@ def pair_layers(layers0: list[Layer], layers1: list[Layer]) -> list[tuple[int | 
         f0, f1 = _features(layers0), _features(layers1)
         cost = np.array([[float(np.sum((f0[i] - f1[j]) ** 2)) + 0.01 * abs(i / len(layers0) - j / len(layers1))
                           for j in free1] for i in free0])
+        from scipy.optimize import linear_sum_assignment  # ~0.5 s to import: only when needed
+
         rows, cols = linear_sum_assignment(cost)
         matched = [(free0[r], free1[c]) for r, c in zip(rows, cols)]
         pairs.extend(matched)
