@@ -14,7 +14,10 @@ Prints, measured side by side in one run on this machine:
 6. the CLI's wall time on two sample icons next to the bare import time of
    its dependencies;
 7. the crossing-free mode's cost per frame next to the plain morph's, at
-   n = 512 and 2000 (bench/crossings.py).
+   n = 512 and 2000 (bench/crossings.py);
+8. the costliest imports of one morph (python -X importtime, bench/batchbench.py);
+9. a batch of 1,000 icon pairs: 1,000 morph processes under make -j2 against
+   one regmorph batch -j2, and whether every output is byte-identical.
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -107,6 +110,19 @@ def closing_table(sizes, T, repeats, ecos_counts, cache):
     return tab
 
 
+#: What the ECOS column solves (morphcore.reference), stated with every run.
+ECOS_FORMULATION = """\
+ECOS formulation (morphcore/reference.py, the fastest cvxpy + ECOS one we know): the SOCP (5.2)
+in the ratio x = L / L-bar, as deviations y = x - 1 and zeta = eta - 1 (both near 0), every
+coefficient of order one (w = n L-bar), built anew for each frame:
+    minimise   1/2 sum_j w_j (y_j^2 + y_j + zeta_j)
+    subject to (1 + y_j)(1 + zeta_j) >= 1   (rotated cone, as an SOC)
+               sum_j w_j (1 + y_j) e^{i phi_j} = 0,  sum_j w_j y_j = 0
+ECOS tolerances 1e-10 (abs, rel, feas), at most 200 iterations; times are cvxpy's whole
+solve() per frame (canonicalisation + ECOS), after a warm-up solve.
+"""
+
+
 def ecos_newton_warmup(setup):
     """One small ECOS solve so that cvxpy's first-call costs are not counted."""
     from morphcore.reference import ecos_close
@@ -129,7 +145,8 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
     from morphcore.polygon import edge_angles, external_angles
 
     tab = Table(["n", "read", "sample", "align", "close/frame", "place/frame", "frame total",
-                 "write/frame", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
+                 "write/frame", "(place+write)/close", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
+    tab.verdicts = []
     times = np.linspace(0.0, 1.0, T)
     for n in sizes:
         reps = repeats if n < 50_000 else max(1, repeats // 2)
@@ -161,8 +178,15 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
             ecos_newton_warmup(setup)
             _, ecos = ecos_frames(setup, [0.5])
         tab.row(setup.n, fmt_time(t_read), fmt_time(t_sample), fmt_time(t_align), fmt_time(t_close),
-                fmt_time(t_place), fmt_time(t_frames), fmt_time(t_write), fmt_time(ecos),
+                fmt_time(t_place), fmt_time(t_frames), fmt_time(t_write),
+                f"{(t_place + t_write) / t_close:.2f}", fmt_time(ecos),
                 _ratio(ecos, t_close), _ratio(ecos, t_frames))
+        if n == 2000:  # issue 16: place + certificate + write per frame <= close per frame at n = 2012
+            tab.verdicts.append(
+                f"n = {setup.n}: place + certificate + write {fmt_time(t_place + t_write)} per frame vs "
+                f"close {fmt_time(t_close)}: {'met' if t_place + t_write <= t_close else 'not met'} "
+                f"(target: at most the closing); closing vs ECOS {_ratio(ecos, t_close)} "
+                f"(target >= 1000x: {'met' if np.isfinite(ecos) and ecos >= 1000 * t_close else 'not met'})")
     return tab
 
 
@@ -272,7 +296,8 @@ def cli_table(runs, frames=60):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
-    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings")
+    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,"
+                                          "imports,batch")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -287,11 +312,16 @@ def main(argv=None):
         print("1. Closing per frame, T = 100 frames: Newton (batched, warm-started) vs cvxpy + ECOS "
               "(problem built per frame)")
         print(closing_table(sizes, 100, repeats, {500: 3, 2000: 3, 10000: 2}, ecos_cache))
+        print(ECOS_FORMULATION)
     if want("stages"):
         sizes = [500, 2000, 10000] if quick else [500, 2000, 10000, 100000]
         print("2. Stages, T = 100 frames (read/sample/align per morph; the rest per frame). "
               "place = rebuild + diameter + centre + certificate")
-        print(stage_table(sizes, 100, repeats, ecos_cache, quick))
+        stages = stage_table(sizes, 100, repeats, ecos_cache, quick)
+        print(stages)
+        for line in stages.verdicts:
+            print(line)
+        print()
     if want("warm"):
         print("3. Warm starts: Newton iterations for the whole morph, from the ideal curve (cold) "
               "and extrapolated from the previous chunks (warm)")
@@ -312,6 +342,25 @@ def main(argv=None):
 
         print("7. Crossing-free mode (--crossings avoid) per frame next to the plain morph (allow), T = 60")
         print(crossings_table(repeats=2 if quick else 3))
+    if want("imports"):
+        from batchbench import import_table
+
+        print("8. Start-up: python -X importtime of one regmorph morph on two icons, costliest modules")
+        tab = import_table()
+        print(tab)
+        print(tab.note, end="\n\n")
+    if want("batch"):
+        from batchbench import batch_table
+
+        count = 100 if quick else 1000
+        from batchbench import JOB_OPTIONS
+
+        print(f"9. Batch: {count} pairs of one-contour icons (tests/data corpus and icons, seed 16; "
+              f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs one "
+              "regmorph batch -j2 (wall times; shared machine: quote the ratio)")
+        tab = batch_table(count, workers=2)
+        print(tab)
+        print(tab.note, end="\n\n")
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

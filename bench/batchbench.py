@@ -1,0 +1,143 @@
+"""Issue 16's bench sections: one batch against one process per pair, and start-up.
+
+- :func:`batch_table`: N pairs of one-contour icons (tests/data/corpus and
+  tests/data/icons, drawn with a fixed seed) morphed as N ``regmorph morph`` processes under
+  ``make -j2`` and as one ``regmorph batch -j2``; wall times, their ratio, and
+  a byte-for-byte comparison of every output (a pair that fails fails in both).
+- :func:`import_table`: ``python -X importtime`` of one ``regmorph morph`` on
+  two icons: the modules that cost most, by their own time and with what
+  they import.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import shlex
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from helpers import Table, fmt_time
+
+ROOT = Path(__file__).resolve().parent.parent
+PY = sys.executable
+REGMORPH = str(Path(PY).parent / "regmorph")
+#: The seed of the pair draw (the same pairs on every run).
+SEED = 16
+#: Options of every job, in both runs: the paper's morph (SPEC 2). The default
+#: crossing-free search (--crossings avoid) costs 0.1-3 s on some pairs, work
+#: that no batch can share; this table measures what a batch saves, start-up.
+JOB_OPTIONS = ["-q", "--crossings", "allow"]
+
+__all__ = ["icon_pairs", "batch_table", "import_table", "cli_env"]
+
+
+def cli_env() -> dict:
+    """The environment of a normal install: bytecode cached (outside the work tree)."""
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(Path(tempfile.gettempdir()) / "regmorph-bench-pycache")
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
+    return env
+
+
+def icon_pairs(count: int, seed: int = SEED) -> list[tuple[Path, Path]]:
+    """``count`` (source, target) pairs of distinct real one-contour icons, drawn with ``seed``.
+
+    One closed contour per icon: compound icons spend their time in the part
+    matching and nesting checks (seconds per pair on this machine), which is
+    not what this table measures (start-up against work).
+    """
+    from io_svg.read import read_shape
+
+    files = sorted((ROOT / "tests" / "data" / "corpus").rglob("*.svg"))
+    files += sorted((ROOT / "tests" / "data" / "icons").rglob("*.svg"))
+    simple = []
+    for f in files:
+        try:
+            if len(read_shape(str(f)).subpaths) == 1:
+                simple.append(f)
+        except Exception:  # unreadable or open: not a candidate
+            continue
+    rng = random.Random(seed)
+    return [tuple(rng.sample(simple, 2)) for _ in range(count)]
+
+
+MAKEFILE_RULE = "{out}:\n\t@$(R) morph {a} {b} -o $@ {opts} 2>/dev/null\n"
+
+
+def batch_table(count: int, workers: int = 2) -> Table:
+    """make -j{workers} of ``count`` morph processes against one batch, and byte identity."""
+    pairs = icon_pairs(count)
+    env = cli_env()
+    tab = Table(["run", "pairs", "wall", "per pair", "written", "ratio"])
+    with tempfile.TemporaryDirectory(prefix="regmorph-batch-bench-") as tmp:
+        tmp = Path(tmp)
+        (tmp / "make").mkdir()
+        (tmp / "batch").mkdir()
+        names = [f"{k:04d}.svg" for k in range(count)]
+        opts = " ".join(JOB_OPTIONS)
+        rules = [MAKEFILE_RULE.format(out=name, a=shlex.quote(str(a)), b=shlex.quote(str(b)), opts=opts)
+                 for name, (a, b) in zip(names, pairs)]
+        (tmp / "make" / "Makefile").write_text("all: " + " ".join(names) + "\n\n" + "\n".join(rules))
+        jobs = [" ".join(shlex.quote(str(x)) for x in (a, b, tmp / "batch" / name)) + " " + opts
+                for name, (a, b) in zip(names, pairs)]
+        (tmp / "jobs.txt").write_text("\n".join(jobs) + "\n")
+        # Warm the bytecode cache and the file cache once, outside the timings.
+        subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
+                        str(tmp / "warm.svg"), *JOB_OPTIONS], env=env, capture_output=True, check=False)
+        t0 = time.perf_counter()
+        subprocess.run(["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], cwd=tmp / "make", env=env,
+                       capture_output=True, check=False)
+        t_make = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        res = subprocess.run([REGMORPH, "batch", str(tmp / "jobs.txt"), "-j", str(workers)], env=env,
+                             capture_output=True, text=True, check=False)
+        t_batch = time.perf_counter() - t0
+        made = {p.name for p in (tmp / "make").glob("*.svg")}
+        batched = {p.name for p in (tmp / "batch").glob("*.svg")}
+        same = sum((tmp / "make" / n).read_bytes() == (tmp / "batch" / n).read_bytes()
+                   for n in made & batched)
+        tab.row(f"{count} x regmorph morph, make -j{workers}", count, fmt_time(t_make),
+                fmt_time(t_make / count), len(made), "1")
+        tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
+                len(batched), f"{t_make / t_batch:.1f}x faster")
+        summary = res.stderr.strip().splitlines()[-1:] if res.stderr else []
+    verdict = "met" if t_make / t_batch >= 20 else "not met"
+    note = (f"byte-identical outputs: {same} of {len(made | batched)} written "
+            f"({len(made ^ batched)} written by one run only; {count - len(made | batched)} pairs fail "
+            f"in both, e.g. open paths or different turning numbers); batch says: "
+            f"{summary[0] if summary else '-'}; target ratio >= 20x: {verdict}")
+    tab.note = note
+    return tab
+
+
+def import_table(top: int = 12) -> Table:
+    """The costliest imports of one ``regmorph morph`` (python -X importtime)."""
+    samples = ROOT / "samples"
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [PY, "-X", "importtime", "-c", "from cli.main import main; main()", "morph",
+               str(samples / "bootstrap-star-fill.svg"), str(samples / "bootstrap-pentagon-fill.svg"),
+               "-o", str(Path(tmp) / "o.svg"), "-q"]
+        env = cli_env()
+        subprocess.run(cmd, env=env, capture_output=True, check=False)  # warm the caches
+        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=False, cwd=ROOT)
+    rows = []
+    for line in out.stderr.splitlines():
+        if not line.startswith("import time:") or "self [us]" in line:
+            continue
+        _, self_us, cum_us, name = (part for part in [""] + line[len("import time:"):].split("|"))
+        depth = (len(name) - len(name.lstrip())) // 2
+        rows.append((int(self_us), int(cum_us), name.strip(), depth))
+    total = sum(r[0] for r in rows)
+    tab = Table(["module", "self", "with its imports", "imported by"])
+    for self_us, cum_us, name, depth in sorted(rows, reverse=True)[:top]:
+        tab.row(name, fmt_time(self_us * 1e-6), fmt_time(cum_us * 1e-6), "top level" if depth == 0 else f"depth {depth}")
+    heavy = [m for m in ("scipy.optimize", "scipy.integrate", "cvxpy", "PIL", "cairosvg")
+             if any(r[2] == m for r in rows)]
+    tab.note = (f"{len(rows)} modules, {fmt_time(total * 1e-6)} of import time in all; "
+                f"imported but unused by a plain morph: {', '.join(heavy) if heavy else 'none of scipy.optimize, scipy.integrate, cvxpy, PIL, cairosvg'}")
+    return tab
