@@ -9,20 +9,8 @@ from hypothesis import given, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from io_svg.numbers import fixed_rows
+from io_svg.write import _polygon_d as reference_polygon  # the plain path: one number at a time
 from io_svg.write import path_d, path_ds
-
-
-def reference_polygon(P: np.ndarray, decimals: int) -> str:
-    """One number at a time: the writer's text before it was vectorised."""
-    dec = decimals
-    while dec < decimals + 9:
-        R = np.round(P, dec)
-        if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
-            break
-        dec += 1
-    f = [f"%.{dec}f" % v for v in (np.round(P.reshape(-1), dec) + 0.0).tolist()]
-    pts = [f"{f[2 * j]} {f[2 * j + 1]}" for j in range(len(P))]
-    return "M" + pts[0] + "L" + " ".join(pts[1:]) + "Z"
 
 
 def reference(subpaths, decimals):
