@@ -153,6 +153,8 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     # warnings, even with -q; with --crossings avoid, why the frames that still cross do
     for line in parts_warnings(parts, times, inputs.target_name, reasons=crossing_reasons(inputs, results)):
         click.echo(f"Warning: {line}", err=True)
+    for line in thin_warnings(inputs, results):
+        click.echo(f"Warning: {inputs.target_name}: {line}", err=True)
     shapes = build_shapes(inputs, results, times)
     from io_svg.atomic import AtomicGroup, atomic_write
 
@@ -301,6 +303,19 @@ def crossing_reasons(inputs, results) -> list[str]:
             continue
         where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
         out.append(f"{where}{rep.reason}")
+    return out
+
+
+def thin_warnings(inputs, results) -> list[str]:
+    """Pairs that do not cross but whose thin part still closes up (crossing-free mode)."""
+    from morphcore.crossing_free import WAIST_RATIO
+
+    out = []
+    for pair, m in zip(inputs.pairs, results):
+        rep = m.crossings
+        if rep is not None and not rep.frames and rep.width < WAIST_RATIO:
+            where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
+            out.append(f"{where}{rep.reason}")
     return out
 
 

@@ -4,7 +4,9 @@ The paper guarantees regular frames (no cusp, one turning number), not simple
 ones. This mode keeps every guarantee (each frame it returns is the frame of a
 certified regular homotopy: Algorithm 1, or the network morph of section 8.1)
 and, when the plain morph has frames with *new* self-crossings (more meeting
-edge pairs than either end has), searches, cheapest first:
+edge pairs than either end has) or squeezes a thin part shut (narrowest width
+below :data:`WAIST_RATIO` of the ends' on one of :data:`WIDTH_FRAMES` frames,
+:mod:`morphcore.width`), searches, cheapest first:
 
 1. the **correspondence**: the target's start shifts whose angle work (5.6)
    is within :data:`SHIFT_COST_FACTOR` of the best one (local minima of the
@@ -31,8 +33,9 @@ import numpy as np
 
 from .errors import RegmorphError
 from .intersections import self_intersections
+from .width import narrowest_width
 
-__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "CrossingReport", "new_crossings",
+__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "WAIST_RATIO", "WIDTH_FRAMES", "CrossingReport", "new_crossings",
            "candidate_shifts", "avoid_crossings", "morph_as_planned"]
 
 #: ``avoid`` searches for a crossing-free morph; ``allow`` is the paper's plain morph.
@@ -41,6 +44,15 @@ CROSSING_MODES = ("avoid", "allow")
 SHIFT_COST_FACTOR = 1.25
 #: Most start shifts tried (besides the best one).
 MAX_SHIFTS = 6
+#: A morph whose narrowest width (morphcore.width) falls below this fraction of
+#: the ends' on any of WIDTH_FRAMES frames counts as collapsing a thin part and is
+#: searched like a crossing one (the Font Awesome arrows' waist: 0.036).
+WAIST_RATIO = 0.25
+#: Interior frames, evenly spread, whose width is checked (a collapse is slow: it
+#: spans many frames).
+WIDTH_FRAMES = 7
+#: Points per frame the width check measures to (morphcore.width's ``targets``).
+WIDTH_TARGETS = 256
 #: Candidates are judged on at most about this many frames (plus as many of the
 #: plain morph's crossing ones); the one chosen is then computed at every time.
 PROBE_FRAMES = 64
@@ -69,7 +81,10 @@ class CrossingReport:
     tried : tuple of (str, int)
         Each candidate tried and its number of crossing frames.
     reason : str or None
-        Why frames still cross, when some do.
+        Why frames still cross, or a part still narrows below WAIST_RATIO, when so.
+    width, plain_width : float
+        Smallest narrowest-width ratio on the WIDTH_FRAMES checked frames, of the
+        morph taken and of the plain morph.
     """
 
     method: str
@@ -80,6 +95,8 @@ class CrossingReport:
     plain_frames: int
     tried: tuple = ()
     reason: str | None = None
+    width: float = 1.0
+    plain_width: float = 1.0
 
     def to_dict(self) -> dict:
         return {"method": self.method, "shift": int(self.shift),
@@ -87,7 +104,8 @@ class CrossingReport:
                 "end_crossings": int(self.end_crossings), "frames_with_new_crossings": list(self.frames),
                 "plain_frames_with_new_crossings": int(self.plain_frames),
                 "tried": [{"candidate": c, "frames_with_new_crossings": int(k)} for c, k in self.tried],
-                "reason": self.reason}
+                "reason": self.reason, "checked_width_ratio": float(self.width),
+                "plain_checked_width_ratio": float(self.plain_width)}
 
 
 def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
@@ -178,20 +196,28 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     P0, P1 = plain.setup.P0, plain.setup.P1  # repeated points removed
     ends = int(max(self_intersections(P0)[0], self_intersections(P1)[0]))
     bad = new_crossings(plain.frames, ends)
-    if not bad.any():
-        rep = CrossingReport("plain", 0, (), ends, (), 0)
+    waist = _width_frames(times)
+    end_widths = narrowest_width(np.stack([P0, P1]), targets=WIDTH_TARGETS)
+    width0 = _min_width(plain.frames[waist], times[waist], end_widths)
+    if not bad.any() and width0 >= WAIST_RATIO:
+        rep = CrossingReport("plain", 0, (), ends, (), 0, width=width0, plain_width=width0)
         return replace(plain, crossings=rep), rep
-    # Candidates are judged on at most PROBE_FRAMES of the frames (evenly spread, and
-    # the plain morph's crossing ones); the one taken is then computed at every time.
-    probe = _probe(bad)
-    best = (int(bad[probe].sum()), "plain", 0, (), plain, bad)
+    # Candidates are judged on at most PROBE_FRAMES of the frames (evenly spread, the
+    # plain morph's crossing ones, the width frames); the one taken is then computed
+    # at every time. Better = fewer crossing frames, then wider (up to WAIST_RATIO).
+    probe = np.union1d(_probe(bad), waist)
+    at_waist = np.searchsorted(probe, waist)
+
+    def key(crossing, width):
+        return (int(crossing), -min(width, WAIST_RATIO))
+
+    best = (key(bad[probe].sum(), width0), "plain", 0, (), plain, bad, width0)
     tried = [("plain", int(bad.sum()))]
 
     def consider(label, shift, diagonals):
         nonlocal best
-        Q1 = np.roll(P1, -shift, axis=0)
         try:
-            m = _run(P0, Q1, times[probe], diagonals, solver)
+            m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver)
         except RegmorphError:
             tried.append((label, -1))
             return False
@@ -199,10 +225,11 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
             tried.append((label, -1))
             return False
         b = new_crossings(m.frames, ends)
+        w = _min_width(m.frames[at_waist], times[waist], end_widths)
         tried.append((label, int(b.sum())))
-        if b.sum() < best[0]:
-            best = (int(b.sum()), label, shift, tuple(diagonals), m, b)
-        return not b.any()
+        if key(b.sum(), w) < best[0]:
+            best = (key(b.sum(), w), label, shift, tuple(diagonals), m, b, w)
+        return best[0] == key(0, WAIST_RATIO)
 
     shifts = candidate_shifts(P0, P1)
     done = any(consider(f"shift {d}", d, ()) for d in shifts)
@@ -213,31 +240,53 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
         diags = auto_diagonals(P0, np.roll(P1, -d, axis=0), **tier)
         label = f"{len(diags)} {'relaxed ' if tier else ''}diagonals"
         done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
-    count, label, shift, diags, m, b = best
+    _, label, shift, diags, m, b, width = best
     if label != "plain" and len(probe) < len(times):
         m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver)
         b = new_crossings(m.frames, ends)
-        if not m.certificates.all_regular or b.sum() >= bad.sum():  # not better at every time
-            label, shift, diags, m, b = "plain", 0, (), plain, bad
-        count = int(b.sum())
-        tried.append((f"{label} at all {len(times)} times", count))
+        if not m.certificates.all_regular or b.sum() > bad.sum():  # worse at the other times
+            label, shift, diags, m, b, width = "plain", 0, (), plain, bad, width0
+        tried.append((f"{label} at all {len(times)} times", int(b.sum())))
     method = "plain" if label == "plain" else ("shift+diagonals" if shift and diags else
                                                 "diagonals" if diags else "shift")
-    reason = None
-    if count:
-        reason = (f"none of {len(tried)} candidates (start shifts within {SHIFT_COST_FACTOR:g} x the best "
-                  f"angle work, automatic diagonals) morphs without crossing")
+    reasons = []
+    if b.any():
+        reasons.append(f"none of {len(tried)} candidates (start shifts within {SHIFT_COST_FACTOR:g} x the "
+                       f"best angle work, automatic diagonals) morphs without crossing")
         if ends:
-            reason += f"; the ends themselves cross ({ends} meeting edge pairs)"
+            reasons.append(f"the ends themselves cross ({ends} meeting edge pairs)")
+    if width < WAIST_RATIO:
+        reasons.append(f"a part narrows to {width:.2f} of its width at the ends (no candidate keeps it "
+                       f"above {WAIST_RATIO:g})")
     notes = list(m.notes)
+    why = "self-crossings" if bad.any() else "a thin part closing up"
     if shift:
-        notes.append(f"to avoid self-crossings the target's start point moved by {shift} of {len(P0)} points")
+        notes.append(f"to avoid {why} the target's start point moved by {shift} of {len(P0)} points")
     if diags:
-        notes.append(f"to avoid self-crossings the shape morphs as a network with {len(diags)} automatic "
+        notes.append(f"to avoid {why} the shape morphs as a network with {len(diags)} automatic "
                      f"diagonal(s) (section 8.1)")
     rep = CrossingReport(method, shift, diags, ends, tuple(int(f) for f in np.flatnonzero(b)),
-                         int(bad.sum()), tuple(tried), reason)
+                         int(bad.sum()), tuple(tried), "; ".join(reasons) or None, width=width,
+                         plain_width=width0)
     return replace(m, notes=notes, crossings=rep), rep
+
+
+def _width_frames(times: np.ndarray) -> np.ndarray:
+    """Indices of the WIDTH_FRAMES interior frames whose narrowest width is checked."""
+    T = len(times)
+    if T <= 2:
+        return np.arange(T)
+    return np.unique(np.linspace(0, T - 1, WIDTH_FRAMES + 2).round().astype(np.int64)[1:-1])
+
+
+def _min_width(frames: np.ndarray, times: np.ndarray, end_widths: np.ndarray) -> float:
+    """Smallest narrowest width of ``frames`` over the width interpolated between the ends."""
+    if len(frames) == 0:
+        return 1.0
+    ref = (1 - times) * end_widths[0] + times * end_widths[1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = np.where(ref > 0, narrowest_width(frames, targets=WIDTH_TARGETS) / ref, 1.0)
+    return float(np.nan_to_num(r, nan=0.0).min())
 
 
 def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton"):

@@ -6,9 +6,10 @@ them is at least :data:`NECK_ARC` of the perimeter. Across a thin part (an
 arrow's shaft, a glyph's stem) it is that part's width; when a morph squeezes
 a part shut it goes to zero even though no edge gets short (Figure 11).
 
-Measured from every vertex to :data:`WIDTH_POINTS` points spread over the
-curve (the width is exact to within one spacing of those points), so a
-frame costs O(n * WIDTH_POINTS).
+Measured from :data:`WIDTH_POINTS` points spread over the curve to every
+vertex (the width is exact to within one spacing of those points), so a frame
+costs O(n * WIDTH_POINTS); ``targets`` measures to fewer vertices, for a
+cheaper check.
 
 :func:`width_ratio` divides each frame's width by the width interpolated
 between the ends, ``(1 - t) w(P0) + t w(P1)``: 1 means the frame is as wide
@@ -26,12 +27,19 @@ __all__ = ["NECK_ARC", "WIDTH_POINTS", "narrowest_width", "width_ratio"]
 NECK_ARC = 0.1
 #: Points per frame the distances are measured to.
 WIDTH_POINTS = 128
-#: Rows of the (points x n) distance block per step, to bound memory.
-_BLOCK = 1 << 20
+#: Entries of the (frames x points x targets) distance block per step, to bound memory.
+_BLOCK = 1 << 21
 
 
-def narrowest_width(frames: np.ndarray) -> np.ndarray:
+def _spread(n: int, k: int) -> np.ndarray:
+    return np.unique(np.linspace(0, n, min(k, n), endpoint=False).astype(np.int64))
+
+
+def narrowest_width(frames: np.ndarray, *, targets: int | None = None) -> np.ndarray:
     """(T,) narrowest width of each frame ``(T, n, 2)`` (or one polygon), in its units.
+
+    ``targets`` limits the points measured to (default: every vertex); with
+    fewer, the width is exact to within their spacing (a cheap check).
 
     Examples
     --------
@@ -46,19 +54,21 @@ def narrowest_width(frames: np.ndarray) -> np.ndarray:
         frames = frames[None]
     T, n = frames.shape[:2]
     out = np.full(T, np.inf)
-    probe = np.unique(np.linspace(0, n, min(WIDTH_POINTS, n), endpoint=False).astype(np.int64))
-    for f, P in enumerate(frames):
-        e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
-        s = np.concatenate([[0.0], np.cumsum(e)[:-1]])
-        per = float(e.sum())
-        rows = max(1, _BLOCK // n)
-        for lo in range(0, len(probe), rows):
-            q = probe[lo:lo + rows]
-            arc = np.abs(s[q][:, None] - s[None, :])
-            far = np.minimum(arc, per - arc) >= NECK_ARC * per
-            d = np.hypot(P[q][:, None, 0] - P[None, :, 0], P[q][:, None, 1] - P[None, :, 1])
-            if far.any():
-                out[f] = min(out[f], float(d[far].min()))
+    probe = _spread(n, WIDTH_POINTS)
+    tgt = np.arange(n) if targets is None or targets >= n else _spread(n, targets)
+    e = np.hypot(*(np.roll(frames, -1, axis=1) - frames).transpose(2, 0, 1))
+    s = np.cumsum(e, axis=1) - e  # arc length at each vertex
+    per = e.sum(axis=1)
+    rows = max(1, _BLOCK // (len(probe) * len(tgt)))
+    for lo in range(0, T, rows):
+        f = slice(lo, lo + rows)
+        arc = np.abs(s[f][:, probe, None] - s[f][:, None, tgt])
+        p = per[f][:, None, None]
+        far = np.minimum(arc, p - arc) >= NECK_ARC * p
+        Pp, Pt = frames[f][:, probe], frames[f][:, tgt]
+        d2 = (Pp[:, :, None, 0] - Pt[:, None, :, 0]) ** 2 + (Pp[:, :, None, 1] - Pt[:, None, :, 1]) ** 2
+        d2 = np.where(far, d2, np.inf).reshape(d2.shape[0], -1).min(axis=1)
+        out[f] = np.sqrt(d2)
     return out
 
 

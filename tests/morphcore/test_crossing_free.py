@@ -19,6 +19,8 @@ TIMES = np.linspace(0, 1, 60)
 #: The undo -> redo shaft is never narrower than this fraction of its width at the ends
 #: (measured 0.94 with the mode; 0.008 without: the shaft closes at t = 1/2).
 UNDO_SHAFT_FRACTION = 0.8
+#: The Font Awesome arrows' shaft likewise (measured 1.0 with the mode, by a start shift; 0.036 without).
+ARROW_SHAFT_FRACTION = 0.8
 
 NAMED = {
     "undo-redo": (ICONS / "adwaita/actions-edit-undo-symbolic.svg", ICONS / "adwaita/actions-edit-redo-symbolic.svg"),
@@ -49,6 +51,18 @@ def test_named_cases_have_no_crossing_frame(name):
     assert np.allclose(np.sort(m.frames[-1], axis=0), np.sort(P1, axis=0), atol=1e-9)
     if name in ("undo-redo", "two-three"):  # the plain morph crosses itself: the mode did something
         assert rep.plain_frames > 0 and rep.method != "plain"
+    else:
+        assert rep.plain_frames == 0
+
+
+def test_arrow_shaft_keeps_its_width():
+    """No crossing, but a waist: the mode searches on the width too."""
+    P0, P1 = _pair(*NAMED["arrows"])
+    plain = morph(P0, P1, TIMES)
+    assert width_ratio(plain.frames, TIMES).min() < 0.1
+    m, rep = avoid_crossings(P0, P1, TIMES, first=plain)
+    assert rep.method != "plain" and rep.frames == () and m.certificates.all_regular
+    assert width_ratio(m.frames, TIMES).min() >= ARROW_SHAFT_FRACTION
 
 
 def test_undo_redo_shaft_keeps_its_width():
