@@ -197,7 +197,8 @@ def _pingpong_shapes(shapes):
     for s in shapes:
         subpaths = [np.concatenate([F, F[-2::-1]]) for F in s.subpaths]
         fills = None if not s.fill_values else list(s.fill_values) + list(s.fill_values[-2::-1])
-        out.append(replace(s, subpaths=subpaths, fill_values=fills))
+        values = {k: list(v) + list(v[-2::-1]) for k, v in (s.values or {}).items()} or None
+        out.append(replace(s, subpaths=subpaths, fill_values=fills, values=values))
     return out
 
 
