@@ -69,7 +69,9 @@ def with_diagonals(tmp_path: Path, attr: str) -> tuple[Path, Path]:
 def test_snake_with_and_without_diagonal(tmp_path):
     """Figure 11 from the CLI: same files, same anchors correspondence; the diagonal keeps the body."""
     plain, net, rep = tmp_path / "plain.svg", tmp_path / "net.svg", tmp_path / "r.json"
-    r1 = run("morph", SNAKE_A, SNAKE_B, "--correspondence", "anchors", "--frames", "21", "-o", plain, "-q")
+    # --crossings allow: the paper's plain morph (the default crossing-free mode widens it, below).
+    r1 = run("morph", SNAKE_A, SNAKE_B, "--correspondence", "anchors", "--frames", "21", "-o", plain, "-q",
+             "--crossings", "allow")
     r2 = run("morph", SNAKE_A, SNAKE_B, "--diagonal", "belly:back", "--show-diagonals", "--frames", "21",
              "-o", net, "--report", rep)
     assert r1.exit_code == 0 and r2.exit_code == 0, r1.output + r2.output
@@ -85,6 +87,14 @@ def test_snake_with_and_without_diagonal(tmp_path):
     anims = animations(net.read_text())
     assert len(anims) == 2  # the outline and the diagonal
     assert all(d.count("M") == 1 and "L" in d for d in anims[1])
+
+
+def test_snake_keeps_its_body_by_default(tmp_path):
+    """The crossing-free mode sees the body thin and finds diagonals itself (docs/crossings.md)."""
+    out = tmp_path / "auto.svg"
+    r = run("morph", SNAKE_A, SNAKE_B, "--correspondence", "anchors", "--frames", "21", "-o", out, "-q")
+    assert r.exit_code == 0, r.output
+    assert width_ratio(out) > 0.7  # 0.18 for the plain morph (above)
 
 
 def test_data_diagonals_with_anchors_correspondence(tmp_path):
