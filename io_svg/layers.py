@@ -70,6 +70,30 @@ def _windings(Q: np.ndarray, P: np.ndarray) -> np.ndarray:
     return np.rint(da.sum(axis=1) / (2 * np.pi)).astype(int)
 
 
+def _total_windings(pts: np.ndarray, polys: list[np.ndarray]) -> np.ndarray:
+    """Winding numbers of all ``polys`` together around each point: only the
+    polygons whose box holds a point are asked (a sort-and-sweep over boxes),
+    so a part of a thousand tiny squares costs O(k log k), not k^2."""
+    from morphcore.nesting import box_pairs
+
+    k = len(polys)
+    lo = np.array([P.min(axis=0) for P in polys])
+    hi = np.array([P.max(axis=0) for P in polys])
+    pairs, _ = box_pairs(np.concatenate([lo, pts]), np.concatenate([hi, pts]))
+    a, b = pairs[:, 0], pairs[:, 1]
+    sel = (a < k) & (b >= k)
+    poly_of, point_of = a[sel], b[sel] - k
+    order = np.argsort(poly_of, kind="stable")
+    poly_of, point_of = poly_of[order], point_of[order]
+    w = np.zeros(len(pts), dtype=np.int64)
+    cuts = np.flatnonzero(np.diff(poly_of)) + 1
+    for grp in np.split(np.arange(len(poly_of)), cuts):
+        if len(grp):
+            q = point_of[grp]
+            np.add.at(w, q, _windings(pts[q], polys[poly_of[grp[0]]]))
+    return w
+
+
 #: Boundary points per subpath at which the filled side is looked for.
 _SIDES = 16
 #: Offset of those points from the boundary, as a fraction of the part's size.
@@ -108,17 +132,22 @@ def _orient(outs: list[Outline], rule: str) -> list[Outline]:
         return [_reversed(outs[0]) if _area(polys[0]) < 0 else outs[0]]
     allpts = np.concatenate(polys)
     eps = _SIDE_EPS * max(float(np.ptp(allpts, axis=0).max()), 1e-300)
-    out = []
-    for o, P in zip(outs, polys):
+    sides = []  # (left, right) probe points of every outline
+    for P in polys:
         step = max(1, len(P) // _SIDES)
         A = P[::step]
         T = np.roll(P, -1, axis=0)[::step] - A
         T /= np.maximum(np.linalg.norm(T, axis=1), 1e-300)[:, None]
         mid = A + 0.5 * T * np.linalg.norm(np.roll(P, -1, axis=0)[::step] - A, axis=1)[:, None]
-        left = mid + eps * np.column_stack([-T[:, 1], T[:, 0]])
-        right = mid - eps * np.column_stack([-T[:, 1], T[:, 0]])
-        wl = sum(_windings(left, Q) for Q in polys)
-        wr = sum(_windings(right, Q) for Q in polys)
+        normal = eps * np.column_stack([-T[:, 1], T[:, 0]])
+        sides.append((mid + normal, mid - normal))
+    pts = np.concatenate([np.concatenate(lr) for lr in sides])
+    w = _total_windings(pts, polys)
+    out, at = [], 0
+    for o, (left, right) in zip(outs, sides):
+        m = len(left)
+        wl, wr = w[at:at + m], w[at + m:at + 2 * m]
+        at += 2 * m
         fl, fr = (wl % 2 == 1, wr % 2 == 1) if rule == "evenodd" else (wl != 0, wr != 0)
         votes_left = int(np.count_nonzero(fl & ~fr))
         votes_right = int(np.count_nonzero(fr & ~fl))

@@ -110,7 +110,10 @@ class Matching:
 def describe(paths: list[Path]) -> list[SubpathInfo]:
     """Nesting, position and size of every subpath of one shape (``O(k log k)``)."""
     polys = [uniform_polygon(Curve(p), _PROBE) for p in paths]
-    nest = containment(polys)
+    # Compound layers are oriented for the nonzero rule (io_svg.layers): outer
+    # contours enclose positive area, holes negative.
+    signs = [1 if _shoelace(P) >= 0 else -1 for P in polys]
+    nest = containment(polys, signs)
     out = []
     for i, P in enumerate(polys):
         x, y = P[:, 0], P[:, 1]
@@ -128,6 +131,11 @@ def describe(paths: list[Path]) -> list[SubpathInfo]:
         if s.parent >= 0:
             out[s.parent].children.append(s.index)
     return out
+
+
+def _shoelace(P: np.ndarray) -> float:
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def _profile(info: list[SubpathInfo]) -> list[int]:

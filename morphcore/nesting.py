@@ -172,9 +172,26 @@ class Containment:
     tests: int
 
 
-def containment(polys: list[np.ndarray]) -> Containment:
-    """Parents and depths of closed polygons that do not cross each other
-    (the subpaths of one shape), in ``O(k log k)`` plus the real nestings."""
+def containment(polys: list[np.ndarray], signs=None) -> Containment:
+    """Parents and depths of the closed polygons of one shape, in ``O(k log k)``
+    plus the real nestings.
+
+    A part lies inside another only when it does not cross it: overlapping
+    pieces (a lid drawn over the body of a bin, two strokes of a letter) are
+    siblings, never parent and child. ``signs`` (optional, one +1/-1 per part)
+    are the parts' orientations under the nonzero rule (filled side on the
+    left: outer contours +1, holes -1, as :mod:`io_svg.layers` orients them).
+    With them a hole's parent is the smallest filled part around it, and a
+    filled part inside a filled part is another outer piece (parent -1), not a
+    hole; without them every contained part alternates hole / island by depth.
+
+    >>> import numpy as np
+    >>> sq = lambda x0, y0, s: np.array([[x0, y0], [x0 + s, y0], [x0 + s, y0 + s], [x0, y0 + s]], float)
+    >>> containment([sq(0, 0, 10), sq(5, 5, 10)]).parents.tolist()  # overlapping: siblings
+    [-1, -1]
+    >>> containment([sq(0, 0, 10), sq(2, 2, 2), sq(6, 6, 2)[::-1]], signs=[1, 1, -1]).parents.tolist()
+    [-1, -1, 0]
+    """
     k = len(polys)
     if k == 0:
         return Containment(np.empty(0, np.int64), np.empty(0, np.int64), 0)
@@ -194,14 +211,41 @@ def containment(polys: list[np.ndarray]) -> Containment:
     for grp in np.split(np.arange(len(poly_of)), cuts):
         if len(grp):
             inside[grp] = points_in_polygon(probe[point_of[grp]], polys[poly_of[grp[0]]])
+    tests = int(len(inside))
     poly_of, point_of = poly_of[inside], point_of[inside]
-    depths = np.bincount(point_of, minlength=k).astype(np.int64)
+    if len(poly_of):  # a container whose boundary meets the part's is no container
+        codes = np.concatenate([poly_of * k + point_of, point_of * k + poly_of])
+        crossing = segments_cross(polys, lambda i, j: np.isin(i * k + j, codes))
+        if crossing:
+            bad = np.array([i * k + j for i, j in crossing] + [j * k + i for i, j in crossing])
+            keep = ~np.isin(poly_of * k + point_of, bad)
+            poly_of, point_of = poly_of[keep], point_of[keep]
     parents = np.full(k, -1, dtype=np.int64)
-    best = np.full(k, np.inf)
-    for p, q in zip(poly_of, point_of):  # the real nestings only
-        if area[p] < best[q]:
-            best[q], parents[q] = area[p], p
-    return Containment(parents, depths, int(len(inside)))
+    if signs is None:
+        best = np.full(k, np.inf)
+        for p, q in zip(poly_of, point_of):  # the real nestings only
+            if area[p] < best[q]:
+                best[q], parents[q] = area[p], p
+        depths = np.bincount(point_of, minlength=k).astype(np.int64)
+        return Containment(parents, depths, tests)
+    signs = np.asarray(signs)
+    smallest = np.full(k, -1, dtype=np.int64)  # smallest container of any sign
+    filled = np.full(k, -1, dtype=np.int64)    # smallest filled (+1) container
+    for p, q in zip(poly_of, point_of):
+        if smallest[q] < 0 or area[p] < area[smallest[q]]:
+            smallest[q] = p
+        if signs[p] > 0 and (filled[q] < 0 or area[p] < area[filled[q]]):
+            filled[q] = p
+    for q in range(k):
+        if signs[q] < 0:
+            parents[q] = filled[q]  # a hole belongs to the filled part around it
+        elif smallest[q] >= 0 and signs[smallest[q]] < 0:
+            parents[q] = smallest[q]  # an island in a hole
+    depths = np.zeros(k, dtype=np.int64)
+    for q in np.argsort(-area, kind="stable"):  # containers are larger: their depth is known
+        if parents[q] >= 0:
+            depths[q] = depths[parents[q]] + 1
+    return Containment(parents, depths, tests)
 
 
 def _area(P: np.ndarray) -> float:

@@ -46,7 +46,7 @@ def test_unpaired_refused_with_names():
     with pytest.raises(InputError, match=r"^the nesting differs: the source has 1 outer contour and 1 hole "
                                          r"and the target 1 outer contour and 2 holes; target subpath 1 "
                                          r"has no partner"):
-        pair_subpaths(_paths(RING), _paths("M0 0 H10 V10 H0 Z M1 1 H4 V4 H1 Z M5 5 H9 V9 H5 Z"),
+        pair_subpaths(_paths(RING), _paths("M0 0 H10 V10 H0 Z M1 1 V4 H4 V1 Z M5 5 V9 H9 V5 Z"),
                       unpaired="refuse")
 
 
@@ -177,3 +177,38 @@ def test_anchors_from_files():
 def test_bad_options(kw, match):
     with pytest.raises(InputError, match=match):
         prepare_inputs(path_svg("M0 0 H1 V1 Z"), path_svg("M0 0 H1 V1 Z"), **kw)
+
+
+# A bin drawn as Adwaita draws it: the lid bar over the top of a U-shaped body,
+# and a slot inside the body's opening; three paths of one paint.
+BIN_LID = "M1 3 H15 V5 H1 Z"
+BIN_BODY = "M4 4 V14 H12 V4 H14 V16 H2 V4 Z"
+BIN_SLOT = "M7 7 V12 H6 V7 Z"
+
+
+@pytest.mark.parametrize(
+    "d, parents",
+    [
+        (f"{BIN_LID} {BIN_BODY} {BIN_SLOT}", [-1, -1, -1]),  # overlapping pieces are no holes
+        ("M0 0 H10 V10 H0 Z M2 2 H4 V4 H2 Z", [-1, -1]),  # nonzero, same direction: filled, not a hole
+        ("M0 0 H10 V10 H0 Z M2 2 V4 H4 V2 Z", [-1, 0]),  # drawn the other way: a hole
+        ("M0 0 H10 V10 H0 Z M1 1 V9 H9 V1 Z M3 3 H7 V7 H3 Z", [-1, 0, 1]),  # an island in the hole
+    ],
+)
+def test_parents_follow_what_the_renderer_fills(d, parents):
+    assert [s.parent for s in describe(_paths(d))] == parents
+
+
+def test_overlapping_paths_of_one_paint_all_morph_from_their_own_shape():
+    doc = svg(f'<g fill="#2e3436"><path d="{BIN_LID}"/><path d="{BIN_BODY}"/><path d="{BIN_SLOT}"/></g>',
+              'viewBox="0 0 16 16"')
+    box = path_svg("M2 2 H14 V14 H2 Z")
+    inputs = prepare_inputs(doc, box)
+    # Every source part is there at t = 0, none of them as a hole of another.
+    assert sorted(round(abs(_area(p.P0)), 6) for p in inputs.pairs) == [5.0, 28.0, 64.0]
+    assert all(p.parent is None or p.parent < 0 for p in inputs.pairs)
+
+
+def _area(P):
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
