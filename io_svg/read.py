@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from typing import Iterator
 
 import numpy as np
 from svgpathtools import Path
@@ -254,11 +253,6 @@ def _nothing(found: Walk, items: list[Item], skipped, select) -> None:
         raise InputError(f"no visible shape: {hidden[0].label} draws nothing (no fill and no stroke, "
                          f"or hidden); give it a fill, or --select it by id")
     raise InputError("no closed shape: expected a path, rect, circle, ellipse, polygon or closed polyline")
-
-
-def iter_closed(shape: Shape) -> Iterator[tuple[int, Path]]:
-    """(index, path) for every subpath of ``shape``."""
-    yield from enumerate(shape.subpaths)
 
 
 def read_shapes(source, *, name: str | None = None) -> list[Shape]:
