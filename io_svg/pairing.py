@@ -27,7 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 from svgpathtools import Path
 
 from morphcore.errors import InputError
@@ -110,7 +109,10 @@ class Matching:
 def describe(paths: list[Path]) -> list[SubpathInfo]:
     """Nesting, position and size of every subpath of one shape (``O(k log k)``)."""
     polys = [uniform_polygon(Curve(p), _PROBE) for p in paths]
-    nest = containment(polys)
+    # Compound layers are oriented for the nonzero rule (io_svg.layers): outer
+    # contours enclose positive area, holes negative.
+    signs = [1 if _shoelace(P) >= 0 else -1 for P in polys]
+    nest = containment(polys, signs)
     out = []
     for i, P in enumerate(polys):
         x, y = P[:, 0], P[:, 1]
@@ -128,6 +130,11 @@ def describe(paths: list[Path]) -> list[SubpathInfo]:
         if s.parent >= 0:
             out[s.parent].children.append(s.index)
     return out
+
+
+def _shoelace(P: np.ndarray) -> float:
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def _profile(info: list[SubpathInfo]) -> list[int]:
@@ -181,7 +188,14 @@ def _assign(fa, fb) -> list[tuple[int, int]]:
         return []
     if na * nb <= DENSE_PAIRS:
         ia, ib = np.meshgrid(np.arange(na), np.arange(nb), indexing="ij")
-        rows, cols = linear_sum_assignment(_cost(fa, fb, ia, ib))
+        cost = _cost(fa, fb, ia, ib)
+        if na == 1 or nb == 1:  # one part on a side (most icons): the cheapest partner
+            k = int(np.argmin(cost))
+            return [(k // nb, k % nb)]
+        # scipy.optimize costs ~0.5 s to import: only when there is a real assignment to solve.
+        from scipy.optimize import linear_sum_assignment
+
+        rows, cols = linear_sum_assignment(cost)
         return sorted(zip(rows.tolist(), cols.tolist()))
     return _assign_sparse(fa, fb, na, nb)
 
