@@ -26,8 +26,9 @@ def table(output):
     return rows
 
 
-# angle-length fails on smooth pairs once each edge is resampled into many (--samples 1000)
-@pytest.mark.parametrize("args", [QUAD + ["--correspondence", "nodes"], SAMPLED + ["--samples", "1000"]])
+# angle-length fails on smooth pairs once each edge is resampled into many (--samples 3000)
+@pytest.mark.parametrize("args", [QUAD + ["--correspondence", "nodes"],
+                                  SAMPLED + ["--samples", "3000", "--align", "none"]])
 def test_figure8_angle_length_irregular_regmorph_not(args):
     r = run(*args, "--frames", "30")
     assert r.exit_code == 0, r.output

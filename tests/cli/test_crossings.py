@@ -28,7 +28,7 @@ def _new_crossing_frames(out):
 
 def test_default_avoids_crossings(tmp_path):
     out = tmp_path / "out.svg"
-    r = run(["morph", *UNDO_REDO, "-o", str(out), "--frames", "30", "--report", "-"])
+    r = run(["morph", *UNDO_REDO, "-o", str(out), "--frames", "30", "--report", "-", "--samples", "400"])  # as measured
     assert r.exit_code == 0, r.output
     report = json.loads(r.stdout)
     cross = report["pairs"][0]["crossings"]
@@ -61,7 +61,7 @@ def test_bad_mode_is_a_usage_error(tmp_path):
 
 
 def test_compare_has_the_mode_as_a_row():
-    r = run(["compare", *UNDO_REDO, "--frames", "30"])
+    r = run(["compare", *UNDO_REDO, "--frames", "30", "--samples", "400"])  # as measured
     assert r.exit_code == 0, r.output
     rows = {line.split()[0]: line.split()[1:] for line in r.stdout.strip().splitlines()[1:]}
     assert list(rows) == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform", "linear"]

@@ -19,7 +19,7 @@ O_SERIF = SAMPLES / "dejavuserif-O.svg"
 
 
 def _run(args):
-    result = CliRunner().invoke(main, ["morph", *map(str, args)])
+    result = CliRunner().invoke(main, ["morph", *map(str, args), "--samples", "400"])  # enough to stream
     assert result.exit_code == 0, result.output
     return result
 

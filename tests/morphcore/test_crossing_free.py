@@ -57,7 +57,7 @@ def test_named_cases_have_no_crossing_frame(name):
 
 def test_arrow_shaft_keeps_its_width():
     """No crossing, but a waist: the mode searches on the width too."""
-    P0, P1 = _pair(*NAMED["arrows"])
+    P0, P1 = _pair(*NAMED["arrows"], samples=400)  # as measured (adaptive: 0.66)
     plain = morph(P0, P1, TIMES)
     assert width_ratio(plain.frames, TIMES).min() < 0.1
     m, rep = avoid_crossings(P0, P1, TIMES, first=plain)
