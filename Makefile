@@ -4,13 +4,13 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: install demo test fuzz bench samples clean
+.PHONY: install demo test lint fuzz bench samples clean
 
 install: $(STAMP)
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet -e '.[test,raster]'
+	$(PY) -m pip install --quiet -e '.[test,raster,lint]'
 	touch $(STAMP)
 
 demo: install
@@ -20,6 +20,9 @@ demo: install
 
 test: install
 	$(PY) -m pytest -q
+
+lint: install
+	$(VENV)/bin/ruff check .
 
 fuzz: install
 	HYPOTHESIS_PROFILE=fuzz $(PY) -m pytest -q tests -k "fuzz or property" --hypothesis-show-statistics

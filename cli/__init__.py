@@ -1,3 +1,6 @@
 """regmorph's command line: one module per subcommand, registered in cli.main."""
 
-__version__ = "0.1.0"
+from importlib.metadata import version
+
+#: The installed distribution's version: pyproject.toml is its one source.
+__version__ = version("regmorph")

@@ -5,7 +5,6 @@ from __future__ import annotations
 import time
 
 import click
-import numpy as np
 
 from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import RegmorphError
@@ -13,7 +12,7 @@ from morphcore.errors import RegmorphError
 from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
                      quiet_option, read_input)
 from .methods import allow_flips_option, extra_notes, method_option
-from .outputs import animation_options, check_filmstrip_path, resolve_animation
+from .outputs import animation_options, build_shapes, check_filmstrip_path, resolve_animation
 from .report import build_report
 
 __all__ = ["morph"]
@@ -312,28 +311,3 @@ def crossing_reasons(inputs, results) -> list[str]:
         where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
         out.append(f"{where}{rep.reason}")
     return out
-
-
-def build_shapes(inputs, results, times):
-    """One output path per layer, in the source's box, its paint animated when the files differ."""
-    from io_svg.styles import paint_frames
-    from io_svg.write import ShapeFrames
-
-    out = []
-    for layer in inputs.layers:
-        style, values = paint_frames(layer.paint0, layer.paint1, times)
-        fills = values.pop("fill", None)
-        out.append(ShapeFrames([results[k].frames for k in layer.pairs], style, fills,
-                               values=values or None, box=inputs.box))
-    return out
-
-
-def fill_values(fill0, fill1, times):
-    """Per-frame fill colours from ``fill0`` to ``fill1`` (None when not both colours or equal)."""
-    from io_svg.styles import hex_colour, parse_colour
-
-    c0, c1 = parse_colour(fill0 or ""), parse_colour(fill1 or "")
-    if not isinstance(c0, tuple) or not isinstance(c1, tuple) or c0[:3] == c1[:3]:
-        return None
-    a, b = np.array(c0[:3]), np.array(c1[:3])
-    return [hex_colour((1 - t) * a + t * b) for t in times]

@@ -21,7 +21,7 @@ import numpy as np
 from morphcore.errors import InputError, RegmorphError
 
 from .common import check_certified
-from .outputs import Rendering, frames_at, output_style
+from .outputs import Rendering, build_shapes, frames_at
 
 __all__ = ["extended_morph", "run_network", "run_bspline", "DIAGONAL_COLOUR"]
 
@@ -125,7 +125,6 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
     from io_svg.write_ext import segments_d
     from morphcore.network import morph_network
 
-    from .morph import fill_values
     from .report import timings
 
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence="anchors", align=align,
@@ -167,8 +166,7 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
         return m
 
     m = network_frames(times)
-    st = inputs.style
-    shapes = [ShapeFrames([m.frames], output_style(st), fill_values(st.fill0, st.fill1, times))]
+    shapes = build_shapes(inputs, [m], times)
     if show_diagonals:
         box = view_box(shapes)
         width = 0.006 * max(box[2], box[3])

@@ -52,7 +52,7 @@ __all__ = [
     "frames_at",
     "Rendering",
     "write_rendering",
-    "output_style",
+    "build_shapes",
     "check_filmstrip_path",
 ]
 
@@ -385,16 +385,18 @@ def write_rendering(output: str, rendering: Rendering, anim: Animation, *, clock
             atomic_write(report, json.dumps(rendering.report(clock), indent=2) + "\n")
 
 
-def output_style(st) -> dict:
-    """SVG presentation attributes of the output path from the source's style (``io_svg`` Style)."""
-    style = {"fill": st.fill0, "fill-rule": st.fill_rule}
-    if st.stroke and st.stroke != "none":
-        style["stroke"] = st.stroke
-        style["stroke-width"] = f"{st.stroke_width:g}"
-    if st.opacity != 1:
-        style["opacity"] = f"{st.opacity:g}"
-    return style
+def build_shapes(inputs, results, times):
+    """One output path per layer, in the source's box, its paint animated when the files differ."""
+    from io_svg.styles import paint_frames
+    from io_svg.write import ShapeFrames
 
+    out = []
+    for layer in inputs.layers:
+        style, values = paint_frames(layer.paint0, layer.paint1, times)
+        fills = values.pop("fill", None)
+        out.append(ShapeFrames([results[k].frames for k in layer.pairs], style, fills,
+                               values=values or None, box=inputs.box))
+    return out
 
 def check_filmstrip_path(path: str | None) -> None:
     """Fail early (before any work) on a filmstrip name that cannot be written."""
@@ -408,3 +410,4 @@ def check_filmstrip_path(path: str | None) -> None:
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise InputError(f"the output folder {folder} does not exist; create it first", source=path)
+

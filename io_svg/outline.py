@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from svgpathtools import Arc, CubicBezier, Line, Path, QuadraticBezier
 
-from morphcore.errors import InputError, LimitError, NotRegularError
+from morphcore.errors import InputError, LimitError
 
 from .pathdata import MAX_SEGMENTS, RawSubpath, parse_path_data
 from .transform import apply_complex

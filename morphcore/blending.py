@@ -18,9 +18,11 @@ tau = 0 every blend is checked against Theorem A.1 (angle spread > pi).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .angles import aligned_angles
 from .certificate import Certificate, certify
@@ -185,7 +187,8 @@ def grid_weights(rows: int, cols: int) -> np.ndarray:
     return np.column_stack([(1 - u) * (1 - v), u * (1 - v), (1 - u) * v, u * v])
 
 
-def blend(polygons, weights, *, setup: BlendSetup | None = None, names=None) -> Blend:
+def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: BlendSetup | None = None,
+          names: Sequence[str] | None = None) -> Blend:
     """Convex combinations of corresponding polygons (section 8, Figure 13).
 
     Parameters

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .polygon import edge_lengths, external_angles, turns_to_turning_number
 from .tolerances import ANGLE_MARGIN, CLOSURE_TOL, MIN_EDGE_RATIO
@@ -67,7 +68,8 @@ class Certificate:
         }
 
 
-def certify(frames: np.ndarray, expected_turning_number, closure: np.ndarray | None = None) -> Certificate:
+def certify(frames: ArrayLike, expected_turning_number: int | ArrayLike,
+            closure: np.ndarray | None = None) -> Certificate:
     """Check frames ``(T, n, 2)`` from their vertices.
 
     ``expected_turning_number`` is one int for every frame or a (T,) array.

@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import RegmorphError
 from .ideal import prepare, spread
@@ -257,7 +258,7 @@ def zero_alternatives(P0, P1, *, limit: int = 3) -> list[Alternative]:
     return (heads + rest)[:limit]
 
 
-def check_pair(P0, P1, *, allow_flips: bool = False, alternatives: int = 3) -> Feasibility:
+def check_pair(P0: ArrayLike, P1: ArrayLike, *, allow_flips: bool = False, alternatives: int = 3) -> Feasibility:
     """Classify a corresponding polygon pair by SPEC 5 and test feasibility.
 
     Parameters

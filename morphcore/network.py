@@ -35,9 +35,11 @@ the shared diagonal onto the parent's. The output is the outer boundary.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .certificate import Certificate, certify
 from .errors import InputError, NotRegularError, SolverError, TurningNumberError
@@ -582,7 +584,8 @@ class NetworkMorph:
     notes: list = field(default_factory=list)
 
 
-def morph_network(P0, P1, diagonals, times, *, labels=None, solver: str = "newton",
+def morph_network(P0: ArrayLike | None, P1: ArrayLike | None, diagonals: Sequence[tuple[int, int]] | None,
+                  times: ArrayLike, *, labels: Sequence[str] | None = None, solver: str = "newton",
                   setup: NetworkSetup | None = None) -> NetworkMorph:
     """Regular homotopy of a polygon cut by diagonals (8.1), evaluated at ``times``.
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .certificate import Certificate
 from .errors import LimitError
@@ -53,8 +54,8 @@ class Morph:
     crossings: object = None
 
 
-def morph(P0, P1, times, *, solver: str = "newton", warm_start: bool = True,
-          setup: MorphSetup | None = None, allow_flips: bool = False) -> Morph:
+def morph(P0: ArrayLike | None, P1: ArrayLike | None, times: ArrayLike, *, solver: str = "newton",
+          warm_start: bool = True, setup: MorphSetup | None = None, allow_flips: bool = False) -> Morph:
     """Regular homotopy from polygon ``P0`` to ``P1`` evaluated at ``times``.
 
     Parameters

@@ -8,6 +8,7 @@ accepted wherever the docstring says so (leading axes are frames).
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import InputError, LimitError, NotRegularError
 from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
@@ -63,7 +64,7 @@ def external_angles(P: np.ndarray) -> np.ndarray:
     return np.arctan2(cross, dot)
 
 
-def turning_number(P) -> int:
+def turning_number(P: ArrayLike) -> int:
     """Turning number tau = sum(theta_j) / 2pi of a closed regular polygon.
 
     Parameters

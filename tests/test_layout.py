@@ -40,3 +40,94 @@ def test_importing_the_library_and_the_cli_does_not_load_cvxpy():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def _project_imports() -> dict[str, set[str]]:
+    """Every project module (package.module) -> the project modules it imports, at any depth
+    of its code (imports inside functions count: a lazy import is still a dependency)."""
+    packages = ("morphcore", "io_svg", "cli")
+    modules = {f"{p.parent.name}.{p.stem}" for pkg in packages for p in (ROOT / pkg).glob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for name in modules:
+        package = name.split(".")[0]
+        deps = set()
+        for node in ast.walk(ast.parse((ROOT / f"{name.replace('.', '/')}.py").read_text())):
+            if isinstance(node, ast.Import):
+                deps |= {a.name for a in node.names if a.name in modules}
+                deps |= {f"{a.name}.__init__" for a in node.names if a.name in packages}
+            elif isinstance(node, ast.ImportFrom):
+                base = (package if node.level == 1 else "") + ("." if node.level and node.module else "")
+                target = (base + (node.module or "")) if node.level else (node.module or "")
+                if target in modules:
+                    deps.add(target)
+                elif target in packages:
+                    deps |= {f"{target}.{a.name}" if f"{target}.{a.name}" in modules else f"{target}.__init__"
+                             for a in node.names}
+        deps.discard(name)
+        graph[name] = deps
+    return graph
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components with more than one module (Tarjan, iterative)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    out = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph[root])))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            v, children = work[-1]
+            w = next(children, None)
+            if w is not None:
+                if w not in index:
+                    index[w] = low[w] = len(index)
+                    stack.append(w)
+                    on_stack.add(w)
+                    work.append((w, iter(sorted(graph.get(w, ())))))
+                elif w in on_stack:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[v])
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    w = stack.pop()
+                    on_stack.discard(w)
+                    comp.append(w)
+                    if w == v:
+                        break
+                if len(comp) > 1:
+                    out.append(sorted(comp))
+    return out
+
+
+def test_no_import_cycles():
+    graph = _project_imports()
+    assert "morphcore.pipeline" in graph and "morphcore.ideal" in graph["morphcore.flips"]
+    assert _cycles(graph) == []
+
+
+def test_the_cycle_finder_finds_cycles():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_one_version_source_and_type_hints_shipped():
+    from importlib.metadata import version
+
+    import cli
+
+    assert cli.__version__ == version("regmorph")
+    assert not any('__version__ = "' in p.read_text() for pkg in ("cli", "morphcore", "io_svg")
+                   for p in (ROOT / pkg).glob("*.py"))
+    for pkg in ("cli", "morphcore", "io_svg"):
+        assert (ROOT / pkg / "py.typed").exists(), pkg
