@@ -18,15 +18,8 @@ True
 
 from .blending import Blend, blend
 from .certificate import Certificate
-from .errors import (
-    InfeasibleError,
-    InputError,
-    LimitError,
-    NotRegularError,
-    RegmorphError,
-    SolverError,
-    TurningNumberError,
-)
+from . import errors
+from .errors import *  # noqa: F403 - the hierarchy, every name of errors.__all__
 from .feasibility import Feasibility, check_pair
 from .flips import Flip
 from .network import NetworkMorph, morph_network
@@ -46,12 +39,5 @@ __all__ = [
     "Flip",
     "Certificate",
     "turning_number",
-    # errors
-    "RegmorphError",
-    "InputError",
-    "NotRegularError",
-    "TurningNumberError",
-    "InfeasibleError",
-    "SolverError",
-    "LimitError",
+    *errors.__all__,
 ]

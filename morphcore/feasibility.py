@@ -276,6 +276,8 @@ def check_pair(P0: ArrayLike, P1: ArrayLike, *, allow_flips: bool = False, alter
 
     Examples
     --------
+    Equal non-zero turning numbers are always feasible (Theorem 5.1):
+
     >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     >>> r = check_pair(sq, 2 * sq)
     >>> r.case, r.feasible

@@ -43,6 +43,8 @@ _ECOS_CHUNK = 64
 class FrameBlock:
     """Consecutive frames ``start .. start + len(times) - 1`` of a morph.
 
+    What :func:`solve_frames` returns, and each block :func:`iter_morph` yields.
+
     Attributes
     ----------
     start : int

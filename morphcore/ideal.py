@@ -93,6 +93,9 @@ def prepare(P0, P1, *, check_turning: bool = True) -> MorphSetup:
 
     Examples
     --------
+    A square and its double: one turning number, unit lengths of a quarter
+    each, and no extra turn of the target's angles (k* = 0).
+
     >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
     >>> s = prepare(sq, 2 * sq)
     >>> s.n, s.tau, s.k, s.L0.tolist()

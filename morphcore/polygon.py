@@ -70,7 +70,8 @@ def turning_number(P: ArrayLike) -> int:
     Parameters
     ----------
     P : (n, 2) array_like
-        Vertices, closed implicitly.
+        Vertices; the last one joins the first. Checked: at least three
+        finite vertices, no zero-length edge, no cusp.
 
     Returns
     -------
@@ -123,23 +124,18 @@ def check_regular(P: np.ndarray, name: str = "polygon") -> None:
     perimeter = lengths.sum()
     if not perimeter > 0:
         raise NotRegularError(f"{name} is a single point (zero perimeter)")
-    short = np.flatnonzero(lengths <= MIN_EDGE_RATIO * perimeter)
-    if short.size:
-        j = int(short[0])
-        x, y = P[j]
-        raise NotRegularError(
-            f"{name} has a zero-length edge from vertex {j} at ({x:.6g}, {y:.6g}) "
-            f"(shorter than {MIN_EDGE_RATIO:g} of the perimeter)"
-        )
-    theta = external_angles(P)
-    cusp = np.flatnonzero(np.abs(theta) >= np.pi - ANGLE_MARGIN)
-    if cusp.size:
-        j = int(cusp[0])
-        x, y = P[j]
-        raise NotRegularError(
-            f"{name} is not regular: cusp at vertex {j} ({x:.6g}, {y:.6g}), where the "
-            f"direction reverses (turn within {ANGLE_MARGIN:g} rad of pi)"
-        )
+    problems = [
+        (lengths <= MIN_EDGE_RATIO * perimeter,
+         "{name} has a zero-length edge from vertex {j} at ({x:.6g}, {y:.6g}) (shorter than "
+         f"{MIN_EDGE_RATIO:g} of the perimeter)"),
+        (np.abs(external_angles(P)) >= np.pi - ANGLE_MARGIN,
+         "{name} is not regular: cusp at vertex {j} ({x:.6g}, {y:.6g}), where the direction reverses "
+         f"(turn within {ANGLE_MARGIN:g} rad of pi)"),
+    ]
+    for bad, message in problems:  # the first bad vertex of the first problem found
+        if bad.any():
+            j = int(np.argmax(bad))
+            raise NotRegularError(message.format(name=name, j=j, x=P[j, 0], y=P[j, 1]))
 
 
 def _check_range(P: np.ndarray, name: str) -> None:
