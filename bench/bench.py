@@ -272,7 +272,7 @@ def cli_table(runs, frames=60):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
-    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings")
+    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,drawing")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -312,6 +312,12 @@ def main(argv=None):
 
         print("7. Crossing-free mode (--crossings avoid) per frame next to the plain morph (allow), T = 60")
         print(crossings_table(repeats=2 if quick else 3))
+    if want("drawing"):
+        from drawing import drawing_table
+
+        print("8. Whole drawings (issue 11): reading and sampling a 10-layer drawing of Adwaita icons "
+              "next to the morph's cost per frame (60 frames)")
+        print(drawing_table(repeats=3 if quick else 5))
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

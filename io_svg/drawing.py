@@ -16,7 +16,7 @@ paint), the visible elements regmorph cannot morph (text, images), the
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -218,7 +218,11 @@ def walk(root, name: str) -> Walk:
         elif tag == "use":
             _use(elem, label, here, merged, vp, depth, ids, active)
         elif tag in SHAPE_TAGS:
-            item = Item(elem, tag, label, here, merged, vp, paint_of(merged, resolve_url), ids)
+            paint = paint_of(merged, resolve_url)
+            scale = float(np.sqrt(abs(np.linalg.det(here[:2, :2]))))
+            if paint.stroke is not None and scale != 1.0:  # the stroke width in document units
+                paint = replace(paint, stroke_width=paint.stroke_width * scale)
+            item = Item(elem, tag, label, here, merged, vp, paint, ids)
             if elem.get("data-anchor") is not None:
                 out.markers.append(item)
                 return

@@ -140,7 +140,8 @@ def transform_shape(shape, M: np.ndarray):
                                     M @ o.ctm, o.index, o.notes)
         return mapped[id(o)]
 
-    layers = [replace(layer, outlines=[outline(o) for o in layer.outlines], oriented=[outline(o) for o in layer.oriented])
+    layers = [replace(layer, outlines=[outline(o) for o in layer.outlines], oriented=[outline(o) for o in layer.oriented],
+                      paint=replace(layer.paint, stroke_width=layer.paint.stroke_width * abs(s)))
               for layer in shape.layers]
     outlines = [outline(o) for o in shape.outlines]
     subpaths = [o.as_path() for o in outlines] if outlines else \

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import os
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -255,12 +255,15 @@ def prepare_inputs(
             pairs.extend(_vanishing_layer(shape, idx, side, samples, len(layers)))
             lab = _layer_label(shape, a if side == 0 else b)
             notes.append(f"{shape.source}: {lab} has no partner in the {'target' if side == 0 else 'source'}; "
-                         f"it {'shrinks into' if side == 0 else 'grows from'} its centre")
+                         f"it {'shrinks into its centre, fading out' if side == 0 else 'grows from its centre, fading in'}")
             kind = "shrink" if side == 0 else "grow"
         p0 = shape0.layers[a].paint if a is not None and shape0.layers else None
         p1 = shape1.layers[b].paint if b is not None and shape1.layers else None
-        layers.append(LayerPair(p0 if p0 is not None else p1, p1 if p1 is not None else p0, a, b, kind,
-                                list(range(first, len(pairs)))))
+        # A layer without partner fades as it shrinks (or appears as it grows): a
+        # stroke would otherwise stay as a dot at its centre.
+        p0 = p0 if p0 is not None else (replace(p1, opacity=0.0) if p1 is not None else None)
+        p1 = p1 if p1 is not None else (replace(p0, opacity=0.0) if p0 is not None else None)
+        layers.append(LayerPair(p0, p1, a, b, kind, list(range(first, len(pairs)))))
     st0, st1 = shape0.style, shape1.style
     style = InputStyle(st0.fill, st1.fill, st0.stroke, st0.stroke_width, st0.fill_rule, st0.opacity)
     return MorphInputs(pairs, style, notes, shape0.document, shape1.document, n0, n1, shape0, shape1,
@@ -348,18 +351,28 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
         else:
             out.append(_born_or_dying(part, a if b is None else b, shape0 if b is None else shape1, samples,
                                       layer))
-    for k, p in enumerate(out):  # Pair.parent: the pair holding the contour of each hole
-        li = next((x for x, at in at0.items() if at == first + k), None)
-        lj = next((x for x, at in at1.items() if at == first + k), None)
-        if li is not None and matching.source[li].parent >= 0:
+    # Pair.parent: the pair holding the contour of each hole. A subpath inside one
+    # drawn the same way round is no hole of it: pieces of one paint that overlap
+    # (a bar across a frame, drawn as two elements) fill where either does.
+    by_pos0 = {at: x for x, at in at0.items()}
+    by_pos1 = {at: x for x, at in at1.items()}
+    for k, p in enumerate(out):
+        li, lj = by_pos0.get(first + k), by_pos1.get(first + k)
+        if li is not None and _holds(matching.source, li):
             p.parent = at0[matching.source[li].parent]
-        elif lj is not None and matching.target[lj].parent >= 0:
+        elif lj is not None and _holds(matching.target, lj):
             p.parent = at1[matching.target[lj].parent]
     for side, name in ((0, n0), (1, n1)):  # one note per file: what dies there, what is born
         said = [text for s, text in matching.notes if s == side]
         if said:
             notes.append(f"{name}: {'; '.join(said)}")
     return out
+
+
+def _holds(info, k: int) -> bool:
+    """True when subpath ``k`` is a hole (or an island) of its container: wound the other way."""
+    parent = info[k].parent
+    return parent >= 0 and (info[k].area > 0) != (info[parent].area > 0)
 
 
 def _born_or_dying(part, sub: _Sub, shape: Shape, samples, layer: int) -> Pair:

@@ -52,7 +52,8 @@ class Layer:
 def probe_polygon(outline: Outline, n: int = _PROBE) -> np.ndarray:
     """About ``n`` points along the outline (every segment gets some)."""
     per = max(2, n // max(len(outline.path), 1))
-    z = np.array([seg.point(t) for seg in outline.path for t in np.linspace(0.0, 1.0, per + 1)[:-1]])
+    t = np.linspace(0.0, 1.0, per + 1)[:-1]
+    z = np.concatenate([np.asarray(seg.point(t), dtype=complex).reshape(-1) for seg in outline.path])
     return np.column_stack([z.real, z.imag])
 
 
@@ -115,10 +116,10 @@ def _orient(outs: list[Outline], rule: str) -> list[Outline]:
         T = np.roll(P, -1, axis=0)[::step] - A
         T /= np.maximum(np.linalg.norm(T, axis=1), 1e-300)[:, None]
         mid = A + 0.5 * T * np.linalg.norm(np.roll(P, -1, axis=0)[::step] - A, axis=1)[:, None]
-        left = mid + eps * np.column_stack([-T[:, 1], T[:, 0]])
-        right = mid - eps * np.column_stack([-T[:, 1], T[:, 0]])
-        wl = sum(_windings(left, Q) for Q in polys)
-        wr = sum(_windings(right, Q) for Q in polys)
+        normal = eps * np.column_stack([-T[:, 1], T[:, 0]])
+        sides = np.concatenate([mid + normal, mid - normal])  # left points, then right points
+        w = sum(_windings(sides, Q) for Q in polys)
+        wl, wr = w[:len(mid)], w[len(mid):]
         fl, fr = (wl % 2 == 1, wr % 2 == 1) if rule == "evenodd" else (wl != 0, wr != 0)
         votes_left = int(np.count_nonzero(fl & ~fr))
         votes_right = int(np.count_nonzero(fr & ~fl))
@@ -160,7 +161,8 @@ def pair_layers(layers0: list[Layer], layers1: list[Layer]) -> list[tuple[int | 
     """(source layer, target layer) pairs; None marks a layer without partner.
 
     Equal paints pair first (in order); the rest by an optimal assignment on
-    centre and size (each in its drawing's box) plus order.
+    centre and size (each in its drawing's box) plus order, filled layers with
+    filled ones before stroked ones.
     """
     pairs: list[tuple[int | None, int | None]] = []
     free0, free1 = list(range(len(layers0))), list(range(len(layers1)))
@@ -174,6 +176,7 @@ def pair_layers(layers0: list[Layer], layers1: list[Layer]) -> list[tuple[int | 
     if free0 and free1:
         f0, f1 = _features(layers0), _features(layers1)
         cost = np.array([[float(np.sum((f0[i] - f1[j]) ** 2)) + 0.01 * abs(i / len(layers0) - j / len(layers1))
+                          + _KIND_COST * (layers0[i].paint.fills != layers1[j].paint.fills)
                           for j in free1] for i in free0])
         rows, cols = linear_sum_assignment(cost)
         matched = [(free0[r], free1[c]) for r, c in zip(rows, cols)]
@@ -184,6 +187,10 @@ def pair_layers(layers0: list[Layer], layers1: list[Layer]) -> list[tuple[int | 
     pairs.extend((None, j) for j in free1)
     pairs.sort(key=lambda p: (p[0] is None, p[0] if p[0] is not None else p[1]))
     return pairs
+
+
+#: Cost of pairing a filled layer with one only stroked (outlines and areas morph badly into each other).
+_KIND_COST = 10.0
 
 
 def _features(layers: list[Layer]) -> list[np.ndarray]:

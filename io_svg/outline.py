@@ -141,7 +141,11 @@ def raw_subpaths(item, budget: list[int]) -> list[RawSubpath]:
             if ry is None:
                 ry = rx
         if rx is None or ry is None or rx <= 0 or ry <= 0:
-            what = f"r={e.get('r')!r}" if tag == "circle" else f"rx={e.get('rx')!r} and ry={e.get('ry')!r}"
+            if tag == "circle":
+                what = "no r" if e.get("r") is None else f"r={e.get('r')!r}"
+            else:
+                what = "no rx or ry" if e.get("rx") is None and e.get("ry") is None else \
+                    f"rx={e.get('rx')!r} and ry={e.get('ry')!r}"
             raise InputError(f"{where} has {what}; expected a positive radius")
         return [_ellipse(cx, cy, rx, ry)]
     raise InputError(f"{where} is not a shape element")  # pragma: no cover
@@ -323,8 +327,9 @@ def close(outline: Outline) -> Outline:
 
 
 def _probe(segs, per: int = 8) -> np.ndarray:
-    pts = [seg.point(t) for seg in segs for t in np.linspace(0.0, 1.0, per + 1)[:-1]]
-    z = np.array(pts)
+    """``per`` points on every segment (its start included, its end left to the next one)."""
+    t = np.linspace(0.0, 1.0, per + 1)[:-1]
+    z = np.concatenate([np.asarray(seg.point(t), dtype=complex).reshape(-1) for seg in segs])
     return np.column_stack([z.real, z.imag])
 
 
@@ -365,11 +370,13 @@ def _tangent(seg, end: bool) -> complex:
     return 0j
 
 
+_T17 = np.linspace(0.0, 1.0, 17)
+
+
 def _seg_length(seg) -> float:
     if isinstance(seg, Line):
         return abs(seg.end - seg.start)
-    z = np.array([seg.point(t) for t in np.linspace(0.0, 1.0, 17)])
-    return float(np.abs(np.diff(z)).sum())
+    return float(np.abs(np.diff(np.asarray(seg.point(_T17), dtype=complex))).sum())
 
 
 def _reverses(a, b) -> bool:
@@ -457,8 +464,7 @@ def locate(outline: Outline, point) -> str:
     z = complex(float(point[0]), float(point[1]))
     best, best_i = math.inf, 0
     for i, seg in enumerate(outline.path):
-        for t in np.linspace(0.0, 1.0, 17):
-            d = abs(seg.point(t) - z)
-            if d < best:
-                best, best_i = d, i
+        d = float(np.min(np.abs(np.asarray(seg.point(_T17), dtype=complex) - z)))
+        if d < best:
+            best, best_i = d, i
     return where_is(outline, best_i, z)

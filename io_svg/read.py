@@ -190,7 +190,8 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None) -> S
     items, sel_label = select_items(found, select)
     single = select is not None and len(items) == 1
     parts, skipped = parts_of(items, budget, notes, lenient=not single)
-    cannot = [f"{it.label} (a <{it.tag}>)" for it in found.unmorphable] if select is None else []
+    cannot = [f"{it.label} ({'an' if it.tag[0] in 'aeiou' else 'a'} <{it.tag}>)" for it in found.unmorphable] \
+        if select is None else []
     cannot += [f"{it.label} ({why})" for it, why in skipped if why == "an open stroked path"]
     dropped = [f"{it.label} ({'empty' if why == 'empty' else 'no area'})" for it, why in skipped
                if why != "an open stroked path"]

@@ -101,7 +101,8 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *,
                 raise
             # A renderer leaves out an element it cannot read (a circle without r,
             # path data that does not parse); so does the drawing, with a note.
-            notes.append(f"skipped {it.label}: {exc}")
+            text = exc.message[len(it.label) + 1:] if exc.message.startswith(it.label + " ") else exc.message
+            notes.append(f"skipped {it.label}, which cannot be drawn: it {text}")
             unreadable.append(exc)
             continue
         if not outs:

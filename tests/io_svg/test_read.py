@@ -257,7 +257,7 @@ def test_error_names_element_by_id_or_position():
     # in the whole drawing, an element that cannot be read is left out, as a renderer does
     shape = read_shape(svg('<path d="M0 0 h1 v1"/><path d="M 10"/>'))
     assert shape.element == "path #1"
-    assert shape.notes[1].startswith("skipped path #2: path #2 has path data that cannot be parsed")
+    assert shape.notes[1].startswith("skipped path #2, which cannot be drawn: it has path data that cannot be parsed")
 
 
 def test_segment_limit():

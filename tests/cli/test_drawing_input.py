@@ -1,0 +1,158 @@
+"""Every note and error of reading whole drawings (issue 11), through the CLI.
+
+Each case writes a small SVG, runs ``regmorph morph`` and checks the exit code,
+the exact line on stderr, and that nothing is written on error.
+"""
+
+from __future__ import annotations
+
+import pytest
+from click.testing import CliRunner
+
+from cli.main import main
+
+HEAD = '<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" viewBox="0 0 20 20">'
+SQUARE = '<path d="M2 2 H18 V18 H2 Z"/>'
+CIRCLE = '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 20"><circle cx="10" cy="10" r="8"/></svg>'
+
+
+def _files(tmp_path, body):
+    src, tgt = tmp_path / "a.svg", tmp_path / "b.svg"
+    src.write_text(HEAD + body + "</svg>")
+    tgt.write_text(CIRCLE)
+    return src, tgt
+
+
+def _run(*argv):
+    return CliRunner().invoke(main, ["morph", *map(str, argv)])
+
+
+NOTES = [
+    ("no Z, filled", '<path d="M2 2 H18 V18 H2"/>',
+     "path #1: closed subpath 0 (no Z) as a renderer fills it"),
+    ("text, image, open stroke", SQUARE + '<text x="1" y="5">hi</text><image href="x.png" width="2" height="2"/>'
+     '<path d="M1 1 L5 5" fill="none" stroke="red"/>',
+     "skipped what cannot be morphed: text #1 (a <text>), image #1 (an <image>), path #2 (an open stroked path)"),
+    ("a subpath without area", '<path d="M2 2 H18 V18 H2 Z M3 3 L6 6 Z"/>',
+     "path #1: dropped subpath 1, which encloses no area"),
+    ("an element without area", SQUARE + '<path d="M1 1 L9 9 Z"/>',
+     "skipped what draws nothing: path #2 (no area)"),
+    ("an overshoot before Z", '<path d="M2 2 H18 V18 H2 V1.99 Z"/>',
+     "path #1: removed segment 5 at (2, 1.99), a 0.01-unit spike that doubles back (rounding)"),
+    ("a spike mid-path", '<path d="M2 2 H18 V18.01 V18 H2 Z"/>',
+     "path #1: removed segment 3 at (18, 18.01), a 0.01-unit spike that doubles back (rounding)"),
+    ("a use without target", SQUARE + '<use href="#nope"/>',
+     "skipped use #1: it refers to '#nope', which is not an element of this file"),
+    ("an element a renderer leaves out", SQUARE + '<circle cx="5" cy="5"/>',
+     "skipped circle #1, which cannot be drawn: it has no r; expected a positive radius"),
+    ("a layer without partner", '<rect x="2" y="2" width="16" height="16"/>'
+     '<rect x="5" y="5" width="4" height="4" fill="red"/>',
+     "the layer painted #ff0000 (rect #2) has no partner in the target; it shrinks into its centre, "
+     "fading out"),
+]
+
+
+@pytest.mark.parametrize("body, note", [c[1:] for c in NOTES], ids=[c[0] for c in NOTES])
+def test_note(tmp_path, body, note):
+    src, tgt = _files(tmp_path, body)
+    out = tmp_path / "o.svg"
+    result = _run(src, tgt, "-o", out, "--frames", "3")
+    assert result.exit_code == 0, result.output
+    assert f"Note: {src}: {note}" in result.stderr.splitlines()
+    assert out.exists()
+
+
+ERRORS = [
+    ("only stroked, open", '<path d="M2 2 L18 2 L18 18" fill="none" stroke="black"/>', (),
+     "path #1 is an open path that is only stroked (it has no Z and no fill): regmorph morphs closed "
+     "outlines; closing it silently would change the shape: add Z to close it, or convert the stroke to a "
+     "path (Inkscape: Stroke to Path)"),
+    ("a real cusp", '<path d="M2 2 L18 2 L18 18 L18 10 L2 10 Z"/>', (),
+     "path #1, segment 3 at (18, 18) is a cusp: the outline turns back on itself there; regmorph morphs "
+     "outlines without cusps: round the point or remove the back-and-forth"),
+    ("nothing visible", '<path d="M2 2 H18 V18 H2 Z" fill="none"/>', (),
+     "no visible shape: path #1 draws nothing (no fill and no stroke, or hidden); give it a fill, "
+     "or --select it by id"),
+    ("a use cycle", '<g id="a"><use href="#a"/></g>', (),
+     "use #1 refers to #a, which contains the use itself (a reference cycle)"),
+    ("an unknown id", SQUARE + '<g id="g"><rect width="3" height="3"/></g>', ("--select", "zz"),
+     "no element with id 'zz' draws a shape; the file has ids g and 2 visible shapes (1..2)"),
+    ("a shape number too big", SQUARE, ("--source-select", "3"),
+     "no visible shape number 3; the file has no ids and 1 visible shape"),
+    ("a text by id", SQUARE + '<text id="t">x</text>', ("--source-select", "#t"),
+     '<text id="t"> is a <text> element, which regmorph cannot read; convert it to a path first '
+     "(e.g. Inkscape: Object to Path)"),
+    ("a selected open stroke", SQUARE + '<path id="o" d="M1 1 L5 5" fill="none" stroke="red"/>',
+     ("--source-select", "o"),
+     '<path id="o"> is an open path that is only stroked (subpath 0 has no Z and no fill): regmorph morphs '
+     "closed outlines; closing it silently would change the shape: add Z to close it, or convert the "
+     "stroke to a path (Inkscape: Stroke to Path)"),
+]
+
+
+@pytest.mark.parametrize("body, options, error", [c[1:] for c in ERRORS], ids=[c[0] for c in ERRORS])
+def test_error(tmp_path, body, options, error):
+    src, tgt = _files(tmp_path, body)
+    out = tmp_path / "o.svg"
+    result = _run(src, tgt, "-o", out, *options)
+    assert result.exit_code == 1, result.output
+    assert result.stderr.splitlines() == [f"Error: {src}: {error}"]
+    assert not out.exists()
+
+
+def test_fit_that_loses_precision(tmp_path):
+    far = tmp_path / "far.svg"
+    far.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="1e300 0 20 20"><circle cx="10" cy="10" r="8"/></svg>')
+    src, _ = _files(tmp_path, SQUARE)
+    out = tmp_path / "o.svg"
+    result = _run(src, far, "-o", out)
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f"Error: {far}: --fit viewbox puts the drawing at coordinates up to 1e+300 and 16 units across; "
+        "regmorph needs sizes and coordinates between 1e-100 and 1e+100: check the viewBox, or use --fit bbox"]
+    assert not out.exists()
+
+
+def test_select_a_group_a_number_and_per_file(tmp_path):
+    body = ('<path id="p" d="M2 2 H18 V18 H2 Z"/><g id="g"><rect x="1" y="1" width="3" height="3" fill="red"/>'
+            '<circle cx="15" cy="15" r="3" fill="red"/></g>')
+    src, tgt = _files(tmp_path, body)
+    for sel, subpaths, element in [("g", 2, '<g id="g">'), ("#g", 2, '<g id="g">'), ("p", 1, '<path id="p">'),
+                                   ("3", 1, "circle #1")]:
+        report = tmp_path / f"r{sel.strip('#')}.json"
+        result = _run(src, tgt, "--source-select", sel, "-o", tmp_path / "o.svg", "--frames", "2", "-q",
+                      "--report", report)
+        assert result.exit_code == 0, result.output
+        import json
+
+        data = json.loads(report.read_text())
+        assert (data["inputs"]["source"]["subpaths"], data["inputs"]["source"]["element"]) == (subpaths, element)
+        assert data["inputs"]["target"]["element"] == "circle #1"
+    # --select applies to both files; --target-select overrides it for the target
+    result = _run(src, src, "--select", "g", "--target-select", "p", "-o", tmp_path / "o.svg", "--frames", "2",
+                  "-q", "--report", tmp_path / "both.json")
+    assert result.exit_code == 0, result.output
+    data = json.loads((tmp_path / "both.json").read_text())
+    assert (data["inputs"]["source"]["element"], data["inputs"]["target"]["element"]) == ('<g id="g">', '<path id="p">')
+
+
+def test_fit_modes_and_the_box(tmp_path):
+    import json
+    import re
+
+    big = tmp_path / "big.svg"  # the same circle in a 100-unit box, off-centre
+    big.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64" viewBox="-50 -50 100 100">'
+                   '<circle cx="0" cy="0" r="40"/></svg>')
+    src, _ = _files(tmp_path, SQUARE)
+    for fit, scale in [("viewbox", 0.2), ("bbox", 0.2), ("none", 1.0)]:
+        out, report = tmp_path / f"{fit}.svg", tmp_path / f"{fit}.json"
+        result = _run(src, big, "--fit", fit, "-o", out, "--frames", "2", "-q", "--report", report)
+        assert result.exit_code == 0, result.output
+        data = json.loads(report.read_text())
+        assert data["fit"]["mode"] == fit and data["fit"]["scale"] == pytest.approx(scale)
+        head = out.read_text()[:out.read_text().index(">")]
+        assert 'viewBox="0 0 20 20"' in head  # the source's box, whatever the fit
+        assert not re.search(r'\swidth=', head)  # the source has no width: none is written
+    # viewbox: the target's box centred onto the source's: (0, 0) -> (10, 10)
+    data = json.loads((tmp_path / "viewbox.json").read_text())
+    assert data["fit"]["translate"] == pytest.approx([10.0, 10.0])

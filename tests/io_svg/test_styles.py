@@ -1,0 +1,95 @@
+"""Styles as a browser reads them (issue 11): the cascade, inheritance, colours, opacities."""
+
+import pytest
+
+from io_svg.read import read_shape
+from io_svg.styles import Paint, paint_frames, parse_colour
+
+from .iosvg_common import svg
+
+SQUARE = 'd="M0 0 h10 v10 h-10 z"'
+
+
+def paint(body: str, head: str = "") -> dict:
+    """Attributes of the first layer's paint for a document ``head + body``."""
+    return read_shape(svg(head + body)).layers[0].paint.attributes()
+
+
+@pytest.mark.parametrize("text, rgba", [
+    ("red", (255.0, 0.0, 0.0, 1.0)),
+    ("#0f0", (0.0, 255.0, 0.0, 1.0)),
+    ("#0000ff80", (0.0, 0.0, 255.0, 128 / 255)),
+    ("rgb(10, 20, 30)", (10.0, 20.0, 30.0, 1.0)),
+    ("rgb(10 20 30 / 50%)", (10.0, 20.0, 30.0, 0.5)),
+    ("hsl(120, 100%, 25%)", (0.0, 127.5, 0.0, 1.0)),
+    ("rebeccapurple", (102.0, 51.0, 153.0, 1.0)),
+    ("transparent", (0.0, 0.0, 0.0, 0.0)),
+])
+def test_every_css_colour_syntax(text, rgba):
+    assert parse_colour(text) == pytest.approx(rgba)
+
+
+CASCADE = [
+    # (document body, expected paint attributes)
+    ("<style>.a{fill:#E94E1B}</style>" f'<path class="a" {SQUARE}/>', {"fill": "#e94e1b"}),
+    ("<style>#p{fill:red} .a{fill:blue}</style>" f'<path id="p" class="a" {SQUARE}/>', {"fill": "#ff0000"}),
+    ("<style>g .a{fill:red}</style>" f'<g><path class="a" {SQUARE}/></g>', {"fill": "#ff0000"}),
+    ("<style>path{fill:red}</style>" f'<path fill="blue" {SQUARE}/>', {"fill": "#ff0000"}),  # CSS beats attribute
+    ("<style>path{fill:red}</style>" f'<path style="fill:blue" {SQUARE}/>', {"fill": "#0000ff"}),
+    ("<style>path{fill:red !important}</style>" f'<path style="fill:blue" {SQUARE}/>', {"fill": "#ff0000"}),
+    ('<style type="text/less">path{fill:red}</style>' f'<path {SQUARE}/>', {"fill": "#000000"}),
+    (f'<g fill="green"><path {SQUARE}/></g>', {"fill": "#008000"}),
+    (f'<g fill="green"><path fill="inherit" {SQUARE}/></g>', {"fill": "#008000"}),
+    (f'<g color="#123456"><path fill="currentColor" {SQUARE}/></g>', {"fill": "currentColor"}),
+    (f'<path fill="nonsense" {SQUARE}/>', {"fill": "#000000"}),  # an invalid value is ignored
+    (f'<g opacity="0.5"><path opacity="0.5" fill-opacity="0.4" {SQUARE}/></g>',
+     {"fill": "#000000", "fill-opacity": "0.4", "opacity": "0.25"}),
+    (f'<path fill="#ff000080" {SQUARE}/>', {"fill": "#ff0000", "fill-opacity": "0.502"}),
+    (f'<path fill="none" stroke="red" stroke-width="2" {SQUARE}/>',
+     {"fill": "none", "stroke": "#ff0000", "stroke-width": "2"}),
+    (f'<g transform="scale(3)"><path fill="none" stroke="red" {SQUARE}/></g>',
+     {"fill": "none", "stroke": "#ff0000", "stroke-width": "3"}),  # widths in document units
+]
+
+
+@pytest.mark.parametrize("body, expected", CASCADE, ids=[c[0][:50] for c in CASCADE])
+def test_cascade_and_inheritance(body, expected):
+    got = paint(body)
+    got.pop("fill-rule")
+    assert got == expected
+
+
+@pytest.mark.parametrize("body, n", [
+    (f'<path {SQUARE}/><path fill="none" {SQUARE}/>', 1),
+    (f'<path {SQUARE}/><g display="none"><path {SQUARE}/></g>', 1),
+    (f'<path {SQUARE}/><g visibility="hidden"><path {SQUARE}/></g>', 1),
+    (f'<path {SQUARE}/><g visibility="hidden"><path visibility="visible" {SQUARE}/></g>', 2),
+    (f'<path {SQUARE}/><path opacity="0" {SQUARE}/>', 1),
+    (f'<path {SQUARE}/><path fill-opacity="0" {SQUARE}/>', 1),
+    (f'<path {SQUARE}/><mask><path {SQUARE}/></mask><marker><path {SQUARE}/></marker>', 1),
+])
+def test_invisible_things_are_skipped(body, n):
+    assert len(read_shape(svg(body)).subpaths) == n
+
+
+def test_layers_by_paint_in_paint_order():
+    body = (f'<path fill="red" {SQUARE}/><path fill="blue" d="M20 0 h5 v5 h-5 z"/>'
+            f'<path fill="#f00" d="M40 0 h5 v5 h-5 z"/>')
+    shape = read_shape(svg(body))
+    assert [(layer.paint.attributes()["fill"], len(layer.oriented)) for layer in shape.layers] == [
+        ("#ff0000", 2), ("#0000ff", 1)]
+
+
+def test_use_symbol_nested_svg_positions():
+    body = ('<defs><symbol id="s" viewBox="0 0 10 10"><rect width="10" height="10"/></symbol></defs>'
+            '<use href="#s" x="20" y="30" width="5" height="5"/>'
+            '<svg x="50" y="50" width="20" height="20" viewBox="0 0 10 10"><rect width="10" height="10"/></svg>')
+    shape = read_shape(svg(body))
+    boxes = [tuple(round(v, 9) for v in p.bbox()) for p in shape.subpaths]
+    assert boxes == [(20, 25, 30, 35), (50, 70, 50, 70)]  # (xmin, xmax, ymin, ymax)
+
+
+def test_paint_frames_animate_only_what_differs():
+    const, varying = paint_frames(Paint(fill=(255, 0, 0)), Paint(fill=(0, 0, 255), fill_opacity=0.5), [0, 0.5, 1])
+    assert const == {"fill": "#ff0000", "fill-opacity": "1", "fill-rule": "nonzero"}
+    assert varying == {"fill": ["#ff0000", "#800080", "#0000ff"], "fill-opacity": ["1", "0.75", "0.5"]}
