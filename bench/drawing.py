@@ -1,4 +1,4 @@
-"""Reading whole drawings next to the cost of a frame (issue 11): ``make bench`` section 8.
+"""Reading whole drawings next to the cost of a frame (issue 11): ``make bench`` section 10.
 
 A 10-layer drawing is put together from ten real Adwaita icons
 (tests/data/icons/adwaita), each in its own cell of a 4 x 3 grid with its own
