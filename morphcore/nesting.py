@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "segments_cross",
-           "nesting_faults", "nesting_ok_frames"]
+           "nesting_faults", "nesting_ok_frames", "part_fits", "free_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
@@ -117,15 +117,34 @@ def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
 
 
 def _segments(polys):
-    """Ends, owner and boxes of the edges of every polygon."""
+    """Ends and owner of the edges of every polygon."""
     A = np.concatenate(polys)
     B = np.concatenate([np.roll(P, -1, axis=0) for P in polys])
     owner = np.repeat(np.arange(len(polys)), [len(P) for P in polys])
-    return A, B, owner, np.minimum(A, B), np.maximum(A, B)
+    return A, B, owner
 
 
 def _orient(a, b, p):
     return (b[:, 0] - a[:, 0]) * (p[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (p[:, 0] - a[:, 0])
+
+
+def _hits(A, B, owner, related) -> tuple[np.ndarray, np.ndarray]:
+    """Owners of the segments ``A_k B_k`` that meet, for related owners (arrays)."""
+    lo, hi = np.minimum(A, B), np.maximum(A, B)
+    pairs, _ = box_pairs(lo, hi)
+    if len(pairs) == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    s, t = pairs[:, 0], pairs[:, 1]
+    oi, oj = owner[s], owner[t]
+    keep = (oi != oj) & related(oi, oj)
+    s, t, oi, oj = s[keep], t[keep], oi[keep], oj[keep]
+    size = float(np.ptp(np.concatenate([lo, hi]), axis=0).max()) or 1.0
+    tol = _ORIENT_TOL * size * size
+    o = [_orient(A[s], B[s], A[t]), _orient(A[s], B[s], B[t]), _orient(A[t], B[t], A[s]),
+         _orient(A[t], B[t], B[s])]
+    sg = [np.where(np.abs(v) <= tol, 0.0, np.sign(v)) for v in o]
+    hit = (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
+    return oi[hit], oj[hit]
 
 
 def segments_cross(polys: list[np.ndarray], related) -> list[tuple[int, int]]:
@@ -133,24 +152,35 @@ def segments_cross(polys: list[np.ndarray], related) -> list[tuple[int, int]]:
     ``related(i_array, j_array)`` (a vectorised predicate) is true."""
     if len(polys) < 2:
         return []
-    A, B, owner, lo, hi = _segments(polys)
-    pairs, _ = box_pairs(lo, hi)
-    if len(pairs) == 0:
-        return []
-    s, t = pairs[:, 0], pairs[:, 1]
-    oi, oj = owner[s], owner[t]
-    keep = (oi != oj) & related(oi, oj)
-    s, t, oi, oj = s[keep], t[keep], oi[keep], oj[keep]
-    if len(s) == 0:
-        return []
-    size = float(np.ptp(np.concatenate([lo, hi]), axis=0).max()) or 1.0
-    tol = _ORIENT_TOL * size * size
-    o = [_orient(A[s], B[s], A[t]), _orient(A[s], B[s], B[t]), _orient(A[t], B[t], A[s]),
-         _orient(A[t], B[t], B[s])]
-    sg = [np.where(np.abs(v) <= tol, 0.0, np.sign(v)) for v in o]
-    hit = (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
-    found = {(int(min(a, b)), int(max(a, b))) for a, b in zip(oi[hit], oj[hit])}
-    return sorted(found)
+    oi, oj = _hits(*_segments(polys), related)
+    return sorted({(int(min(a, b)), int(max(a, b))) for a, b in zip(oi, oj)})
+
+
+def _boxes_overlap(lo, hi, P):
+    return bool(np.all(lo <= P.max(axis=0)) and np.all(P.min(axis=0) <= hi))
+
+
+def part_fits(P: np.ndarray, parent: np.ndarray, siblings: list[np.ndarray]) -> bool:
+    """Whether polygon ``P`` lies inside ``parent`` without meeting it, and meets
+    none of ``siblings`` nor lies inside one or holds one. Only the edges near
+    ``P``'s box are tested."""
+    lo, hi = P.min(axis=0), P.max(axis=0)
+    near = [S for S in siblings if _boxes_overlap(lo, hi, S)]
+    A = [P]
+    Bs = [np.roll(P, -1, axis=0)]
+    for Q in [parent] + near:
+        R = np.roll(Q, -1, axis=0)
+        e = np.all(np.minimum(Q, R) <= hi, axis=1) & np.all(np.maximum(Q, R) >= lo, axis=1)
+        A.append(Q[e])
+        Bs.append(R[e])
+    owner = np.concatenate([np.full(len(x), k) for k, x in enumerate(A)])
+    if len(owner) > len(P):
+        oi, _ = _hits(np.concatenate(A), np.concatenate(Bs), owner, lambda i, j: (i == 0) | (j == 0))
+        if len(oi):
+            return False
+    if not points_in_polygon(P[:1], parent)[0]:
+        return False
+    return not any(points_in_polygon(P[:1], S)[0] or points_in_polygon(S[:1], P)[0] for S in near)
 
 
 @dataclass(frozen=True)
@@ -262,18 +292,13 @@ FREE_GRID = 24
 FREE_ROOM = 0.25
 
 
-def distance_to_boundary(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Smallest distance from each point to the edges of a closed polygon."""
-    A = poly
-    D = np.roll(poly, -1, axis=0) - A
-    dd = np.maximum(np.sum(D * D, axis=1), 1e-300)
-    out = np.empty(len(points))
-    for lo in range(0, len(points), 256):
-        p = points[lo:lo + 256, None, :]
-        u = np.clip(np.sum((p - A) * D, axis=-1) / dd, 0, 1)
-        q = A + u[..., None] * D
-        out[lo:lo + 256] = np.sqrt(np.min(np.sum((p - q) ** 2, axis=-1), axis=1))
-    return out
+def _room(points: np.ndarray, boundaries: list[np.ndarray]) -> np.ndarray:
+    """Distance from each point to the nearest boundary point (vertices and edge
+    midpoints of densely sampled polygons: within half an edge of the exact distance)."""
+    from scipy.spatial import cKDTree
+
+    V = np.concatenate([np.concatenate([Q, 0.5 * (Q + np.roll(Q, -1, axis=0))]) for Q in boundaries])
+    return cKDTree(V).query(points)[0]
 
 
 def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -> np.ndarray | None:
@@ -286,9 +311,12 @@ def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) ->
 
     Examples
     --------
-    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
-    >>> free_point(sq, [sq / 2], np.array([2.0, 2.0])).round(2).tolist()
-    [6.04, 1.88]
+    >>> u = np.arange(40) / 40
+    >>> sq = np.concatenate([np.c_[10 * u, 0 * u], np.c_[10 + 0 * u, 10 * u],
+    ...                      np.c_[10 - 10 * u, 10 + 0 * u], np.c_[0 * u, 10 - 10 * u]])
+    >>> p = free_point(sq, [sq / 2], np.array([2.0, 2.0]))
+    >>> bool(p.min() > 0 and p.max() < 10 and p.max() > 5)   # in the square, outside the hole
+    True
     """
     lo, hi = region.min(axis=0), region.max(axis=0)
     g = (np.arange(FREE_GRID) + 0.5) / FREE_GRID
@@ -299,8 +327,6 @@ def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) ->
     if not free.any():
         return None
     pts = grid[free]
-    room = distance_to_boundary(pts, region)
-    for h in holes:
-        room = np.minimum(room, distance_to_boundary(pts, h))
+    room = _room(pts, [region, *holes])
     pts = pts[room >= FREE_ROOM * room.max()]
     return pts[int(np.argmin(np.sum((pts - want) ** 2, axis=1)))].copy()

@@ -10,8 +10,8 @@ holes are shrunk by one homothety,
 
 about a point ``a`` of the free region of its contour (inside the contour,
 outside the holes already settled: :func:`morphcore.nesting.free_point`),
-with the largest ``sigma`` in (0, 1] that keeps the nesting, found by
-bisection. A homothety keeps every edge-length ratio and every angle, so each
+with ``MARGIN`` times the largest ``sigma`` in (0, 1] that keeps the nesting
+(found by bisection). A homothety keeps every edge-length ratio and every angle, so each
 frame stays exactly as regular as the morph made it (its certificate holds
 unchanged), and frames that keep their nesting are not touched: the inputs at
 t = 0 and t = 1 never change. Parts are settled parents first, so a hole that
@@ -24,13 +24,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import free_point, nesting_faults
+from .nesting import free_point, nesting_faults, part_fits
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
 #: The smallest homothety factor tried; a part that needs less is left as it is
 #: and its frame is reported as failing.
 MIN_SIGMA = 1e-3
+#: The factor used is this fraction of the largest one found: the part keeps a
+#: gap of about 10 % of its distance to the centre of the homothety.
+MARGIN = 0.9
 #: Bisection steps on sigma (the factor found is within 2^-14 of the largest).
 _STEPS = 14
 
@@ -79,8 +82,7 @@ def _settle_frame(polys, parents, order, kids) -> bool:
         sibs = settled.setdefault(p, [])
 
         def fine(P, sibs=sibs, p=p):
-            local = [polys[p], P] + [polys[s] for s in sibs]
-            return not nesting_faults(local, [-1] + [0] * (1 + len(sibs)))
+            return part_fits(P, polys[p], [polys[s] for s in sibs])
 
         if fine(polys[c]):
             sibs.append(c)
@@ -96,9 +98,10 @@ def _settle_frame(polys, parents, order, kids) -> bool:
                 lo = mid
             else:
                 hi = mid
-        if lo >= MIN_SIGMA:
+        sigma = MARGIN * lo  # off the touching position, so that rounding in the output cannot cross
+        if sigma >= MIN_SIGMA and fine(a + sigma * (polys[c] - a)):
             for x in _subtree(c, kids):
-                polys[x] = a + lo * (polys[x] - a)
+                polys[x] = a + sigma * (polys[x] - a)
             moved = True
         sibs.append(c)
     return moved
