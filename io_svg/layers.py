@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from morphcore.nesting import box_pairs
+
 from .outline import Outline
 from .styles import Paint
 
@@ -108,8 +110,16 @@ def _orient(outs: list[Outline], rule: str) -> list[Outline]:
         return [_reversed(outs[0]) if _area(polys[0]) < 0 else outs[0]]
     allpts = np.concatenate(polys)
     eps = _SIDE_EPS * max(float(np.ptp(allpts, axis=0).max()), 1e-300)
+    # A polygon winds 0 around points outside its box: only overlapping boxes count
+    # (a sort-and-sweep, so a thousand small subpaths are not k^2 winding tests).
+    lo = np.array([P.min(axis=0) for P in polys]) - 2 * eps
+    hi = np.array([P.max(axis=0) for P in polys]) + 2 * eps
+    near = [[k] for k in range(len(polys))]
+    for a, b in box_pairs(lo, hi)[0].tolist():
+        near[a].append(b)
+        near[b].append(a)
     out = []
-    for o, P in zip(outs, polys):
+    for k, (o, P) in enumerate(zip(outs, polys)):
         step = max(1, len(P) // _SIDES)
         A = P[::step]
         T = np.roll(P, -1, axis=0)[::step] - A
@@ -117,8 +127,8 @@ def _orient(outs: list[Outline], rule: str) -> list[Outline]:
         mid = A + 0.5 * T * np.linalg.norm(np.roll(P, -1, axis=0)[::step] - A, axis=1)[:, None]
         left = mid + eps * np.column_stack([-T[:, 1], T[:, 0]])
         right = mid - eps * np.column_stack([-T[:, 1], T[:, 0]])
-        wl = sum(_windings(left, Q) for Q in polys)
-        wr = sum(_windings(right, Q) for Q in polys)
+        wl = sum(_windings(left, polys[q]) for q in near[k])
+        wr = sum(_windings(right, polys[q]) for q in near[k])
         fl, fr = (wl % 2 == 1, wr % 2 == 1) if rule == "evenodd" else (wl != 0, wr != 0)
         votes_left = int(np.count_nonzero(fl & ~fr))
         votes_right = int(np.count_nonzero(fr & ~fl))

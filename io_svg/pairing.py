@@ -32,6 +32,7 @@ from svgpathtools import Path
 
 from morphcore.errors import InputError
 from morphcore.nesting import containment, free_point, points_in_polygon
+from morphcore.polygon import turning_numbers
 
 from .sample import Curve, uniform_polygon
 
@@ -41,6 +42,11 @@ __all__ = ["UNPAIRED_MODES", "SubpathInfo", "PartPair", "Matching", "describe", 
 UNPAIRED_MODES = ("refuse", "shrink")
 #: Points per subpath used to measure nesting, position, size and overlap.
 _PROBE = 128
+#: Points per subpath for its turning number (small loops need more than the probe).
+_TURNING_PROBE = 400
+#: Cost of pairing parts with different turning numbers: never done (no regular
+#: homotopy joins them, Whitney-Graustein); such parts are born and die instead.
+_FORBIDDEN = 1e6
 #: Weight of (1 - overlap of the fitted boxes) in the matching cost, beside
 #: squared centre distance and squared size difference (both in box units).
 OVERLAP_WEIGHT = 0.5
@@ -58,7 +64,8 @@ _NEAREST = 8
 class SubpathInfo:
     """One subpath of a shape: ``depth`` (0 outermost), ``parent`` (index or -1),
     ``children``, signed ``area``, ``centroid`` and box (``lo``, ``hi``) in
-    document units, and the ``polygon`` of :data:`_PROBE` points."""
+    document units, the ``polygon`` of :data:`_PROBE` points and ``turning``,
+    the absolute turning number (parts are matched only to parts with the same)."""
 
     index: int
     depth: int
@@ -69,6 +76,7 @@ class SubpathInfo:
     lo: np.ndarray
     hi: np.ndarray
     polygon: np.ndarray
+    turning: int = 1
 
     @property
     def size(self) -> float:
@@ -109,7 +117,8 @@ class Matching:
 
 def describe(paths: list[Path]) -> list[SubpathInfo]:
     """Nesting, position and size of every subpath of one shape (``O(k log k)``)."""
-    polys = [uniform_polygon(Curve(p), _PROBE) for p in paths]
+    curves = [Curve(p) for p in paths]
+    polys = [uniform_polygon(c, _PROBE) for c in curves]
     nest = containment(polys)
     out = []
     for i, P in enumerate(polys):
@@ -122,12 +131,21 @@ def describe(paths: list[Path]) -> list[SubpathInfo]:
             centroid = np.array([cx, cy])
         else:
             centroid = P.mean(axis=0)
+        tau = _turning(curves[i])
         out.append(SubpathInfo(i, int(nest.depths[i]), int(nest.parents[i]), [], area, centroid,
-                               P.min(axis=0), P.max(axis=0), P))
+                               P.min(axis=0), P.max(axis=0), P, tau))
     for s in out:
         if s.parent >= 0:
             out[s.parent].children.append(s.index)
     return out
+
+
+def _turning(curve: Curve) -> int:
+    """|turning number| of a subpath, from uniform points and its corners (as it is sampled)."""
+    u = np.unique(np.concatenate([np.arange(_TURNING_PROBE) / _TURNING_PROBE, curve.corners()]))
+    P = curve.points(u)
+    keep = np.r_[True, np.any(np.abs(np.diff(P, axis=0)) > 0, axis=1)]  # no zero-length edge
+    return abs(int(turning_numbers(P[keep])))
 
 
 def _profile(info: list[SubpathInfo]) -> list[int]:
@@ -158,20 +176,21 @@ def _features(info, idx, frame):
     s = np.array([info[i].size / scale for i in idx])
     lo = np.array([(info[i].lo - centre) / scale for i in idx]).reshape(-1, 2)
     hi = np.array([(info[i].hi - centre) / scale for i in idx]).reshape(-1, 2)
-    return c, s, lo, hi
+    tau = np.array([info[i].turning for i in idx], dtype=np.int64)
+    return c, s, lo, hi, tau
 
 
 def _cost(fa, fb, ia, ib):
     """Matching cost of parts ``ia`` of one side against ``ib`` of the other (arrays)."""
-    ca, sa, la, ha = fa
-    cb, sb, lb, hb = fb
+    ca, sa, la, ha, ta = fa
+    cb, sb, lb, hb, tb = fb
     d2 = np.sum((ca[ia] - cb[ib]) ** 2, axis=-1) + (sa[ia] - sb[ib]) ** 2
     w = np.clip(np.minimum(ha[ia], hb[ib]) - np.maximum(la[ia], lb[ib]), 0, None)
     inter = w[..., 0] * w[..., 1]
     area = lambda lo, hi: np.prod(hi - lo, axis=-1)
     union = area(la[ia], ha[ia]) + area(lb[ib], hb[ib]) - inter
     iou = np.where(union > 0, inter / np.where(union > 0, union, 1), 0.0)
-    return d2 + OVERLAP_WEIGHT * (1 - iou)
+    return d2 + OVERLAP_WEIGHT * (1 - iou) + _FORBIDDEN * (ta[ia] != tb[ib])
 
 
 def _assign(fa, fb) -> list[tuple[int, int]]:
@@ -181,8 +200,22 @@ def _assign(fa, fb) -> list[tuple[int, int]]:
         return []
     if na * nb <= DENSE_PAIRS:
         ia, ib = np.meshgrid(np.arange(na), np.arange(nb), indexing="ij")
-        rows, cols = linear_sum_assignment(_cost(fa, fb, ia, ib))
-        return sorted(zip(rows.tolist(), cols.tolist()))
+        cost = _cost(fa, fb, ia, ib)
+        fine = cost < _FORBIDDEN
+        if fine.all():
+            rows, cols = linear_sum_assignment(cost)
+            return sorted(zip(rows.tolist(), cols.tolist()))
+        # Some pairs are impossible: every part may also stay alone (dummy rows and
+        # columns), at a cost above any possible pair, so the most possible pairs are made.
+        alone = 2.0 * float(cost[fine].max(initial=0.0)) + 10.0
+        big = 1e3 * alone
+        M = np.full((na + nb, nb + na), big)
+        M[:na, :nb] = np.where(fine, cost, big)
+        M[np.arange(na), nb + np.arange(na)] = alone
+        M[na + np.arange(nb), np.arange(nb)] = alone
+        M[na:, nb:] = 0.0
+        rows, cols = linear_sum_assignment(M)
+        return sorted((r, c) for r, c in zip(rows.tolist(), cols.tolist()) if r < na and c < nb and fine[r, c])
     return _assign_sparse(fa, fb, na, nb)
 
 
@@ -202,7 +235,9 @@ def _assign_sparse(fa, fb, na, nb):
     cand = np.unique(np.stack([ia, ib], axis=1), axis=0)
     ia, ib = cand[:, 0], cand[:, 1]
     cost = _cost(fa, fb, ia, ib)
-    alone = 2.0 * float(cost.max()) + 10.0  # leaving a part unmatched: worse than any pair
+    fine = cost < _FORBIDDEN
+    ia, ib, cost = ia[fine], ib[fine], cost[fine]
+    alone = 2.0 * float(cost.max(initial=0.0)) + 10.0  # leaving a part unmatched: worse than any pair
     base = 1.0  # every full matching has na + nb edges: a constant keeps weights non-zero
     # Rows: a parts, then one dummy per b part; columns: b parts, then one dummy per a part.
     r = np.concatenate([ia, np.arange(na), na + np.arange(nb), na + ib])
@@ -298,8 +333,8 @@ def _leftover(info, side, k, frames, parents, matched, pairs, notes):
         text = f"{what} ({rel}) {verb_die if side == 0 else 'is born'} {where}"
     else:
         region, text = _outer_host(info, side, k, frames, matched, want)
-        holes = [info[other][c] for c in region.children]
-    seed = _seed(region, holes, want)
+        holes = [] if region is None else [info[other][c] for c in region.children]
+    seed = want.copy() if region is None else _seed(region, holes, want)
     src, tgt = (k, None) if side == 0 else (None, k)
     kind = "shrink" if side == 0 else "grow"
     pairs.append(PartPair(src, tgt, kind, seed, text))
@@ -336,6 +371,9 @@ def _outer_host(info, side, k, frames, matched, want):
         return info[other][best], text
     # Nearest matched neighbour on this side (by centroid), whose partner it emerges from.
     mine = [m for m in partner]
+    if not mine:  # nothing matched at this level: it grows from (shrinks into) its own centre
+        verb = "is born from its own centre" if side == 1 else "shrinks away into its own centre"
+        return None, f"{what} {verb}"
     near = min(mine, key=lambda m: float(np.sum((info[side][m].centroid - me.centroid) ** 2)))
     host = info[other][partner[near]]
     if side == 1:

@@ -137,7 +137,8 @@ def test_real_icon_pairs_with_different_part_counts_morph_and_stay_whole(tmp_pat
             name = f"{a.relative_to(ICONS)} -> {b.relative_to(ICONS)}"
             if result.exit_code != 0:
                 # Only an input that is not regular itself (a cusp drawn in the file) may stop a pair.
-                assert "is not regular" in result.output, f"{name}: {result.output}"
+                assert "is not regular" in result.output or "is a cusp" in result.output, \
+                    f"{name}: {result.output}"
                 unusable.append(f"{name}: {result.output.strip()}")
                 continue
             done += 1

@@ -177,3 +177,20 @@ def test_anchors_from_files():
 def test_bad_options(kw, match):
     with pytest.raises(InputError, match=match):
         prepare_inputs(path_svg("M0 0 H1 V1 Z"), path_svg("M0 0 H1 V1 Z"), **kw)
+
+
+def test_parts_with_different_turning_numbers_are_never_matched():
+    # a bow tie (turning number 0) cannot morph into a square (1): it dies, the square is born
+    bowtie_and_box = "M0 0 H4 V4 H0 Z M10 0 L14 4 L14 0 L10 4 Z"
+    two_boxes = "M0 0 H4 V4 H0 Z M10 0 H14 V4 H10 Z"
+    assert pair_subpaths(_paths(bowtie_and_box), _paths(two_boxes)) == [(0, 0), (1, None), (None, 1)]
+    assert [s.turning for s in describe(_paths(bowtie_and_box))] == [1, 0]
+
+
+def test_a_part_with_no_matched_neighbour_grows_from_its_own_centre():
+    bowtie = "M10 0 L14 4 L14 0 L10 4 Z"
+    m = match_parts(_paths(bowtie), _paths("M0 0 H4 V4 H0 Z"))
+    assert [(p.source, p.target, p.kind) for p in m.pairs] == [(0, None, "shrink"), (None, 0, "grow")]
+    grow = m.pairs[1]
+    assert grow.how == "target subpath 0 is born from its own centre"
+    np.testing.assert_allclose(grow.seed, (12, 2), atol=0.05)  # its centre (of the probe points), in the source's box fit
