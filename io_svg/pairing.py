@@ -27,7 +27,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 from svgpathtools import Path
 
 from morphcore.errors import InputError
@@ -119,7 +118,10 @@ def describe(paths: list[Path]) -> list[SubpathInfo]:
     """Nesting, position and size of every subpath of one shape (``O(k log k)``)."""
     curves = [Curve(p) for p in paths]
     polys = [uniform_polygon(c, _PROBE) for c in curves]
-    nest = containment(polys)
+    # Compound layers are oriented for the nonzero rule (io_svg.layers): outer
+    # contours enclose positive area, holes negative.
+    signs = [1 if _shoelace(P) >= 0 else -1 for P in polys]
+    nest = containment(polys, signs)
     out = []
     for i, P in enumerate(polys):
         x, y = P[:, 0], P[:, 1]
@@ -146,6 +148,11 @@ def _turning(curve: Curve) -> int:
     P = curve.points(u)
     keep = np.r_[True, np.any(np.abs(np.diff(P, axis=0)) > 0, axis=1)]  # no zero-length edge
     return abs(int(turning_numbers(P[keep])))
+
+
+def _shoelace(P: np.ndarray) -> float:
+    x, y = P[:, 0], P[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def _profile(info: list[SubpathInfo]) -> list[int]:
@@ -202,6 +209,12 @@ def _assign(fa, fb) -> list[tuple[int, int]]:
         ia, ib = np.meshgrid(np.arange(na), np.arange(nb), indexing="ij")
         cost = _cost(fa, fb, ia, ib)
         fine = cost < _FORBIDDEN
+        if fine.all() and (na == 1 or nb == 1):  # one part on a side (most icons): the cheapest partner
+            k = int(np.argmin(cost))
+            return [(k // nb, k % nb)]
+        # scipy.optimize costs ~0.5 s to import: only when there is a real assignment to solve.
+        from scipy.optimize import linear_sum_assignment
+
         if fine.all():
             rows, cols = linear_sum_assignment(cost)
             return sorted(zip(rows.tolist(), cols.tolist()))

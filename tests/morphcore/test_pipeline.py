@@ -27,7 +27,7 @@ from morphcore.closing import close_interpolated
 from morphcore.flips import flip_plans, prepare_with_flips
 from morphcore.frames import iter_morph, solve_frames
 from morphcore.ideal import expected_turning_numbers, prepare
-from morphcore.morph import morph
+from morphcore.pipeline import morph
 from morphcore.network import (
     constraint_matrix,
     morph_network,
@@ -55,6 +55,11 @@ def _docstring_limacons(n=24):
 
 def _assert_same_certificates(a, b):
     for name in CERT_FIELDS:
+        if name == "closure":
+            # The pipeline passes the unit frame's gap as the closure ratio (issue 16: no
+            # second pass over the edges); gap * perimeter / perimeter agrees to rounding.
+            np.testing.assert_allclose(a.closure, b.closure, rtol=1e-13, atol=0, err_msg=name)
+            continue
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
 
 
