@@ -69,6 +69,8 @@ MAX_CHORD_ANGLE = math.pi / 8
 CORNER_SHARE = 0.5
 #: Refinement rounds (each halves the failing edges) and vertices per polygon at most.
 MAX_ROUNDS = 80
+#: Pieces shorter than this (in the common parameter) are not split further.
+MIN_PIECE = 1e-9
 MAX_VERTICES = 1_000_000
 #: Most uniform samples accepted (memory stays small, morphs stay fast).
 MAX_SAMPLES = 200_000
@@ -334,6 +336,9 @@ def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
         bad = np.zeros(len(u), dtype=bool)
         for tr in tracks:
             bad |= _bad_pieces(tr, u)
+        # A piece this short is a corner that the merge of near-coincident parameters
+        # (MERGE_TOL) left beside a vertex rather than on it: splitting cannot help.
+        bad &= np.diff(np.append(u, 1.0)) > MIN_PIECE
         if not bad.any():
             return u
         if len(u) + int(bad.sum()) > MAX_VERTICES:

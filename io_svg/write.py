@@ -30,9 +30,6 @@ __all__ = [
 
 #: Significant digits of the drawing's size kept in every coordinate.
 DEFAULT_PRECISION = 6
-#: A polygon this many rounding steps across is written with the drawing's decimals
-#: even if neighbouring vertices round together (only tiny, shrunk ones get more).
-_FAITHFUL_STEPS = 100
 #: Displayed size (px) of the longer side of the drawing; the viewBox keeps the
 #: input's coordinates.
 DISPLAY_SIZE = 400
@@ -113,10 +110,7 @@ def path_ds(subpaths, decimals: int) -> list[str]:
             slow[:] = True
             break
         R = np.round(F, decimals)
-        # a polygon spanning many rounding steps is drawn faithfully even where two
-        # neighbours (a corner's fine sampling) round together: no extra decimals
-        small = np.ptp(F, axis=1).max(axis=1) < _FAITHFUL_STEPS * 10.0 ** -decimals
-        slow |= small & (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
+        slow |= (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
     out = [None] * T
     fast = np.flatnonzero(~slow)
     if fast.size:
@@ -148,8 +142,7 @@ def _marks(n: int) -> tuple[np.ndarray, np.ndarray]:
 def _polygon_d(P: np.ndarray, decimals: int) -> str:
     """One polygon's ``M ... Z`` number by number, with more decimals if neighbours coincide."""
     dec = decimals
-    span = float(np.ptp(P, axis=0).max()) if len(P) else 0.0
-    while dec < decimals + 9 and span < _FAITHFUL_STEPS * 10.0 ** -dec:
+    while dec < decimals + 9:
         R = np.round(P, dec)
         if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
             break

@@ -246,8 +246,10 @@ def test_precision_sets_the_decimals(tmp_path):
     morph(tmp_path, "hi.svg", "--frames", "3", "--precision", "8")
     d_lo = animate((tmp_path / "lo.svg").read_text()).get("values").split(";")[1]
     d_hi = animate((tmp_path / "hi.svg").read_text()).get("values").split(";")[1]
-    # The star is 16 units wide: 3 significant digits -> 1 decimal, 8 -> 6 decimals.
-    assert re.search(r"\d+\.(\d+)", d_lo).group(1).__len__() == 1
+    # The star is 16 units wide: 3 significant digits -> 1 decimal, 8 -> 6 decimals; a
+    # polygon whose neighbours would round together gets more (the sampler's fine steps
+    # beside the star's corners at 1 decimal: issue 13), never as many as 8 digits give.
+    assert re.search(r"\d+\.(\d+)", d_lo).group(1).__len__() in range(1, 6)
     assert re.search(r"\d+\.(\d+)", d_hi).group(1).__len__() == 6
 
 
