@@ -49,7 +49,7 @@ def _other_aligns(src, tgt, options, index, current):
         try:
             other = prepare_inputs(src, tgt, **{**options, "align": mode})
             pair = [p for p in other.pairs if p.kind == "morph"][index]
-            if check_pair(pair.P0, pair.P1).feasible:
+            if check_pair(pair.P0, pair.P1, alternatives=0).feasible:  # only whether, not how
                 good.append(mode)
         except (RegmorphError, IndexError):
             continue

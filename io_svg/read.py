@@ -24,6 +24,7 @@ from morphcore.errors import InputError, RegmorphError
 
 from .pathdata import MAX_SEGMENTS, RawSubpath, parse_path_data
 from .transform import IDENTITY, apply_complex, parse_transform, viewport_transform
+from .arcs import flat_arc
 from .xmlsafe import parse_xml, read_bytes
 
 __all__ = [
@@ -487,6 +488,9 @@ def _affine_arc(M: np.ndarray, p0: complex, rx: float, ry: float, rot: float, la
     a = math.radians(rot)
     R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
     E = M[:2, :2] @ R @ np.diag([rx, ry])
+    flat = flat_arc(M[:2, :2] @ R @ np.diag([abs(rx), abs(ry)]), q0, q1, bool(large), bool(sweep))
+    if flat is not None:  # radii huge against the chord: built without the centre (io_svg/arcs.py)
+        return flat
     U, S, _ = np.linalg.svd(E)
     if not S[1] > 0:
         return Line(q0, q1)

@@ -181,15 +181,19 @@ class Curve:
         """Normalised arc length of the point of the curve nearest to ``p``."""
         z = complex(p[0], p[1])
         i = int(np.argmin(np.abs(self.table_points - z)))
-        # refine between the neighbouring table points, shrinking the bracket
-        lo, hi = self.F[max(i - 1, 0)], self.F[min(i + 1, len(self.F) - 1)]
+        # Refine between the neighbouring table points, shrinking the bracket. The
+        # curve is closed: before table point 0 comes the last piece (lo < 0 wraps
+        # round, points() takes s mod 1), so a point just before the start stays there.
+        n = len(self.table_points)  # F has n + 1 entries, F[n] = length
+        lo = self.F[i - 1] if i > 0 else self.F[n - 1] - self.length
+        hi = self.F[i + 1]
         best = float(self.F[i])
         for _ in range(5):
             ell = np.linspace(lo, hi, 65)
             pts = self.points(ell / self.length)
             k = int(np.argmin(np.hypot(pts[:, 0] - p[0], pts[:, 1] - p[1])))
             best, step = float(ell[k]), (hi - lo) / 64
-            lo, hi = max(best - step, 0.0), min(best + step, self.length)
+            lo, hi = best - step, best + step
         # a joint (corner) that is at least as near wins: anchors on corners are exact
         joints = self.points(self.joint_s)
         dj = np.hypot(joints[:, 0] - p[0], joints[:, 1] - p[1])

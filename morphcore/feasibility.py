@@ -51,6 +51,10 @@ _GOLDEN_STEPS = 64
 _BISECT_STEPS = 60
 #: Start shifts scored per numpy block.
 _SHIFT_BLOCK = 256
+#: Shifts whose minimum spread is searched per block, in order of work.
+_GOLDEN_BLOCK = 8
+#: Most shifts per direction whose minimum spread is searched (the rest fail at t = 1/2 or cost more work).
+_MAX_GOLDEN_SHIFTS = 256
 #: Names of the cases of SPEC 5.
 CASES = ("equal", "zero", "flips", "opposite")
 
@@ -230,6 +234,27 @@ def sufficient_pair(phi0: np.ndarray, phi1: np.ndarray) -> tuple[int, int] | Non
     return None
 
 
+def _correlate(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``c[s] = sum_j x[j] y[(j + s) % n]`` for every shift s, by FFT."""
+    return np.fft.irfft(np.conj(np.fft.rfft(x)) * np.fft.rfft(y), n=len(x))
+
+
+def _shift_works(phi0, l0, phiq, lq) -> np.ndarray:
+    """The angle work (5.6) of every start shift s of the target, in O(n log n).
+
+    With a = l0 / sum l0, b = lq / sum lq, w_j = (a_j + b_{j+s}) / 2 (summing
+    to 1) and d_j = psi_{j+s} - phi_j: k = rint(-sum w d / 2 pi) and
+    work = sum w (d + 2 pi k)^2 = sum w d^2 + 4 pi k sum w d + 4 pi^2 k^2,
+    whose sums are cyclic correlations.
+    """
+    a, b = l0 / l0.sum(), lq / lq.sum()
+    wd = 0.5 * (_correlate(a, phiq) - a @ phi0 + b @ phiq - _correlate(phi0, b))
+    wdd = 0.5 * (_correlate(a, phiq ** 2) - 2 * _correlate(a * phi0, phiq) + a @ phi0 ** 2
+                 + b @ phiq ** 2 - 2 * _correlate(phi0, b * phiq) + _correlate(phi0 ** 2, b))
+    k = np.rint(-wd / (2 * np.pi))
+    return wdd + 4 * np.pi * k * wd + 4 * np.pi ** 2 * k ** 2
+
+
 def zero_alternatives(P0, P1, *, limit: int = 3) -> list[Alternative]:
     """Start shifts (and reversals) of the target that make a tau = 0 morph feasible.
 
@@ -238,28 +263,48 @@ def zero_alternatives(P0, P1, *, limit: int = 3) -> list[Alternative]:
     reversed come first, then the others, each by increasing angle work; at most
     ``limit`` of them. For tau = 0 the edge angles of a shifted
     target are the rolled ones (no 2 pi wrap), up to a constant that k absorbs.
+
+    Cost: the work of every shift and its spread at t = 1/2 take two passes
+    over the n x n shift table (in blocks); the golden-section minimum over t
+    (64 passes over n) runs only for shifts that survive the t = 1/2 test
+    (a shift whose spread is at most pi there is infeasible), in order of
+    increasing work, and stops once ``limit`` feasible ones are found in each
+    direction, or after :data:`_MAX_GOLDEN_SHIFTS` of them (then the list may
+    miss feasible shifts of larger work). A 10,000-vertex pair takes about a
+    second instead of minutes.
     """
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     n = len(P0)
     phi0 = edge_angles(P0)
     l0 = edge_lengths(P0)
+    level = np.pi + ANGLE_MARGIN
     found: list[Alternative] = []
+    if limit <= 0:
+        return found
     for rev in (False, True):
         Q = P1[::-1] if rev else P1
         phiq = edge_angles(Q)
         lq = edge_lengths(Q)
+        works = _shift_works(phi0, l0, phiq, lq)
+        mid_ok = np.empty(n, dtype=bool)
         for lo in range(0, n, _SHIFT_BLOCK):
             shifts = np.arange(lo, min(n, lo + _SHIFT_BLOCK))
-            idx = (np.arange(n)[None, :] + shifts[:, None]) % n
-            psi = phiq[idx]
-            w = 0.5 * (l0 / l0.sum() + lq[idx] / lq.sum())
-            diff = psi - phi0
-            k = np.rint(-(w * diff).sum(-1) / (2 * np.pi * w.sum(-1)))
-            work = (w * (diff + 2 * np.pi * k[:, None]) ** 2).sum(-1)
+            mid = phiq[(np.arange(n)[None, :] + shifts[:, None]) % n]
+            mid += phi0  # 2 x the angles at t = 1/2
+            mid_ok[shifts] = 0.5 * (mid.max(-1) - mid.min(-1)) > level
+        candidates = np.flatnonzero(mid_ok)
+        candidates = candidates[np.lexsort((candidates, works[candidates]))][:_MAX_GOLDEN_SHIFTS]
+        mine = 0
+        for lo in range(0, len(candidates), _GOLDEN_BLOCK):
+            shifts = candidates[lo:lo + _GOLDEN_BLOCK]
+            psi = phiq[(np.arange(n)[None, :] + shifts[:, None]) % n]
             m, _ = min_spread(phi0, psi)
-            for d in np.flatnonzero(m > np.pi + ANGLE_MARGIN):
-                found.append(Alternative(int(shifts[d]), rev, float(m[d]), float(work[d])))
+            for d in np.flatnonzero(m > level):
+                found.append(Alternative(int(shifts[d]), rev, float(m[d]), float(works[shifts[d]])))
+                mine += 1
+            if mine >= limit:
+                break
     found.sort(key=lambda a: (a.work, a.reversed, a.shift))
     # The best of each direction first (both are useful to know), then by work.
     heads = [next(a for a in found if a.reversed == r) for r in (False, True) if any(a.reversed == r for a in found)]
@@ -305,7 +350,7 @@ def check_pair(P0, P1, *, allow_flips: bool = False, alternatives: int = 3) -> F
             res.reason = (f"both turning numbers are 0 and the ideal edge angles spread over more than pi "
                           f"for every t (smallest spread {m:.4f} rad at t = {t_min:.4f}, Theorem A.1)")
             return res
-        res.alternatives = zero_alternatives(setup.P0, setup.P1, limit=alternatives)
+        res.alternatives = zero_alternatives(setup.P0, setup.P1, limit=alternatives) if alternatives else []
         res.reason = (f"both turning numbers are 0 and the ideal edge angles spread over at most pi for t in "
                       f"[{iv[0]:.4f}, {iv[1]:.4f}] (down to {m:.4f} rad at t = {t_min:.4f}), so no closed "
                       f"curve has those angles there (Theorem A.1); another k cannot help (it rotates all "

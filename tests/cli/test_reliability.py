@@ -507,3 +507,18 @@ def test_signals_while_writing_exit_128_plus_n_and_keep_old_files(tmp_path, sig,
     assert err.decode().strip() == f"Error: interrupted ({sig}); existing outputs were left as they were"
     assert os.listdir(out) == ["f_0000.svg"]
     assert (out / "f_0000.svg").read_text() == "old\n"
+
+
+# ----------------------------------------------------------------------------- item 6: check --align none
+
+
+@pytest.mark.heavy
+def test_check_align_none_on_10000_vertex_figure_eights_is_bounded(tmp_path):
+    """The alternatives search scores every start shift by FFT and searches few of them (was O(n^2) x 64)."""
+    a, b = ROOT / "samples" / "appA-eight-a.svg", ROOT / "samples" / "appA-eight-b.svg"
+    proc = run_limited(["check", a, b, "--align", "none", "--samples", "10000"], timeout=120)
+    assert proc.returncode == 1, proc.stderr
+    out = proc.stdout.decode().splitlines()
+    assert out[0].startswith("not feasible: both turning numbers are 0")
+    assert "  correspondences that work (target vertex that should match source vertex 0):" in out
+    assert out[-2:] == ["  morph succeeds with --align angle", "morph would fail"]
