@@ -12,7 +12,7 @@ import json
 import click
 import numpy as np
 
-from morphcore.baselines import METHODS
+from morphcore.comparison import COMPARED as METHODS
 
 from .common import LimitedInt, check_vertex_limit, quiet_option, read_input, require_stdout
 from .methods import allow_flips_option, input_options
@@ -65,8 +65,9 @@ def format_table(rows) -> str:
 @quiet_option
 def compare(source, target, output, frames, filmstrip_frames, methods, samples, correspondence, align,
             select, subpath, unpaired, allow_flips, as_json, quiet):
-    """Compare regmorph with the angle-length method (Sederberg et al. 1993), the same
-    with uniform weights, and straight-line interpolation, on the same
+    """Compare regmorph, its crossing-free mode (regmorph-avoid, as morph
+    --crossings avoid), the angle-length method (Sederberg et al. 1993), the
+    same with uniform weights, and straight-line interpolation, on the same
     correspondence and frames.
 
     \b

@@ -71,8 +71,9 @@ def settle_parts(inputs, results, *, repair: bool = True, crossings: bool = True
     return PartsCheck(len(failed) == 0, [int(f) for f in failed], [int(f) for f in adjusted], crossing, T)
 
 
-def parts_warnings(check: PartsCheck, times, name: str) -> list[str]:
-    """The warning lines ``morph`` prints (none when all is well)."""
+def parts_warnings(check: PartsCheck, times, name: str, reasons=()) -> list[str]:
+    """The warning lines ``morph`` prints (none when all is well); ``reasons``
+    (from the crossing-free mode) end the self-crossing line."""
     out = []
     if not check.nesting_ok:
         f = check.nesting_failed_frames
@@ -82,5 +83,6 @@ def parts_warnings(check: PartsCheck, times, name: str) -> list[str]:
     if check.crossing_frames:
         f = check.crossing_frames
         out.append(f"{name}: {len(f)} of {check.frames} frames have new self-crossings (first at "
-                   f"t = {times[f[0]]:.4g}); every frame is regular, but not every frame is simple")
+                   f"t = {times[f[0]]:.4g}); every frame is regular, but not every frame is simple"
+                   + "".join(f"; {r}" for r in reasons))
     return out
