@@ -12,7 +12,9 @@ Prints, measured side by side in one run on this machine:
 4. linear growth: time per frame and vertex across n and T;
 5. peak memory of a streamed T = 1000, n = 100 000 morph (in a subprocess);
 6. the CLI's wall time on two sample icons next to the bare import time of
-   its dependencies.
+   its dependencies;
+7. the limits table (bench/limits.py, issue 17): every command at the
+   largest input each limit allows, with its time and peak memory.
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -270,7 +272,7 @@ def cli_table(runs, frames=60):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
-    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli")
+    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,limits")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -305,6 +307,12 @@ def main(argv=None):
     if want("cli"):
         print("6. CLI wall time (subprocess), interleaved runs")
         print(cli_table(5 if quick else 9))
+    if want("limits"):
+        from limits import limits_table  # issue 17's section
+
+        print("7. Limits: every command at the largest input each limit allows, in a subprocess "
+              "(wall time, peak resident set; budget 30 s and 2 GB each)")
+        print(limits_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

@@ -259,18 +259,20 @@ def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None
         order += list(range(T - 2, 0, -1))
     box = view_box(shapes)
     if anim.kind == "gif":
-        from io_svg.raster import gif_bytes
+        from io_svg.atomic import atomic_open
+        from io_svg.raster import write_gif
 
-        svgs = [static_svg(shapes, f, box=box, precision=anim.precision) for f in order]
-        bar = progress.stage("raster", len(svgs)) if progress is not None else None
+        # Streamed: one frame's SVG, raster and palette at a time (io_svg.raster.write_gif).
+        svgs = (static_svg(shapes, f, box=box, precision=anim.precision) for f in order)
+        bar = progress.stage("raster", len(order)) if progress is not None else None
         try:
-            data = gif_bytes(svgs, frame_ms=1000.0 * anim.duration / (T - 1), loop=anim.loop,
-                             width=anim.width, source=output,
-                             progress=(lambda i: bar.advance()) if bar else None)
+            with atomic_open(output) as fh:
+                write_gif(fh, svgs, count=len(order), frame_ms=1000.0 * anim.duration / (T - 1),
+                          loop=anim.loop, width=anim.width, source=output,
+                          progress=(lambda i: bar.advance()) if bar else None)
         finally:
             if bar:
                 bar.close()
-        atomic_write(output, data)
         return
     names = frame_names(output, len(order))
     bar = progress.stage("write", len(order)) if progress is not None else None

@@ -15,11 +15,12 @@ one-bit transparency, which turns anti-aliased edges into fringes.
 from __future__ import annotations
 
 import io
+import struct
 
 from morphcore.errors import InputError
 
 __all__ = ["RASTER_HINT", "LOOP_MODES", "DEFAULT_WIDTH", "MAX_PIXELS", "require_raster",
-           "png_bytes", "gif_bytes", "gif_delays"]
+           "png_bytes", "gif_bytes", "write_gif", "gif_delays", "fitted_width", "MAX_SIDE"]
 
 RASTER_HINT = "raster output needs the raster extra: pip install 'regmorph[raster]'"
 #: ``--loop`` values; ``pingpong`` plays the frames forward, then back.
@@ -111,7 +112,7 @@ def gif_delays(count: int, frame_ms: float) -> list[int]:
 
 def gif_bytes(svgs, *, frame_ms: float, loop: str = "repeat", width: int = DEFAULT_WIDTH,
               background: str = "white", source: str | None = None, progress=None) -> bytes:
-    """An animated GIF of the SVG documents ``svgs`` (one per frame).
+    """An animated GIF of the SVG documents ``svgs`` (one per frame), as bytes.
 
     Parameters
     ----------
@@ -126,25 +127,98 @@ def gif_bytes(svgs, *, frame_ms: float, loop: str = "repeat", width: int = DEFAU
     progress : callable, optional
         Called with the number of frames rendered so far.
     """
+    svgs = list(svgs)
+    buf = io.BytesIO()
+    write_gif(buf, svgs, count=len(svgs), frame_ms=frame_ms, loop=loop, width=width, background=background,
+              source=source, progress=progress)
+    return buf.getvalue()
+
+
+def write_gif(fh, svgs, *, count: int, frame_ms: float, loop: str = "repeat", width: int = DEFAULT_WIDTH,
+              background: str = "white", source: str | None = None, progress=None) -> None:
+    """Stream an animated GIF of ``count`` SVG frames to the binary file ``fh``.
+
+    One frame at a time is rendered (cairosvg), quantised to its own 255-colour
+    palette (median cut, no dithering) and LZW-encoded (Pillow, as a one-frame
+    GIF whose image block is copied here with its palette as the frame's local
+    colour table), so memory stays that of one frame whatever the count: 100
+    frames at 4000 px no longer hold 3.6 GB. ``pingpong`` keeps the encoded
+    (compressed) frames to play them back. The delays are
+    :func:`gif_delays`: whole centiseconds whose running total follows the
+    exact times, so the frames from the first to the last take exactly
+    ``(count - 1) x frame_ms`` to the centisecond.
+    """
     if loop not in LOOP_MODES:
         raise ValueError(f"{loop!r} is not a valid loop option, must be one of {', '.join(LOOP_MODES)}")
     cairosvg, Image = require_raster(source)
-    svgs = list(svgs)
-    w, h = _size(svgs[0], width)
-    images = []
+    total = count + (count - 2 if loop == "pingpong" and count > 2 else 0)
+    delays = [d // 10 for d in gif_delays(total, frame_ms)]  # centiseconds
+    size = None
+    kept: list[bytes] = []
+    shown = 0
     for i, svg in enumerate(svgs):
-        png = cairosvg.svg2png(bytestring=svg.encode("utf-8"), output_width=w, output_height=h,
+        if size is None:
+            size = _size(svg, width)
+            fh.write(_gif_head(*size, loop != "once"))
+        png = cairosvg.svg2png(bytestring=svg.encode("utf-8"), output_width=size[0], output_height=size[1],
                                background_color=background)
         with Image.open(io.BytesIO(png)) as im:
-            rgb = im.convert("RGB")
-        images.append(rgb.quantize(colors=255, method=Image.Quantize.MEDIANCUT,
-                                   dither=Image.Dither.NONE))
+            frame = im.convert("RGB").quantize(colors=255, method=Image.Quantize.MEDIANCUT,
+                                               dither=Image.Dither.NONE)
+        one = io.BytesIO()
+        frame.save(one, format="GIF", optimize=False)
+        block = _image_block(one.getvalue())
+        fh.write(_control(delays[shown]) + block)
+        shown += 1
+        if loop == "pingpong" and 0 < i < count - 1:
+            kept.append(block)
         if progress is not None:
             progress(i + 1)
-    if loop == "pingpong" and len(images) > 2:
-        images = images + images[-2:0:-1]
-    buf = io.BytesIO()
-    extra = {} if loop == "once" else {"loop": 0}
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:],
-                   duration=gif_delays(len(images), frame_ms), disposal=1, optimize=False, **extra)
-    return buf.getvalue()
+    if size is None:
+        raise ValueError("a GIF needs at least one frame")
+    if loop == "pingpong" and count > 2:
+        for block in reversed(kept):
+            fh.write(_control(delays[shown]) + block)
+            shown += 1
+    fh.write(b"\x3b")  # trailer
+
+
+def _gif_head(width: int, height: int, looping: bool) -> bytes:
+    """GIF89a header and logical screen (no global colour table), and the NETSCAPE loop extension."""
+    head = b"GIF89a" + struct.pack("<HHBBB", width, height, 0, 0, 0)
+    if looping:
+        head += b"\x21\xff\x0bNETSCAPE2.0\x03\x01" + struct.pack("<H", 0) + b"\x00"
+    return head
+
+
+def _control(centiseconds: int) -> bytes:
+    """Graphic control extension: the frame's delay, disposal 1 (leave it in place), no transparency."""
+    return b"\x21\xf9\x04" + struct.pack("<BHB", 1 << 2, centiseconds, 0) + b"\x00"
+
+
+def _image_block(gif: bytes) -> bytes:
+    """The image of a one-frame GIF, its global colour table moved in as the local one."""
+    packed = gif[10]
+    pos = 13
+    table = b""
+    if packed & 0x80:
+        n = 3 * (2 << (packed & 0x07))
+        table, pos = gif[pos:pos + n], pos + n
+    while gif[pos] == 0x21:  # extensions before the image: skip them
+        pos += 2
+        while gif[pos]:
+            pos += gif[pos] + 1
+        pos += 1
+    if gif[pos] != 0x2C:  # pragma: no cover - Pillow always writes one image
+        raise ValueError("unexpected GIF block from the encoder")
+    desc = bytearray(gif[pos:pos + 10])
+    pos += 10
+    if desc[9] & 0x80:  # the encoder wrote a local table already
+        n = 3 * (2 << (desc[9] & 0x07))
+        table, pos = gif[pos:pos + n], pos + n
+    elif table:
+        desc[9] = (desc[9] & 0x40) | 0x80 | (packed & 0x07)
+    end = pos + 1  # LZW minimum code size, then data sub-blocks up to a zero-length one
+    while gif[end]:
+        end += gif[end] + 1
+    return bytes(desc) + table + gif[pos:end + 1]

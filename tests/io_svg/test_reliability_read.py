@@ -55,3 +55,77 @@ def test_an_anchor_just_before_the_start_stays_before_it():
     s = c.nearest_s(np.array([2.0, 2.0 + 1e-3]))
     assert s == pytest.approx(1 - 1e-3 / 64, abs=1e-9)
     assert c.nearest_s(np.array([2.0 + 1e-3, 2.0])) == pytest.approx(1e-3 / 64, abs=1e-9)
+
+
+# ----------------------------------------------------------------------------- items 6 and 16: GIF
+
+
+def _square(size: float) -> str:
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="100" height="50" viewBox="0 0 20 10">'
+            f'<rect width="{size}" height="{size}"/></svg>')
+
+
+@pytest.mark.parametrize("loop, shown", [("repeat", 6), ("once", 6), ("pingpong", 10)])
+def test_gif_frames_are_streamed_one_at_a_time(loop, shown):
+    """The writer asks for a frame only after the previous one is written: one frame in memory."""
+    pytest.importorskip("cairosvg")
+    import io
+
+    from PIL import Image
+
+    from io_svg.raster import write_gif
+
+    events = []
+
+    class Sink(io.BytesIO):
+        def write(self, b):
+            events.append("write")
+            return super().write(b)
+
+    def frames():
+        for k in range(6):
+            events.append(f"frame {k}")
+            yield _square(2 + k)
+
+    sink = Sink()
+    write_gif(sink, frames(), count=6, frame_ms=1000 / 29.5, loop=loop, width=40)
+    pulls = [i for i, e in enumerate(events) if e.startswith("frame")]
+    assert all("write" in events[a:b] for a, b in zip(pulls, pulls[1:]))  # a write between two pulls
+    with Image.open(io.BytesIO(sink.getvalue())) as im:
+        assert im.n_frames == shown and im.size == (40, 20)
+        assert ("loop" in im.info) is (loop != "once")
+        delays = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            delays.append(im.info["duration"])
+    assert set(delays) <= {30, 40}
+    # the running total follows the exact times: frame k starts at round(k x 33.9 ms) to the centisecond
+    starts = np.cumsum([0] + delays[:-1])
+    assert np.all(np.abs(starts - np.arange(shown) * 1000 / 29.5) <= 5)
+
+
+def test_a_gif_at_29_5_fps_lasts_its_duration():
+    """--fps 29.5 over 2 s: 60 frames of 30 or 40 ms, the first 59 exactly 2 s (was 30 ms each: 1.8 s)."""
+    pytest.importorskip("cairosvg")
+    import tempfile
+    from pathlib import Path
+
+    from click.testing import CliRunner
+    from PIL import Image
+
+    from cli.main import main
+
+    root = Path(__file__).resolve().parents[2]
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "a.gif"
+        result = CliRunner().invoke(main, ["morph", str(root / "samples" / "bootstrap-star-fill.svg"),
+                                           str(root / "samples" / "bootstrap-pentagon-fill.svg"),
+                                           "--fps", "29.5", "--width", "40", "-q", "-o", str(out)])
+        assert result.exit_code == 0, result.output
+        with Image.open(out) as im:
+            delays = []
+            for k in range(im.n_frames):
+                im.seek(k)
+                delays.append(im.info["duration"])
+    assert len(delays) == 60 and set(delays) == {30, 40}
+    assert sum(delays[:-1]) == 2000
