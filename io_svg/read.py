@@ -624,6 +624,11 @@ def read_anchors(items: list[_Item], budget: list[int] | None = None) -> list[An
             if not raws:
                 raise InputError(f"{it.label} marks anchor {name!r} but has no points")
             p = apply_complex(it.ctm, raws[0].start)
+        from morphcore.polygon import COORDINATE_LIMIT
+
+        if not max(abs(p.real), abs(p.imag)) <= COORDINATE_LIMIT:  # NaN, inf or absurd: not a point of the shape
+            raise InputError(f"{it.label} marks anchor {name!r} at ({p.real:.3g}, {p.imag:.3g}); anchor "
+                             f"coordinates must lie within {COORDINATE_LIMIT:g}: move it onto the shape")
         out.append(Anchor(name, np.array([p.real, p.imag]), it.label))
     return out
 

@@ -522,3 +522,15 @@ def test_check_align_none_on_10000_vertex_figure_eights_is_bounded(tmp_path):
     assert out[0].startswith("not feasible: both turning numbers are 0")
     assert "  correspondences that work (target vertex that should match source vertex 0):" in out
     assert out[-2:] == ["  morph succeeds with --align angle", "morph would fail"]
+
+
+def test_an_overflowed_anchor_is_an_input_error_not_a_success(tmp_path):
+    src = tmp_path / "anchors.svg"
+    src.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 20"><circle cx="10" cy="10" r="8"/>'
+                   '<circle data-anchor="a" cx="1e308" cy="1e308" r="0.5"/>'
+                   '<circle data-anchor="b" cx="10" cy="18" r="0.5"/></svg>')
+    result = run(["morph", src, src, "--correspondence", "anchors", "-o", tmp_path / "out.svg"])
+    assert one_error(result, 1, "anchor") == (
+        f"Error: {src}: circle #2 marks anchor 'a' at (1e+308, 1e+308); anchor coordinates must lie "
+        "within 1e+100: move it onto the shape")
+    assert not (tmp_path / "out.svg").exists()
