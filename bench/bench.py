@@ -13,7 +13,9 @@ Prints, measured side by side in one run on this machine:
 5. peak memory of a streamed T = 1000, n = 100 000 morph (in a subprocess);
 6. the CLI's wall time on two sample icons next to the bare import time of
    its dependencies;
-7. the limits table (bench/limits.py, issue 17): every command at the
+7. the crossing-free mode's cost per frame next to the plain morph's, at
+   n = 512 and 2000 (bench/crossings.py);
+8. the limits table (bench/limits.py, issue 17): every command at the
    largest input each limit allows, with its time and peak memory.
 
 Timings are medians of several runs (the machine is shared; single runs are
@@ -272,7 +274,7 @@ def cli_table(runs, frames=60):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
-    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,limits")
+    ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,limits")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -307,10 +309,15 @@ def main(argv=None):
     if want("cli"):
         print("6. CLI wall time (subprocess), interleaved runs")
         print(cli_table(5 if quick else 9))
+    if want("crossings"):
+        from crossings import crossings_table
+
+        print("7. Crossing-free mode (--crossings avoid) per frame next to the plain morph (allow), T = 60")
+        print(crossings_table(repeats=2 if quick else 3))
     if want("limits"):
         from limits import limits_table  # issue 17's section
 
-        print("7. Limits: every command at the largest input each limit allows, in a subprocess "
+        print("8. Limits: every command at the largest input each limit allows, in a subprocess "
               "(wall time, peak resident set; budget 30 s and 2 GB each)")
         print(limits_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")

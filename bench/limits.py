@@ -32,6 +32,17 @@ def _squares(path: Path, count: int) -> Path:
     return path
 
 
+def _winding(path: Path, n: int, tau: int) -> Path:
+    """A regular n-vertex polygon going ``tau`` times round (turning number tau)."""
+    import math
+
+    pts = [(100 * math.cos(2 * math.pi * tau * k / n), 100 * math.sin(2 * math.pi * tau * k / n))
+           for k in range(n)]
+    d = "M" + " L".join(f"{x:.9g} {y:.9g}" for x, y in pts) + "Z"
+    path.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path d="{d}"/></svg>')
+    return path
+
+
 def _padded(path: Path, size: int) -> Path:
     """A square padded with an XML comment to ``size`` bytes (the file-size limit)."""
     head = '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0h10v10h-10z"/><!--'
@@ -66,21 +77,43 @@ def cases(tmp: Path):
          ["blend", SOURCE, TARGET, SOURCE, TARGET, "--grid", f"{MAX_GRID_SIDE}x{MAX_GRID_SIDE}", "-q",
           "-o", out]),
         ("subpaths 25000 (segment limit 100000): turning", ["turning", squares]),
+        ("turning-number difference 199 (10000-gon of tau 200 against a circle): check --allow-flips",
+         ["check", _winding(tmp / "winding.svg", 10_000, 200), ROOT / "tests" / "data" / "bad" / "ok-circle.svg",
+          "--allow-flips", "--samples", 10_000, "-q"]),
         (f"file size {MAX_FILE_BYTES // 2 ** 20} MB: turning", ["turning", big]),
         ("file size over the limit (stdin /dev/zero): morph", ["morph", "-", TARGET, "-q", "-o", out]),
     ]
 
 
-def run_case(argv, stdin=None) -> tuple[float, int, int]:
-    """(wall seconds, peak resident bytes, exit status) of one regmorph run."""
+#: A run is stopped after this long, or when its address space passes this size (the table says so).
+KILL_SECONDS = 120
+ADDRESS_SPACE = 6 * 1024 ** 3
+
+
+def run_case(argv, stdin=None) -> tuple[float, int, str]:
+    """(wall seconds, peak resident bytes, exit status or "killed") of one regmorph run."""
+    import resource
+    import signal
+    import threading
+
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
+
     t0 = time.perf_counter()
     proc = subprocess.Popen(REGMORPH + [str(a) for a in argv], stdin=stdin or subprocess.DEVNULL,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-    _, status, usage = os.wait4(proc.pid, 0)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, preexec_fn=limit)
+    timer = threading.Timer(KILL_SECONDS, lambda: proc.send_signal(signal.SIGKILL))
+    timer.start()
+    try:
+        _, status, usage = os.wait4(proc.pid, 0)
+    finally:
+        timer.cancel()
     proc.returncode = os.waitstatus_to_exitcode(status)
-    return time.perf_counter() - t0, usage.ru_maxrss * 1024, proc.returncode
+    code = "killed" if proc.returncode == -signal.SIGKILL else str(proc.returncode)
+    return time.perf_counter() - t0, usage.ru_maxrss * 1024, code
 
 
 def limits_table():
@@ -95,7 +128,7 @@ def limits_table():
             else:
                 wall, peak, code = run_case(argv)
             ok = wall <= MAX_SECONDS and peak <= MAX_BYTES
-            tab.row(label, fmt_time(wall), f"{peak / 2 ** 20:.0f} MB", str(code), "yes" if ok else "NO")
+            tab.row(label, fmt_time(wall), f"{peak / 2 ** 20:.0f} MB", code, "yes" if ok else "NO")
     return tab
 
 
