@@ -11,6 +11,7 @@ naming the file (``.source``) and the element (``<path id="p1">`` or
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import re
@@ -504,27 +505,30 @@ def _affine_arc(M: np.ndarray, p0: complex, rx: float, ry: float, rot: float, la
 def _segments(raw: RawSubpath, M: np.ndarray, where: str) -> list:
     """svgpathtools segments of a raw subpath under ``M``; zero-length pieces dropped."""
     out = []
-    for seg in raw.segments:
-        kind = seg[0]
-        try:
-            if kind == "A":
-                s = _affine_arc(M, *seg[1:])
-            else:
-                pts = [apply_complex(M, z) for z in seg[1:]]
-                if all(p == pts[0] for p in pts):
-                    s = None
-                elif kind == "L":
-                    s = Line(*pts)
-                elif kind == "Q":
-                    s = QuadraticBezier(*pts)
+    # Numbers near the float range overflow under the transform; the result is checked
+    # just below (a NaN or infinite coordinate is an InputError), so no warning is due.
+    with np.errstate(over="ignore", invalid="ignore"):
+        for seg in raw.segments:
+            kind = seg[0]
+            try:
+                if kind == "A":
+                    s = _affine_arc(M, *seg[1:])
                 else:
-                    s = CubicBezier(*pts)
-        except InputError:  # already worded (InputError is a ValueError too)
-            raise
-        except (ValueError, ZeroDivisionError, ArithmeticError) as exc:
-            raise InputError(f"{where} has a segment that cannot be built ({exc})") from None
-        if s is not None:
-            out.append(s)
+                    pts = [apply_complex(M, z) for z in seg[1:]]
+                    if all(p == pts[0] for p in pts):
+                        s = None
+                    elif kind == "L":
+                        s = Line(*pts)
+                    elif kind == "Q":
+                        s = QuadraticBezier(*pts)
+                    else:
+                        s = CubicBezier(*pts)
+            except InputError:  # already worded (InputError is a ValueError too)
+                raise
+            except (ValueError, ZeroDivisionError, ArithmeticError) as exc:
+                raise InputError(f"{where} has a segment that cannot be built ({exc})") from None
+            if s is not None:
+                out.append(s)
     for s in out:
         for z in _points_of(s):
             if not (math.isfinite(z.real) and math.isfinite(z.imag)):
@@ -636,6 +640,22 @@ def read_anchors(items: list[_Item], budget: list[int] | None = None) -> list[An
     return out
 
 
+def _quiet_overflow(fn):
+    """Run ``fn`` with numpy's overflow and invalid-value warnings off.
+
+    Numbers near the float range overflow while segments are built and
+    measured; every such result is then refused (NaN/inf coordinates, the
+    coordinate limit), so the warnings would only be noise on stderr.
+    """
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore"):
+            return fn(*args, **kwargs)
+
+    return wrapper
+
+
+@_quiet_overflow
 def read_shape(source, *, select: str | None = None, subpath: int | None = None, name: str | None = None) -> Shape:
     """Read one closed shape from an SVG file or bytes.
 
@@ -767,18 +787,21 @@ ZERO_AREA_TOL = 1e-9
 def _check_not_degenerate(path: Path, where: str) -> None:
     """Refuse single points and flat (zero-area) subpaths."""
     pts = []
-    for seg in path:
-        for t in np.linspace(0.0, 1.0, 9)[:-1]:
-            pts.append(seg.point(t))
-    z = np.array(pts)
-    x, y = z.real, z.imag
-    size = max(float(np.ptp(x)), float(np.ptp(y)))
-    if not size > 0:
-        raise InputError(f"{where} is a single point; expected a shape with an inside")
+    # Coordinates near the float range overflow while the points are evaluated;
+    # they are refused just below by the coordinate limit, so no warning is due.
+    with np.errstate(over="ignore", invalid="ignore"):
+        for seg in path:
+            for t in np.linspace(0.0, 1.0, 9)[:-1]:
+                pts.append(seg.point(t))
+        z = np.array(pts)
+        x, y = z.real, z.imag
+        size = max(float(np.ptp(x)), float(np.ptp(y)))
+        big = float(np.max(np.maximum(np.abs(x), np.abs(y))))
     from morphcore.polygon import COORDINATE_LIMIT
 
-    big = float(np.max(np.abs(z)))
-    if not big <= COORDINATE_LIMIT or size < 1 / COORDINATE_LIMIT:
+    if big <= COORDINATE_LIMIT and not size > 0:
+        raise InputError(f"{where} is a single point; expected a shape with an inside")
+    if not big <= COORDINATE_LIMIT or not size >= 1 / COORDINATE_LIMIT:
         from morphcore.errors import LimitError
 
         raise LimitError(f"{where} spans {size:.3g} units with coordinates up to {big:.3g}; "
@@ -797,6 +820,7 @@ def iter_closed(shape: Shape) -> Iterator[tuple[int, Path]]:
     yield from enumerate(shape.subpaths)
 
 
+@_quiet_overflow
 def read_shapes(source, *, name: str | None = None) -> list[Shape]:
     """Every closed shape element of a document, in document order.
 
