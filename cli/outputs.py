@@ -276,6 +276,11 @@ def write_output(output: str, shapes, anim: Animation, *, progress=None) -> None
                 bar.close()
         return
     names = frame_names(output, len(order))
+    if anim.kind == "png":  # every frame rendered: count the pixels before the first
+        from io_svg.raster import check_raster_job
+
+        check_raster_job(static_svg(shapes, 0, box=box, precision=anim.precision), anim.width, len(order),
+                         "a PNG sequence", output)
     bar = progress.stage("write", len(order)) if progress is not None else None
     try:
         with AtomicGroup() as group:

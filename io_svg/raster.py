@@ -20,7 +20,8 @@ import struct
 from morphcore.errors import InputError
 
 __all__ = ["RASTER_HINT", "LOOP_MODES", "DEFAULT_WIDTH", "MAX_PIXELS", "require_raster",
-           "png_bytes", "gif_bytes", "write_gif", "gif_delays", "fitted_width", "MAX_SIDE"]
+           "png_bytes", "gif_bytes", "write_gif", "gif_delays", "fitted_width", "MAX_SIDE",
+           "MAX_RASTER_PIXELS", "check_raster_job"]
 
 RASTER_HINT = "raster output needs the raster extra: pip install 'regmorph[raster]'"
 #: ``--loop`` values; ``pingpong`` plays the frames forward, then back.
@@ -31,6 +32,9 @@ DEFAULT_WIDTH = 480
 MAX_PIXELS = 16_000_000
 #: Longest side cairo can draw (pixels).
 MAX_SIDE = 32_767
+#: Most pixels one run may render (frames x pixels per frame): rendering runs at
+#: about 10 million pixels a second here, so this keeps a raster job near 30 s.
+MAX_RASTER_PIXELS = 250_000_000
 
 
 def require_raster(source: str | None = None):
@@ -76,6 +80,17 @@ def _size(svg: str, width: int) -> tuple[int, int]:
         raise InputError(f"a raster frame of {width} x {height} pixels is too large "
                          f"(the limit is {MAX_PIXELS} pixels); use a smaller --width")
     return width, height
+
+
+def check_raster_job(svg: str, width: int, count: int, what: str, source: str | None = None) -> None:
+    """Refuse ``count`` raster frames of ``svg``'s size at ``width`` above :data:`MAX_RASTER_PIXELS`."""
+    w, h = _size(svg, width)
+    total = count * w * h
+    if total > MAX_RASTER_PIXELS:
+        from morphcore.errors import LimitError
+
+        raise LimitError(f"{what} of {count} frames of {w} x {h} pixels is {total} pixels, above the limit "
+                         f"of {MAX_RASTER_PIXELS}; use fewer --frames or a smaller --width", source=source)
 
 
 def png_bytes(svg: str, *, width: int = DEFAULT_WIDTH, background: str | None = "white",
@@ -158,6 +173,7 @@ def write_gif(fh, svgs, *, count: int, frame_ms: float, loop: str = "repeat", wi
     shown = 0
     for i, svg in enumerate(svgs):
         if size is None:
+            check_raster_job(svg, width, total, "a GIF", source)
             size = _size(svg, width)
             fh.write(_gif_head(*size, loop != "once"))
         png = cairosvg.svg2png(bytestring=svg.encode("utf-8"), output_width=size[0], output_height=size[1],

@@ -534,3 +534,15 @@ def test_an_overflowed_anchor_is_an_input_error_not_a_success(tmp_path):
         f"Error: {src}: circle #2 marks anchor 'a' at (1e+308, 1e+308); anchor coordinates must lie "
         "within 1e+100: move it onto the shape")
     assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("output, what", [("a.gif", "a GIF"), ("f_%04d.png", "a PNG sequence")])
+def test_raster_jobs_have_a_pixel_limit(tmp_path, output, what):
+    """100 frames at 4000 px would render 1.6 gigapixels (minutes): refused before the first frame."""
+    pytest.importorskip("cairosvg")
+    out = tmp_path / output
+    result = run(["morph", OK, CIRCLE, "--frames", "100", "--width", "4000", "-o", out])
+    line = one_error(result, 1, "pixels")
+    assert re.search(rf"{what} of 100 frames of 4000 x \d+ pixels is \d+ pixels, above the limit of "
+                     r"250000000; use fewer --frames or a smaller --width$", line), line
+    assert list(tmp_path.iterdir()) == []
