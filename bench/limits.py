@@ -58,7 +58,7 @@ def cases(tmp: Path):
 
     from cli.blend import MAX_GRID_SIDE
     from cli.morph import MAX_FRAMES
-    from morphcore.morph import MAX_FRAME_VERTICES
+    from morphcore.tolerances import MAX_FRAME_VERTICES
 
     out = tmp / "out.svg"
     frames_in_memory = MAX_FRAME_VERTICES // MAX_SAMPLES
