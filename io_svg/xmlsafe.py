@@ -16,12 +16,11 @@ matching element, a blow-up defusedxml does not forbid.
 
 from __future__ import annotations
 
-import io
 import os
 import xml.etree.ElementTree as ET
 
 from defusedxml import DefusedXmlException
-from defusedxml.ElementTree import DefusedXMLParser, iterparse
+from defusedxml.ElementTree import DefusedXMLParser
 
 from morphcore.errors import InputError, LimitError
 
@@ -85,17 +84,34 @@ def _parser() -> DefusedXMLParser:
     return parser
 
 
+#: Bytes fed to expat at a time. expat scans a token that spans chunks again from
+#: its start with every chunk, so a 20 MB comment or path in 16 KB chunks
+#: (iterparse's) costs minutes; in 1 MB chunks it costs a fraction of a second,
+#: and at most a chunk's worth of elements is built past the element limit.
+FEED_BYTES = 1 << 20
+
+
 def _parse_counted(data: bytes, name: str) -> ET.Element:
     """defusedxml's parse, stopped with a LimitError past :data:`MAX_ELEMENTS` elements."""
     root = None
     count = 0
-    for _, elem in iterparse(io.BytesIO(data), events=("start",), parser=_parser()):
-        if root is None:
-            root = elem
-        count += 1
-        if count > MAX_ELEMENTS:
-            raise LimitError(f"the document has more than the limit of {MAX_ELEMENTS} XML elements; "
-                             f"simplify it or extract the shape", source=name)
+    pull = ET.XMLPullParser(events=("start",), _parser=_parser())
+
+    def events():
+        nonlocal root, count
+        for _, elem in pull.read_events():
+            if root is None:
+                root = elem
+            count += 1
+            if count > MAX_ELEMENTS:
+                raise LimitError(f"the document has more than the limit of {MAX_ELEMENTS} XML elements; "
+                                 f"simplify it or extract the shape", source=name)
+
+    for start in range(0, len(data), FEED_BYTES):
+        pull.feed(data[start:start + FEED_BYTES])
+        events()
+    pull.close()
+    events()
     if root is None:  # pragma: no cover - expat reports an empty document itself
         raise InputError("no XML element found; expected an SVG document", source=name)
     return root
