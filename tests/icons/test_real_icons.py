@@ -30,11 +30,10 @@ FAMILIES = ("mdi", "fontawesome", "material", "adwaita")
 PAIRS, SEED = 200, 2026
 #: Both ends must match their icon this well (intersection over union of 128 px silhouettes).
 IOU_MIN = 0.98
-#: Share of pairs that must morph with both ends matching. The issue asks 0.97; measured
-#: 0.965 (193 / 200): the rest are refused cusps (mdi beekeeper, fast-forward-30, fishbowl,
-#: laptop-off, by the spec), turning number 0 from the sampler (fontawesome solid-poop, mdi
-#: debian) and one Adwaita layer whose island is matched to an outer contour.
-PASS_RATE_MIN = 0.96
+#: Share of pairs that must morph with both ends matching (the issue's 0.97). Measured 0.985
+#: (197 / 200; every morphed pair has both ends at IoU >= 0.99): the 3 left are real cusps,
+#: refused by the spec (mdi fast-forward-30 twice, fishbowl).
+PASS_RATE_MIN = 0.97
 
 
 def _pairs():
