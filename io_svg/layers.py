@@ -144,7 +144,7 @@ def _orient(outs: list[Outline], rule: str) -> list[Outline]:
     pts = np.concatenate([np.concatenate(lr) for lr in sides])
     w = _total_windings(pts, polys)
     out, at = [], 0
-    for o, (left, right) in zip(outs, sides):
+    for o, (left, _right) in zip(outs, sides):
         m = len(left)
         wl, wr = w[at:at + m], w[at + m:at + 2 * m]
         at += 2 * m
