@@ -17,7 +17,9 @@ Prints, measured side by side in one run on this machine:
    n = 512 and 2000 (bench/crossings.py);
 8. the costliest imports of one morph (python -X importtime, bench/batchbench.py);
 9. a batch of 1,000 icon pairs: 1,000 morph processes under make -j2 against
-   one regmorph batch -j2, and whether every output is byte-identical.
+   one regmorph batch -j2, and whether every output is byte-identical;
+11. the limits table (bench/limits.py, issue 17): every command at the
+    largest input each limit allows, with its time and peak memory.
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -297,7 +299,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
     ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,"
-                                          "imports,batch,drawing")
+                                          "imports,batch,drawing,limits")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -367,6 +369,12 @@ def main(argv=None):
         print("10. Whole drawings (issue 11): reading and sampling a 10-layer drawing of Adwaita icons "
               "next to the morph's cost per frame (60 frames)")
         print(drawing_table(repeats=3 if quick else 5))
+    if want("limits"):
+        from limits import limits_table  # issue 17's section
+
+        print("11. Limits: every command at the largest input each limit allows, in a subprocess "
+              "(wall time, peak resident set; budget 30 s and 2 GB each)")
+        print(limits_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

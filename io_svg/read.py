@@ -13,6 +13,7 @@ what the reader chose on the user's behalf is in ``Shape.notes``.
 
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field
 
@@ -140,10 +141,31 @@ def read_anchors(items: list[Item], budget: list[int] | None = None) -> list[Anc
             if not raws:
                 raise InputError(f"{it.label} marks anchor {name!r} but has no points")
             p = apply_complex(it.ctm, raws[0].start)
+        from morphcore.polygon import COORDINATE_LIMIT
+
+        if not max(abs(p.real), abs(p.imag)) <= COORDINATE_LIMIT:  # NaN, inf or absurd: not a point of the shape
+            raise InputError(f"{it.label} marks anchor {name!r} at ({p.real:.3g}, {p.imag:.3g}); anchor "
+                             f"coordinates must lie within {COORDINATE_LIMIT:g}: move it onto the shape")
         out.append(Anchor(name, np.array([p.real, p.imag]), it.label))
     return out
 
 
+def _quiet_overflow(fn):
+    """Run ``fn`` with numpy's overflow and invalid-value warnings off.
+
+    Numbers near the float range overflow while segments are built and
+    measured; every such result is then refused (NaN/inf coordinates, the
+    coordinate limit), so the warnings would only be noise on stderr.
+    """
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore"):
+            return fn(*args, **kwargs)
+
+    return wrapper
+
+
+@_quiet_overflow
 def read_shape(source, *, select: str | None = None, subpath: int | None = None, name: str | None = None) -> Shape:
     """Read what an SVG file or bytes draws, as one (compound, layered) shape.
 
@@ -256,6 +278,7 @@ def _nothing(found: Walk, items: list[Item], skipped, select) -> None:
     raise InputError("no closed shape: expected a path, rect, circle, ellipse, polygon or closed polyline")
 
 
+@_quiet_overflow
 def read_shapes(source, *, name: str | None = None) -> list[Shape]:
     """Every visible closed shape element of a document, one Shape each, in paint order.
 

@@ -507,3 +507,42 @@ def test_signals_while_writing_exit_128_plus_n_and_keep_old_files(tmp_path, sig,
     assert err.decode().strip() == f"Error: interrupted ({sig}); existing outputs were left as they were"
     assert os.listdir(out) == ["f_0000.svg"]
     assert (out / "f_0000.svg").read_text() == "old\n"
+
+
+# ----------------------------------------------------------------------------- item 6: check --align none
+
+
+@pytest.mark.heavy
+def test_check_align_none_on_10000_vertex_figure_eights_is_bounded(tmp_path):
+    """The alternatives search scores every start shift by FFT and searches few of them (was O(n^2) x 64)."""
+    a, b = ROOT / "samples" / "appA-eight-a.svg", ROOT / "samples" / "appA-eight-b.svg"
+    proc = run_limited(["check", a, b, "--align", "none", "--samples", "10000"], timeout=120)
+    assert proc.returncode == 1, proc.stderr
+    out = proc.stdout.decode().splitlines()
+    assert out[0].startswith("not feasible: both turning numbers are 0")
+    assert "  correspondences that work (target vertex that should match source vertex 0):" in out
+    assert out[-2:] == ["  morph succeeds with --align angle", "morph would fail"]
+
+
+def test_an_overflowed_anchor_is_an_input_error_not_a_success(tmp_path):
+    src = tmp_path / "anchors.svg"
+    src.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 20"><circle cx="10" cy="10" r="8"/>'
+                   '<circle data-anchor="a" cx="1e308" cy="1e308" r="0.5"/>'
+                   '<circle data-anchor="b" cx="10" cy="18" r="0.5"/></svg>')
+    result = run(["morph", src, src, "--correspondence", "anchors", "-o", tmp_path / "out.svg"])
+    assert one_error(result, 1, "anchor") == (
+        f"Error: {src}: circle #2 marks anchor 'a' at (1e+308, 1e+308); anchor coordinates must lie "
+        "within 1e+100: move it onto the shape")
+    assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.parametrize("output, what", [("a.gif", "a GIF"), ("f_%04d.png", "a PNG sequence")])
+def test_raster_jobs_have_a_pixel_limit(tmp_path, output, what):
+    """100 frames at 4000 px would render 1.6 gigapixels (minutes): refused before the first frame."""
+    pytest.importorskip("cairosvg")
+    out = tmp_path / output
+    result = run(["morph", OK, CIRCLE, "--frames", "100", "--width", "4000", "-o", out])
+    line = one_error(result, 1, "pixels")
+    assert re.search(rf"{what} of 100 frames of 4000 x \d+ pixels is \d+ pixels, above the limit of "
+                     r"250000000; use fewer --frames or a smaller --width$", line), line
+    assert list(tmp_path.iterdir()) == []
