@@ -34,6 +34,7 @@ samples: install
 	$(R) morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -q -o samples/demo-star-pentagon.svg --filmstrip samples/demo-filmstrip.svg
 	$(R) morph samples/bootstrap-star-fill.svg samples/bootstrap-pentagon-fill.svg -q -o out/demo.gif --filmstrip samples/demo-filmstrip.png
 	$(R) morph samples/dejavusans-S.svg samples/dejavuserif-S.svg -q -o samples/demo-S.svg
+	$(R) morph tests/data/icons/mdi/emoticon-sad.svg tests/data/icons/mdi/cog.svg -q -o out/sad-cog.svg --filmstrip samples/compound-sad-cog.png
 	$(R) compare samples/fig8-quad-a.svg samples/fig8-quad-b.svg --correspondence nodes -o samples/compare-fig8.png
 	$(R) blend samples/glyph-dejavusans-a.svg samples/glyph-dejavuserif-a.svg samples/glyph-dejavusans-bold-a.svg samples/glyph-dejavusansmono-a.svg --grid 4x4 -q -o samples/blend-grid-a.svg
 	$(R) morph samples/snake-a.svg samples/snake-b.svg --correspondence anchors -q -o samples/snake-plain.svg --filmstrip samples/snake-plain-filmstrip.svg --filmstrip-frames 5

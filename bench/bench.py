@@ -297,7 +297,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
     ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,"
-                                          "imports,batch")
+                                          "imports,batch,pairing")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -361,6 +361,12 @@ def main(argv=None):
         tab = batch_table(count, workers=2)
         print(tab)
         print(tab.note, end="\n\n")
+    if want("pairing"):
+        from pairing import pairing_table
+
+        print("8. Tree matching of compound shapes (io_svg.pairing.match_parts), a path of k small squares "
+              "against itself; before the sort-and-sweep, k = 1000 took 66.5 s")
+        print(pairing_table((1000, 3000), repeats=1 if quick else 3))
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 
