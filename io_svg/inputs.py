@@ -341,8 +341,8 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
                 smp = sample_pair(a.path, b.path, samples=samples,
                                   correspondence=correspondence, align=align, anchors0=a0, anchors1=a1,
                                   label=tlabel)
-            except RegmorphError as exc:
-                raise exc.with_source(n1)
+            except RegmorphError as exc:  # the source's own problems name the source
+                raise exc.with_source(shape0.source if exc.message.startswith("source ") else shape1.source)
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
             _check(smp.P1, tlabel, n1, b.outline)
             notes.extend(f"{n1}: {m}" for m in smp.notes)
