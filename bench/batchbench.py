@@ -119,7 +119,7 @@ def import_table(top: int = 12) -> Table:
     """The costliest imports of one ``regmorph morph`` (python -X importtime)."""
     samples = ROOT / "samples"
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [PY, "-X", "importtime", "-c", "from cli.main import main; main()", "morph",
+        cmd = [PY, "-X", "importtime", "-c", "from regmorph_cli.main import main; main()", "morph",
                str(samples / "bootstrap-star-fill.svg"), str(samples / "bootstrap-pentagon-fill.svg"),
                "-o", str(Path(tmp) / "o.svg"), "-q"]
         env = cli_env()

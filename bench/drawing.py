@@ -43,7 +43,7 @@ def _drawing(order: list[int]) -> bytes:
 
 
 def drawing_table(repeats: int = 5, frames: int = 60) -> Table:
-    from cli.morph import run_pairs
+    from regmorph_cli.morph import run_pairs
     from io_svg.inputs import prepare_inputs
     from io_svg.read import read_shape
 

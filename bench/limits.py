@@ -19,7 +19,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = ROOT / "samples" / "bootstrap-star-fill.svg"
 TARGET = ROOT / "samples" / "bootstrap-pentagon-fill.svg"
-REGMORPH = [sys.executable, "-c", "from cli.main import main; main()"]
+REGMORPH = [sys.executable, "-c", "from regmorph_cli.main import main; main()"]
 #: The budget of every row.
 MAX_SECONDS = 30.0
 MAX_BYTES = 2 * 1024 ** 3
@@ -56,8 +56,8 @@ def cases(tmp: Path):
     from io_svg.sample import MAX_SAMPLES
     from io_svg.xmlsafe import MAX_FILE_BYTES
 
-    from cli.blend import MAX_GRID_SIDE
-    from cli.morph import MAX_FRAMES
+    from regmorph_cli.blend import MAX_GRID_SIDE
+    from regmorph_cli.morph import MAX_FRAMES
     from morphcore.tolerances import MAX_FRAME_VERTICES
 
     out = tmp / "out.svg"

@@ -1,4 +1,4 @@
-"""regmorph's command line: one module per subcommand, registered in cli.main."""
+"""regmorph's command line: one module per subcommand, registered in regmorph_cli.main."""
 
 from importlib.metadata import version
 

@@ -42,7 +42,7 @@ __all__ = ["batch", "Job", "read_jobs", "run_job"]
 #: Seconds the workers get to clean up after an interrupt before SIGTERM.
 INTERRUPT_GRACE_S = 10.0
 #: Modules every job needs, imported before the workers fork (each then pays nothing).
-PRELOAD = ("cli.morph", "cli.network_opts", "cli.outputs", "cli.report", "cli.stream",
+PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
            "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline")
 
 

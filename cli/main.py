@@ -4,7 +4,7 @@ Subcommands live in their own modules and are imported only when invoked, so
 ``regmorph --help`` and each command pay only for what they use.
 Every :class:`morphcore.RegmorphError` becomes ``Error: FILE: message`` on
 stderr with exit status 1; usage mistakes exit 2 (click's own handling, and
-:class:`cli.common.UsageProblem`). Ctrl-C exits 130; SIGTERM, SIGHUP and
+:class:`regmorph_cli.common.UsageProblem`). Ctrl-C exits 130; SIGTERM, SIGHUP and
 SIGQUIT exit 128 + the signal's number (143, 129, 131) after the same
 clean-up: temporary files are removed and existing outputs are left as they
 were (``io_svg.atomic``).
@@ -23,12 +23,12 @@ from .common import cli_message
 
 #: name -> "module:attribute" of each subcommand.
 COMMANDS = {
-    "morph": "cli.morph:morph",
-    "turning": "cli.turning:turning",
-    "check": "cli.check:check",
-    "compare": "cli.compare:compare",
-    "blend": "cli.blend:blend",
-    "batch": "cli.batch:batch",
+    "morph": "regmorph_cli.morph:morph",
+    "turning": "regmorph_cli.turning:turning",
+    "check": "regmorph_cli.check:check",
+    "compare": "regmorph_cli.compare:compare",
+    "blend": "regmorph_cli.blend:blend",
+    "batch": "regmorph_cli.batch:batch",
 }
 
 

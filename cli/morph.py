@@ -262,7 +262,7 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
               crossings="allow", plans=None):
     """Morph every pair of ``inputs``; returns a list of ``morphcore.Morph``.
 
-    With a ``cli.progress.Progress`` the work is split into chunks (the same
+    With a ``regmorph_cli.progress.Progress`` the work is split into chunks (the same
     split with or without a visible bar) and the bar advances per chunk.
     ``crossings="avoid"`` runs the crossing-free mode on each pair
     (:func:`morphcore.crossing_free.avoid_crossings`; regmorph without flips);

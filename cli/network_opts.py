@@ -8,7 +8,7 @@ holds, morphs the control polygons and writes every frame as the exact spline.
 
 The morph command calls :func:`extended_morph` first; it returns None when
 none of these applies (the ordinary morph runs), else a
-:class:`cli.outputs.Rendering` that the morph command writes through the same
+:class:`regmorph_cli.outputs.Rendering` that the morph command writes through the same
 output path as every other mode (animated SVG, frame files, GIF/PNG, easing,
 loops, filmstrip, report).
 """

@@ -56,11 +56,11 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
     options : dict, optional
         The animation options as resolved (frames, duration, fps, easing, ...).
     sources : (source, target), optional
-        What ``cli.common.read_input`` returned for each input (path or
+        What ``regmorph_cli.common.read_input`` returned for each input (path or
         ``(name, bytes)``), for sizes and hashes.
     samples_used : int, optional
         Uniform samples per subpath actually used.
-    parts : cli.parts.PartsCheck, optional
+    parts : regmorph_cli.parts.PartsCheck, optional
         The nesting check and the count of frames with new self-crossings
         (their fields are null when not given: not checked).
     """

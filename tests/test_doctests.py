@@ -16,8 +16,9 @@ import pytest
 import morphcore
 
 ROOT = Path(__file__).resolve().parents[1]
-MODULES = sorted(f"{p.parent.name}.{p.stem}" for pkg in ("morphcore", "io_svg", "cli")
-                 for p in (ROOT / pkg).glob("*.py"))
+#: Import name of each source folder: cli/ is installed as regmorph_cli.
+IMPORT_NAMES = {"morphcore": "morphcore", "io_svg": "io_svg", "cli": "regmorph_cli"}
+MODULES = sorted(f"{IMPORT_NAMES[pkg]}.{p.stem}" for pkg in IMPORT_NAMES for p in (ROOT / pkg).glob("*.py"))
 API = ROOT / "docs" / "api.md"
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 

@@ -25,8 +25,8 @@ def _imports(package: str) -> set[str]:
 @pytest.mark.parametrize(
     "package, forbidden",
     [
-        ("morphcore", {"svgpathtools", "svgwrite", "click", "io_svg", "cli"}),
-        ("io_svg", {"click", "cli"}),
+        ("morphcore", {"svgpathtools", "svgwrite", "click", "io_svg", "cli", "regmorph_cli"}),
+        ("io_svg", {"click", "cli", "regmorph_cli"}),
     ],
 )
 def test_dependencies_point_one_way(package, forbidden):
@@ -35,7 +35,7 @@ def test_dependencies_point_one_way(package, forbidden):
 
 def test_importing_the_library_and_the_cli_does_not_load_cvxpy():
     code = (
-        "import sys, morphcore, io_svg, cli.main, cli.morph\n"
+        "import sys, morphcore, io_svg, regmorph_cli.main, regmorph_cli.morph\n"
         "print(sorted(m for m in ('cvxpy', 'ecos') if m in sys.modules))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
@@ -124,10 +124,20 @@ def test_the_cycle_finder_finds_cycles():
 def test_one_version_source_and_type_hints_shipped():
     from importlib.metadata import version
 
-    import cli
+    import regmorph_cli
 
-    assert cli.__version__ == version("regmorph")
+    assert regmorph_cli.__version__ == version("regmorph")
     assert not any('__version__ = "' in p.read_text() for pkg in ("cli", "morphcore", "io_svg")
                    for p in (ROOT / pkg).glob("*.py"))
     for pkg in ("cli", "morphcore", "io_svg"):
         assert (ROOT / pkg / "py.typed").exists(), pkg
+
+
+def test_the_cli_is_installed_under_a_name_of_its_own(tmp_path):
+    # cli/ is the repository's folder; the installed import name is regmorph_cli, never a
+    # bare "cli" that another distribution could overwrite (run outside the checkout).
+    code = ("import importlib.util as u, regmorph_cli.main as m\n"
+            "print(u.find_spec('cli') is None, m.__name__)")
+    out = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True, cwd=tmp_path,
+                         check=True)
+    assert out.stdout.split() == ["True", "regmorph_cli.main"]

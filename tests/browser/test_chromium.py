@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cli.main import main
+from regmorph_cli.main import main
 from click.testing import CliRunner
 
 pytestmark = pytest.mark.browser

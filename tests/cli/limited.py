@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-REGMORPH = [sys.executable, "-c", "from cli.main import main; main()"]
+REGMORPH = [sys.executable, "-c", "from regmorph_cli.main import main; main()"]
 #: Address space a heavy case may use: numpy and scipy alone map ~400 MB.
 MEMORY_LIMIT = 1536 * 1024 * 1024
 

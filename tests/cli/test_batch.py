@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-import cli.batch
-from cli.main import main
+import regmorph_cli.batch
+from regmorph_cli.main import main
 from io_svg.atomic import TEMP_PREFIX
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,7 +24,7 @@ ICONS = ROOT / "tests" / "data" / "icons"
 BAD = ROOT / "tests" / "data" / "bad"
 OK, CIRCLE = BAD / "ok-square.svg", BAD / "ok-circle.svg"
 STAR, PENTAGON = SAMPLES / "bootstrap-star-fill.svg", SAMPLES / "bootstrap-pentagon-fill.svg"
-REGMORPH = [sys.executable, "-c", "from cli.main import main; main()"]
+REGMORPH = [sys.executable, "-c", "from regmorph_cli.main import main; main()"]
 SUMMARY = re.compile(r"^batch: (\d+) jobs?: (\d+) ok, (\d+) failed, (\d+) skipped in [0-9.]+ s "
                      r"\((\d+) workers?\)$")
 
@@ -228,15 +228,15 @@ def test_exit_codes(tmp_path):
 
 def test_a_dead_worker_fails_only_its_job(tmp_path, monkeypatch):
     """A worker killed in the middle of a job (here: exits at once) fails that job; the rest run."""
-    real = cli.batch.run_job
+    real = regmorph_cli.batch.run_job
 
     def dying(args):
         if args[3].endswith("dies.svg"):
             os._exit(7)
         return real(args)
 
-    monkeypatch.setattr(cli.batch, "run_job", dying)  # the forked workers inherit it
-    if cli.batch._context().get_start_method() != "fork":
+    monkeypatch.setattr(regmorph_cli.batch, "run_job", dying)  # the forked workers inherit it
+    if regmorph_cli.batch._context().get_start_method() != "fork":
         pytest.skip("the patched job reaches the workers by fork only")
     lines = [f"{OK} {CIRCLE} {tmp_path / name} --frames 3"
              for name in ("a.svg", "dies.svg", "b.svg", "c.svg")]

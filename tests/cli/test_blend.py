@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 GLYPHS = [SAMPLES / f"glyph-{name}-a.svg" for name in ("dejavusans", "dejavuserif", "dejavusans-bold", "dejavusansmono")]

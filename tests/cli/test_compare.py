@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 FIX = Path(__file__).resolve().parents[1] / "data" / "fixtures"
 QUAD = [str(FIX / "fig8-quad-a.svg"), str(FIX / "fig8-quad-b.svg")]

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 from io_svg.read import read_shape
 from morphcore.intersections import self_intersections
 
@@ -257,7 +257,7 @@ def test_morph_warns_in_one_line_about_new_self_crossings(tmp_path):
 
 
 def test_nesting_failure_is_one_warning_line():
-    from cli.parts import PartsCheck, parts_warnings
+    from regmorph_cli.parts import PartsCheck, parts_warnings
 
     check = PartsCheck(False, [3, 4], [1, 2, 3, 4], [], 9)
     assert parts_warnings(check, np.linspace(0, 1, 9), "b.svg") == [

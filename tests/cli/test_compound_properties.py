@@ -13,8 +13,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from cli.morph import run_pairs
-from cli.parts import settle_parts
+from regmorph_cli.morph import run_pairs
+from regmorph_cli.parts import settle_parts
 from io_svg import prepare_inputs
 from io_svg.pairing import match_parts
 from io_svg.read import read_shape

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 from morphcore.intersections import self_intersections
 
 from .svg_output import animation_frames

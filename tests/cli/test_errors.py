@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad"
 OK = BAD / "ok-square.svg"

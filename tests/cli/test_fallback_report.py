@@ -7,7 +7,7 @@ from pathlib import Path
 
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 from ..morphcore.common import break_newton
 

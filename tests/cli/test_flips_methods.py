@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 FIX = Path(__file__).resolve().parents[1] / "data" / "fixtures"
 LIMACON = [str(FIX / "fig12-limacon-a.svg"), str(FIX / "fig12-limacon-b.svg")]

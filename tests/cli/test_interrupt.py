@@ -14,7 +14,7 @@ import pytest
 from click.testing import CliRunner
 
 import io_svg.write
-from cli.main import main
+from regmorph_cli.main import main
 from io_svg.atomic import TEMP_PREFIX
 from morphcore.errors import RegmorphError
 
@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 BAD = ROOT / "tests" / "data" / "bad"
 OK = BAD / "ok-square.svg"
 CIRCLE = BAD / "ok-circle.svg"
-REGMORPH = [sys.executable, "-c", "from cli.main import main; main()"]
+REGMORPH = [sys.executable, "-c", "from regmorph_cli.main import main; main()"]
 
 
 def _failing_writer(exc, at=5):

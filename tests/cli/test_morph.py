@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli import __version__
-from cli.main import COMMANDS, main
+from regmorph_cli import __version__
+from regmorph_cli.main import COMMANDS, main
 from morphcore import turning_number
 
 from .svg_output import SVG, animation_frames, polygons_of

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = ROOT / "samples"
@@ -265,7 +265,7 @@ def test_filmstrip_svg(tmp_path):
 
 
 def test_filmstrip_reuses_frames_when_times_match(tmp_path, monkeypatch):
-    import cli.morph as cm
+    import regmorph_cli.morph as cm
 
     calls = []
     real = cm.run_pairs
@@ -384,7 +384,7 @@ class FakeClock:
 @pytest.mark.parametrize("enabled,tty,shown", [(True, True, True), (False, True, False),
                                                (True, False, False)])
 def test_progress_bar_only_on_a_terminal_and_not_quiet(enabled, tty, shown):
-    from cli.progress import Progress
+    from regmorph_cli.progress import Progress
 
     stream, clock = FakeTTY(tty), FakeClock()
     bar = Progress(enabled=enabled, stream=stream, clock=clock)
@@ -399,7 +399,7 @@ def test_progress_bar_only_on_a_terminal_and_not_quiet(enabled, tty, shown):
 
 
 def test_progress_bar_waits_a_second():
-    from cli.progress import Progress
+    from regmorph_cli.progress import Progress
 
     stream, clock = FakeTTY(), FakeClock()
     bar = Progress(stream=stream, clock=clock)
@@ -416,7 +416,7 @@ def test_cli_prints_no_progress_when_stderr_is_not_a_terminal(tmp_path):
 
 
 def test_chunked_morph_equals_one_batch(monkeypatch):
-    import cli.progress as progress
+    import regmorph_cli.progress as progress
     from morphcore import morph as morph_pair
     from io_svg.inputs import prepare_inputs
 

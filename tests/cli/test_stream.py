@@ -9,7 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 import morphcore.frames as frames_module
-from cli.main import main
+from regmorph_cli.main import main
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 STAR = SAMPLES / "bootstrap-star-fill.svg"

@@ -4,7 +4,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 FIX = Path(__file__).resolve().parents[1] / "data" / "fixtures"
 SQUARE_SVG = b'<svg xmlns="http://www.w3.org/2000/svg"><rect width="10" height="10"/></svg>'

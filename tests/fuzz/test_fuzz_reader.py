@@ -20,7 +20,7 @@ from click.testing import CliRunner
 from hypothesis import event, given
 from hypothesis import strategies as st
 
-from cli.main import main
+from regmorph_cli.main import main
 from io_svg.inputs import prepare_inputs
 from io_svg.read import read_shape
 from morphcore.errors import InputError, RegmorphError

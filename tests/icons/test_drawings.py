@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from cli.main import main
+from regmorph_cli.main import main
 
 from .render import colour_mismatch, in_box, iou, placed_target_box, rgba
 

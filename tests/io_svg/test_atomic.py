@@ -203,7 +203,7 @@ def test_stdout_failures_become_input_errors(monkeypatch, exc, match):
 def test_cli_stdout_to_a_full_disk():
     bad = ROOT / "tests" / "data" / "bad"
     with open("/dev/full", "wb") as full:
-        proc = subprocess.run([sys.executable, "-c", "from cli.main import main; main()", "morph",
+        proc = subprocess.run([sys.executable, "-c", "from regmorph_cli.main import main; main()", "morph",
                                str(bad / "ok-square.svg"), str(bad / "ok-circle.svg"), "-o", "-"],
                               stdout=full, stderr=subprocess.PIPE, text=True, timeout=120,
                               cwd=ROOT)

@@ -21,7 +21,7 @@ def _run(code: str) -> str:
 def test_a_morph_imports_neither_scipy_integrate_nor_optimize(tmp_path):
     code = (
         "import sys\n"
-        "from cli.main import main\n"
+        "from regmorph_cli.main import main\n"
         f"args = ['morph', {str(SAMPLES / 'bootstrap-star-fill.svg')!r}, "
         f"{str(SAMPLES / 'bootstrap-pentagon-fill.svg')!r}, '-o', {str(tmp_path / 'o.svg')!r}, '-q']\n"
         "try:\n"

@@ -113,7 +113,7 @@ def test_a_gif_at_29_5_fps_lasts_its_duration():
     from click.testing import CliRunner
     from PIL import Image
 
-    from cli.main import main
+    from regmorph_cli.main import main
 
     root = Path(__file__).resolve().parents[2]
     with tempfile.TemporaryDirectory() as tmp:
