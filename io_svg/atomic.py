@@ -223,11 +223,12 @@ class AtomicGroup:
             stack.remove(self)
         if self._outer is not None:  # nested: the outermost group commits
             if exc_type is not None:
-                mine = set(self._mine)
-                self._outer._pending[:] = [(t, p) for t, p in self._outer._pending if t not in mine]
-                for tmp in mine:
-                    with contextlib.suppress(OSError):
-                        os.unlink(tmp)
+                with _signals_deferred():  # a second Ctrl-C must not strand files taken off the list
+                    mine = set(self._mine)
+                    self._outer._pending[:] = [(t, p) for t, p in self._outer._pending if t not in mine]
+                    for tmp in mine:
+                        with contextlib.suppress(OSError):
+                            os.unlink(tmp)
             return False
         try:
             if exc_type is None:
