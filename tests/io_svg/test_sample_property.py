@@ -32,7 +32,7 @@ def _curve(draw) -> Path:
     J = rad * np.exp(1j * ang)
     arrive = []  # unit direction in which segment i-1 arrives at joint i
     leave = []
-    for i in range(k):
+    for _i in range(k):
         d = np.exp(1j * draw(st.floats(0, 2 * np.pi)))
         arrive.append(d)
         if draw(st.booleans()):  # a near-cusp: the turn is pi - delta, 2 CUSP_MARGIN < delta < 1e-3
