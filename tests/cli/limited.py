@@ -44,3 +44,22 @@ def run_limited(argv, *, memory: int = MEMORY_LIMIT, stdin=subprocess.DEVNULL, c
 
 def error_lines(proc) -> list[str]:
     return [line for line in proc.stderr.decode().splitlines() if line.strip()]
+
+
+#: How long a signal test waits for the run to start writing.
+WRITE_WAIT_S = 60
+
+
+def wait_until_writing(proc: subprocess.Popen, folder: Path, what: str = "the run") -> None:
+    """Return once ``proc`` has temporary output files in ``folder`` (it is mid-write), so that
+    a signal sent now lands while an atomic group is open; fail if it ended first."""
+    import time
+
+    from io_svg.atomic import TEMP_PREFIX
+
+    deadline = time.monotonic() + WRITE_WAIT_S
+    while time.monotonic() < deadline and proc.poll() is None:
+        if any(name.startswith(TEMP_PREFIX) for name in os.listdir(folder)):
+            break
+        time.sleep(0.005)
+    assert proc.poll() is None, f"{what} ended before it could be interrupted"

@@ -8,7 +8,6 @@ import re
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -16,7 +15,8 @@ from click.testing import CliRunner
 
 import regmorph_cli.batch
 from regmorph_cli.main import main
-from io_svg.atomic import TEMP_PREFIX
+
+from .limited import wait_until_writing
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = ROOT / "samples"
@@ -269,13 +269,8 @@ def test_ctrl_c_leaves_no_partial_file(tmp_path, group, workers, sig):
     proc = subprocess.Popen(REGMORPH + ["batch", str(tmp_path / "jobs.txt"), "-j", workers],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(), cwd=tmp_path,
                             start_new_session=group)
-    deadline = time.monotonic() + 60
     try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if any(name.startswith(TEMP_PREFIX) for name in os.listdir(out)):
-                break
-            time.sleep(0.005)
-        assert proc.poll() is None, "the batch ended before it could be interrupted"
+        wait_until_writing(proc, out, "the batch")
         if group:
             os.killpg(proc.pid, sig)
         else:

@@ -7,7 +7,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -15,7 +14,8 @@ from click.testing import CliRunner
 
 import io_svg.write
 from regmorph_cli.main import main
-from io_svg.atomic import TEMP_PREFIX
+
+from .limited import wait_until_writing
 from morphcore.errors import RegmorphError
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -66,14 +66,9 @@ def test_signal_during_a_long_run_leaves_no_temporary_files(tmp_path, sig):
                     "-o", str(out / "f_%04d.svg")],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(), cwd=tmp_path,
     )
-    deadline = time.monotonic() + 60
     try:
         # Wait until frames are being written (temporary files exist), then interrupt.
-        while time.monotonic() < deadline and proc.poll() is None:
-            if any(name.startswith(TEMP_PREFIX) for name in os.listdir(out)):
-                break
-            time.sleep(0.005)
-        assert proc.poll() is None, "the run ended before it could be interrupted"
+        wait_until_writing(proc, out)
         proc.send_signal(sig)
         _, err = proc.communicate(timeout=60)
     finally:

@@ -18,7 +18,7 @@ from regmorph_cli.main import main
 
 import shlex
 
-from .limited import REGMORPH, env, error_lines, run_limited
+from .limited import REGMORPH, env, error_lines, run_limited, wait_until_writing
 
 pytestmark = pytest.mark.reliability
 
@@ -480,9 +480,6 @@ def test_signals_while_writing_exit_128_plus_n_and_keep_old_files(tmp_path, sig,
     """Interrupted while frames are being written: no temporary file, old frames as they were."""
     import os
     import signal
-    import time
-
-    from io_svg.atomic import TEMP_PREFIX
 
     out = tmp_path / "frames"
     out.mkdir()
@@ -490,13 +487,8 @@ def test_signals_while_writing_exit_128_plus_n_and_keep_old_files(tmp_path, sig,
     proc = subprocess.Popen(REGMORPH + ["morph", OK, CIRCLE, "--frames", "3000", "--samples", "300", "-q",
                                         "-o", str(out / "f_%04d.svg")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env(), cwd=tmp_path)
-    deadline = time.monotonic() + 60
     try:
-        while time.monotonic() < deadline and proc.poll() is None:
-            if any(name.startswith(TEMP_PREFIX) for name in os.listdir(out)):
-                break
-            time.sleep(0.005)
-        assert proc.poll() is None, "the run ended before it could be interrupted"
+        wait_until_writing(proc, out)
         proc.send_signal(getattr(signal, sig))
         _, err = proc.communicate(timeout=60)
     finally:
