@@ -144,7 +144,9 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
               help="With exactly four inputs (top-left, top-right, bottom-left, bottom-right): "
                    "the bilinear grid of blends, R rows by C columns.")
 @click.option("--samples", type=SAMPLES, default=None,
-              help="Uniform samples per curve (corners of every curve are always added).")
+              help="A fixed count of uniform samples per curve instead of the default adaptive "
+                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
+                   "knots and the vertices that keep turning numbers and corner signs are always added.")
 @click.option("--correspondence", type=click.Choice(["arclength", "nodes"]), default="arclength",
               show_default=True, help="Equal arc length, or segment by segment.")
 @click.option("--align", type=click.Choice(["angle", "position", "none"]), default="angle",

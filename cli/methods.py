@@ -39,7 +39,9 @@ def input_options(f):
     """The input options ``morph`` has, for commands that must see what ``morph`` sees."""
     opts = [
         click.option("--samples", type=SAMPLES, default=None,
-                     help="Uniform samples per curve (corners of both curves are always added)."),
+                     help="A fixed count of uniform samples per curve instead of the default adaptive "
+                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
+                   "knots and the vertices that keep turning numbers and corner signs are always added."),
         click.option("--correspondence", type=click.Choice(["arclength", "nodes", "anchors"]),
                      default="arclength", show_default=True,
                      help="Which points correspond (as for morph)."),

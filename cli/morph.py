@@ -30,7 +30,9 @@ MAX_FRAMES = 100_000
 @click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=60, show_default=True,
               help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
 @click.option("--samples", type=SAMPLES, default=None,
-              help="Uniform samples per curve (corners of both curves are always added).")
+              help="A fixed count of uniform samples per curve instead of the default adaptive "
+                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
+                   "knots and the vertices that keep turning numbers and corner signs are always added.")
 @click.option("--duration", type=FiniteFloatRange(0, None, min_open=True), default=2.0,
               show_default=True, help="Animation length in seconds.")
 @click.option("--solver", type=click.Choice(["newton", "ecos"]), default="newton",
@@ -152,12 +154,10 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     if len(inputs.layers) <= 1 and streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
         # A big job: frames computed and written block by block (cli/stream.py).
-        from io_svg.sample import DEFAULT_SAMPLES
-
         stream_morph(inputs, anim, output, shapes_for=lambda rs: build_shapes(inputs, rs, times),
                      clock=clock, report=report, progress=bar,
                      report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
-                                      samples_used=DEFAULT_SAMPLES if samples is None else samples))
+                                      samples_used=samples))
         return _after_frames(output, len(frame_files), clean, quiet)
     check_frame_limit(inputs, frames)
     results = run_pairs(inputs, times, solver=solver, progress=bar, method=method, allow_flips=allow_flips,
@@ -175,7 +175,6 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         click.echo(f"Warning: {line}", err=True)
     for line in thin_warnings(inputs, results):
         click.echo(f"Warning: {inputs.target_name}: {line}", err=True)
-    from io_svg.sample import DEFAULT_SAMPLES
 
     def recompute(ts):  # the filmstrip's frames when the animation does not hold them
         again = run_pairs(inputs, ts, solver=solver, method=method, allow_flips=allow_flips, plans=results)
@@ -187,7 +186,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         strip_s=[p.s for p in inputs.pairs],
         report=lambda clock: build_report(inputs, results, times, solver=solver, clock=clock, output=output,
                                           options=anim.as_report(), sources=(src, tgt),
-                                          samples_used=DEFAULT_SAMPLES if samples is None else samples,
+                                          samples_used=samples,
                                           parts=parts),
     )
     write_rendering(output, rendering, anim, **write)  # every file of the run lands together, or none does

@@ -72,7 +72,8 @@ def animation_options(f):
         click.option("--loop", type=click.Choice(LOOPS), default="repeat", show_default=True,
                      help="Play once, repeat, or go back and forth."),
         click.option("--precision", type=click.IntRange(2, 15), default=None,
-                     help="Significant digits of the drawing's size in every coordinate [default: 6]."),
+                     help="Significant digits of the drawing's size in every coordinate [default: the "
+                          "fewest decimals that keep every point within the sampling tolerance]."),
         click.option("--width", "raster_width", type=click.IntRange(16, 8192), default=None,
                      metavar="PX", help="Width in pixels of GIF/PNG output [default: 480]."),
     ]
@@ -104,7 +105,7 @@ class Animation:
     fps: float
     easing: str
     loop: str
-    precision: int
+    precision: int | None  # None: decimals from the sampling tolerance (io_svg.write.decimals_for)
     width: int
     times: np.ndarray
 

@@ -59,7 +59,8 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         What ``regmorph_cli.common.read_input`` returned for each input (path or
         ``(name, bytes)``), for sizes and hashes.
     samples_used : int, optional
-        Uniform samples per subpath actually used.
+        ``--samples`` (a fixed count of uniform samples per curve), or None for
+        the default adaptive sampling (within the sampling tolerance).
     parts : regmorph_cli.parts.PartsCheck, optional
         The nesting check and the count of frames with new self-crossings
         (their fields are null when not given: not checked).
@@ -107,10 +108,7 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
             "source": input_info(inputs.source_name, src[0], inputs.source_shape),
             "target": input_info(inputs.target_name, src[1], inputs.target_shape),
         },
-        "sampling": {
-            "samples": samples_used,
-            "vertices": [int(m.setup.n) for m in results],
-        },
+        "sampling": _sampling(inputs, results, samples_used),
         "fit": inputs.fit.as_report() if getattr(inputs, "fit", None) is not None else None,
         "layers": [_layer(layer) for layer in getattr(inputs, "layers", [])],
         "correspondence": inputs.correspondence,
@@ -129,6 +127,25 @@ def build_report(inputs, results, times, *, solver, clock, output, options=None,
         "timings_s": timings(clock),
     }
     return report
+
+
+def _sampling(inputs, results, samples) -> dict:
+    """``sampling``: how the curves were sampled and the vertices each subpath got."""
+    from io_svg.sample import DEFAULT_TOLERANCE
+
+    return {
+        "mode": "adaptive" if samples is None else "fixed",
+        "samples": None if samples is None else int(samples),
+        "tolerance": DEFAULT_TOLERANCE if samples is None else None,
+        "vertices": [int(m.setup.n) for m in results],
+        "subpaths": [{
+            "layer": int(getattr(pair, "layer", 0)),
+            "source_subpath": pair.source_index,
+            "target_subpath": pair.target_index,
+            "source_vertices": int(len(pair.P0)),
+            "target_vertices": int(len(pair.P1)),
+        } for pair in inputs.pairs],
+    }
 
 
 def _layer(layer) -> dict:

@@ -106,7 +106,7 @@ def filmstrip_svg(
     columns: int | None = DEFAULT_COLUMNS,
     fill: str = "#e9e9ec",
     flags=None,
-    precision: int = DEFAULT_PRECISION,
+    precision: int | None = DEFAULT_PRECISION,
 ) -> str:
     """An SVG filmstrip: one row per entry of ``rows``, one column per picked frame.
 

@@ -1,69 +1,74 @@
-"""Fixed-point numbers as text, a whole animation's coordinates at once.
+"""Short path data: integer coordinates as the fewest characters SVG reads back exactly.
 
-``"%.{d}f" % round(v, d)`` costs a Python call per number: at a few thousand
-vertices per frame it was most of a frame's cost. Here every number of every
-frame is formatted by array operations: with k = rint(v 10^d) (the integer
-``numpy.round`` computes on the way), the text of round(v, d) with d decimals
-is the decimal digits of |k| with a point d places from the right, a minus
-sign when k < 0 (so -0 is written 0), and at least one digit before the point.
-That holds while |k| < 2^53, where k / 10^d rounds back to k; beyond it (and
-for non-finite values) the numbers are formatted one by one as before, so the
-text is the same in every case.
+regmorph writes coordinates rounded to a number of decimals d, as integers
+k = rint(v 10^d) (relative coordinates are differences of these integers, so
+rounding never accumulates along a path). :func:`compact_rows` writes a whole
+animation's integers at once by array operations: each number is the digits of
+|k| with a point d places from the right, then
+
+- trailing zeros of the fraction are dropped, and the point with them (``3``,
+  not ``3.00``), and a zero integer part too (``.5``, ``-.25``; ``0`` for 0);
+- no separator before a minus sign, nor between a number with a point and one
+  that starts with a point (``.5.25`` is 0.5 then 0.25 to every SVG parser);
+  elsewhere one space; command letters (``m``, ``l``, ``z``...) need none.
 
 The digits come four at a time from a table of "0000" ... "9999"; each number
-is laid out in a fixed-width row of bytes (prefix, sign, digits, point,
-digits, suffix) whose unused bytes (leading zeros, no sign, no prefix) are
-NUL, and one ``bytes.translate`` per frame deletes them.
+is laid out in a fixed-width row of bytes (prefix, separator, sign, digits,
+point, digits, suffix) whose unused bytes are NUL, and one ``bytes.translate``
+per row deletes them. :func:`compact_text` is the same text one number at a
+time (for integers beyond the exact range of the arrays).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fixed_rows", "EXACT_LIMIT"]
+__all__ = ["compact_rows", "compact_text", "EXACT_LIMIT", "MAX_DECIMALS"]
 
-#: |v| 10^d below this: the integer k = rint(v 10^d) is exact and k / 10^d rounds back to it.
-EXACT_LIMIT = float(2 ** 53)
+#: |k| below this: k is exact in a float and in the digit arrays.
+EXACT_LIMIT = 2 ** 53
+#: Most decimals :func:`compact_rows` lays out (10^d stays an exact int64).
+MAX_DECIMALS = 17
 #: The bytes "0000" ... "9999", one row per number below 10^4.
 _DIGITS4 = np.frombuffer("".join(f"{i:04d}" for i in range(10_000)).encode("ascii"),
                          dtype=np.uint8).reshape(10_000, 4)
 #: The same four bytes as one word each, so that a gather moves words, not bytes.
 _DIGITS4_WORDS = _DIGITS4.view(np.uint32).reshape(-1)
-#: 10^0 ... 10^19 as floats (exact).
-_POW10F = 10.0 ** np.arange(20)
+#: 10^0 ... 10^18 as int64 (exact).
+_POW10 = 10 ** np.arange(19, dtype=np.int64)
+_SPACE, _MINUS, _POINT = 32, 45, 46
 
 
-def fixed_rows(values: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np.ndarray) -> list[str] | None:
-    """Each row of ``values`` as one string of its numbers with ``decimals`` decimals.
+def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np.ndarray) -> list[str] | None:
+    """Each row of integers ``ints`` (R, N) as the text of its numbers k / 10^decimals.
 
-    ``values`` is ``(R, N)``; number j of every row is preceded by the byte
-    ``prefix[j]`` (0 for none) and followed by ``suffix[j]`` (0 for none).
-    Returns the R strings, or None when some number is not finite or too
-    large for exact integer digits (the caller formats those rows itself).
+    Number j of every row is preceded by the byte ``prefix[j]`` (0 for none, else
+    a command letter: no separator then) and followed by ``suffix[j]`` (0 for
+    none). Returns None when some |k| is not below :data:`EXACT_LIMIT` or
+    ``decimals`` is above :data:`MAX_DECIMALS` (use :func:`compact_text`).
 
     Examples
     --------
-    >>> v = np.array([[1.25, -0.0004, 12.5, 3.0]])
-    >>> fixed_rows(v, 3, np.array([77, 0, 0, 0]), np.array([32, 76, 32, 90]))
-    ['M1.250 0.000L12.500 3.000Z']
+    >>> k = np.array([[125, -4, 1250, 3, 0, -30]])
+    >>> compact_rows(k, 2, np.array([109, 0, 0, 0, 0, 0]), np.array([0, 0, 0, 0, 0, 122]))
+    ['m1.25-.04 12.5.03 0-.3z']
     """
-    R, N = values.shape
+    R, N = ints.shape
     if R * N == 0:
         return [""] * R
-    k = values * (10.0 ** decimals)  # the product numpy.round rounds
-    np.rint(k, out=k)
-    neg = k < 0
-    np.abs(k, out=k)
-    top = float(k.max())
-    if not top < EXACT_LIMIT:  # also NaN and infinity
+    if decimals > MAX_DECIMALS:
         return None
-    a = k.astype(np.int64).reshape(-1)
-    # Digits of |k|: at least decimals + 1 (one before the point), in groups of four.
-    ndig = max(decimals + 1, len(str(int(top))))
+    a = np.asarray(ints, dtype=np.int64).reshape(-1)
+    m = np.abs(a)
+    top = int(m.max())
+    if not top < EXACT_LIMIT:
+        return None
+    scale = int(_POW10[decimals])
+    ndig = max(decimals + 1, len(str(top)))
     groups = -(-ndig // 4)
     width = 4 * groups
     G = np.empty((a.size, groups), dtype=np.int64)
-    rest = a
+    rest = m
     for g in range(groups - 1, 0, -1):
         q = rest // 10_000
         G[:, g] = rest - q * 10_000
@@ -72,21 +77,55 @@ def fixed_rows(values: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     digits = np.take(_DIGITS4_WORDS, G).view(np.uint8).reshape(a.size, width)
     wi = width - decimals  # integer columns
     point = 1 if decimals > 0 else 0
-    cols = 2 + width + point + 1  # prefix, sign, digits, point, suffix
-    # Bytes left 0 are dropped at the end (bytes.translate), so a row needs no
-    # length: leading zeros (all but the last integer digit), a missing sign or
-    # prefix or suffix are simply 0.
-    rows = np.empty((R, N, cols), dtype=np.uint8)
-    rows[:, :, 0] = prefix.astype(np.uint8)
-    np.multiply(neg, 45, out=rows[:, :, 1], casting="unsafe")  # "-"
-    flat = rows.reshape(a.size, cols)
-    # Integer digit c (of width digits) is a leading zero iff |k| < 10^(width - 1 - c).
-    lead = k.reshape(-1, 1) >= _POW10F[width - 1:decimals:-1]
-    np.multiply(digits[:, :wi - 1], lead, out=flat[:, 2:1 + wi], casting="unsafe")
-    flat[:, 1 + wi] = digits[:, wi - 1]
+    cols = 3 + width + point + 1  # prefix, separator, sign, digits, point, suffix
+    rows = np.zeros((a.size, cols), dtype=np.uint8)
+    pre = np.tile(np.asarray(prefix, dtype=np.uint8), R)
+    rows[:, 0] = pre
+    neg = a < 0
+    frac = m % scale
+    has_point = frac != 0
+    starts_point = (m < scale) & (m != 0)
+    # A separator unless a command letter, a minus sign, or ".5" after a number with a point.
+    after_point = np.zeros(a.size, dtype=bool)
+    after_point[1:] = has_point[:-1]
+    after_point.reshape(R, N)[:, 0] = False  # rows are separate texts
+    sep = (pre == 0) & ~neg & ~(starts_point & after_point)
+    np.multiply(sep, _SPACE, out=rows[:, 1], casting="unsafe")
+    np.multiply(neg, _MINUS, out=rows[:, 2], casting="unsafe")
+    # Integer digit c (of width digits) is kept iff |k| >= 10^(width - 1 - c); the last
+    # one also for k = 0 (written "0").
+    mf = m.astype(np.float64).reshape(-1, 1)  # exact: m < 2^53
+    lead = mf >= (10.0 ** np.arange(width - 1, decimals - 1, -1))
+    lead[:, -1] |= m == 0
+    np.multiply(digits[:, :wi], lead, out=rows[:, 3:3 + wi], casting="unsafe")
     if point:
-        flat[:, 2 + wi] = 46  # "."
-        flat[:, 3 + wi:3 + wi + decimals] = digits[:, wi:]
-    rows[:, :, -1] = suffix.astype(np.uint8)
+        np.multiply(has_point, _POINT, out=rows[:, 3 + wi], casting="unsafe")
+        # Fraction digit c is kept iff some digit from c on is not 0: k mod 10^(d - c) != 0.
+        keep = (m.reshape(-1, 1) % _POW10[decimals:0:-1]) != 0
+        np.multiply(digits[:, wi:], keep, out=rows[:, 4 + wi:4 + wi + decimals], casting="unsafe")
+    rows[:, -1] = np.tile(np.asarray(suffix, dtype=np.uint8), R)
     data = rows.reshape(R, -1)
     return [data[r].tobytes().translate(None, b"\0").decode("ascii") for r in range(R)]
+
+
+def compact_text(ints, decimals: int, prefix, suffix) -> str:
+    """One row of :func:`compact_rows`, number by number (Python integers of any size)."""
+    out = []
+    prev_point = False
+    for k, p, s in zip(ints, prefix, suffix):
+        k = int(k)
+        mag = str(abs(k)).rjust(decimals + 1, "0")
+        whole = mag[:len(mag) - decimals].lstrip("0")
+        frac = mag[len(mag) - decimals:].rstrip("0")
+        text = (whole + ("." + frac if frac else "")) or "0"
+        if k < 0:
+            text = "-" + text
+        if p:
+            out.append(chr(p))
+        elif not (text.startswith("-") or (text.startswith(".") and prev_point)):
+            out.append(" ")
+        out.append(text)
+        if s:
+            out.append(chr(s))
+        prev_point = "." in text
+    return "".join(out)

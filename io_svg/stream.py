@@ -39,7 +39,7 @@ def bounds_box(bounds: Bounds, margin: float = 0.02):
 
 
 def write_animated_svg(fh, shapes: list[ShapeFrames], times, blocks, *, box, duration: float = 2.0,
-                       repeat: str = "indefinite", precision: int = DEFAULT_PRECISION,
+                       repeat: str = "indefinite", precision: int | None = DEFAULT_PRECISION,
                        key_splines: str | None = None) -> None:
     """Write to text file ``fh`` exactly what :func:`io_svg.write.animated_svg` returns.
 

@@ -28,8 +28,11 @@ __all__ = [
     "static_svg",
 ]
 
-#: Significant digits of the drawing's size kept in every coordinate.
-DEFAULT_PRECISION = 6
+#: Significant digits of the drawing's size kept in every coordinate with --precision;
+#: None (the default): the decimals follow from the sampling tolerance (:func:`decimals_for`).
+DEFAULT_PRECISION: int | None = None
+#: Decimals when the drawing has no size to derive them from.
+FALLBACK_DECIMALS = 6
 #: Displayed size (px) of the longer side of the drawing; the viewBox keeps the
 #: input's coordinates.
 DISPLAY_SIZE = 400
@@ -70,93 +73,197 @@ class ShapeFrames:
         return [self.d(f, decimals) for f in range(self.subpaths[0].shape[0])]
 
 
-def decimals_for(extent: float, precision: int = DEFAULT_PRECISION) -> int:
-    """Decimals that keep ``precision`` significant digits of ``extent``."""
+def decimals_for(extent: float, precision: int | None = DEFAULT_PRECISION) -> int:
+    """Decimals of the coordinates of a drawing whose longer side is ``extent``.
+
+    With ``precision``: those that keep ``precision`` significant digits of
+    ``extent``. Without (the default): the fewest that keep every written point
+    within the sampling tolerance (:data:`io_svg.sample.DEFAULT_TOLERANCE`, a
+    pixel at four times the display size) of the exact one: rounding to d
+    decimals moves a point by at most sqrt(2)/2 10^-d, so d is the smallest with
+    10^-d <= sqrt(2) tolerance extent. A star 16 units wide gets 2 decimals, a
+    glyph 2,048 units tall none.
+
+    >>> decimals_for(16.0), decimals_for(2384.0), decimals_for(122.4), decimals_for(16.0, 6)
+    (2, 0, 1, 4)
+    """
     if not extent > 0 or not math.isfinite(extent):
-        return precision
-    return max(0, precision - 1 - math.floor(math.log10(extent)))
+        return FALLBACK_DECIMALS if precision is None else precision
+    if precision is not None:
+        return max(0, precision - 1 - math.floor(math.log10(extent)))
+    from .sample import DEFAULT_TOLERANCE
 
-
-def _fmt(values: np.ndarray, decimals: int) -> list[str]:
-    """Format numbers with fixed decimals, normalising -0 to 0."""
-    r = np.round(values, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
-    f = f"{{:.{decimals}f}}".format
-    return [f(v) for v in r.tolist()]
+    step = math.sqrt(2) * DEFAULT_TOLERANCE * extent
+    return max(0, math.ceil(-math.log10(step) - 1e-12))
 
 
 def path_d(polygons, decimals: int) -> str:
-    """``d`` for closed polygons (each ``(n, 2)``): ``M x y L x y ... Z`` per polygon."""
-    return path_ds([np.asarray(P)[None] for P in polygons], decimals)[0]
+    """``d`` for closed polygons (each ``(n, 2)``): one frame of :func:`path_ds`."""
+    return path_ds([np.asarray(P, dtype=np.float64)[None] for P in polygons], decimals)[0]
 
 
 def path_ds(subpaths, decimals: int) -> list[str]:
     """``d`` of every frame: ``subpaths[i]`` is ``(T, n_i, 2)``; one string per frame.
 
-    The same text as :func:`path_d` frame by frame (fixed decimals, -0 as 0, a
-    polygon whose neighbours would round onto each other written with more
-    decimals), formatted for all frames at once (:mod:`io_svg.numbers`).
+    Relative coordinates: each polygon is ``m`` (its first vertex, relative to
+    the previous polygon's first vertex, which is where ``z`` leaves the pen)
+    then the n - 1 moves to the next vertices and ``z``, as numbers in the
+    fewest characters (:mod:`io_svg.numbers`). The moves are differences of
+    the vertices rounded to ``decimals`` (as integers), so the written vertices
+    are the rounded ones exactly, with no drift along the polygon. A frame in
+    which rounding could change what touches what (:func:`safe_decimals`) is
+    written with more decimals. Every frame has the same commands, so SMIL
+    interpolates between them (moves interpolate as the vertices do).
+
+    >>> path_ds([np.array([[[0, 0], [1.5, 0], [1.5, 2]]])], 1)
+    ['m0 0 1.5 0 0 2z']
     """
-    from .numbers import fixed_rows
+    from .numbers import compact_rows, compact_text
 
     arrays = [np.asarray(F, dtype=np.float64) for F in subpaths]
-    T = arrays[0].shape[0] if arrays else 0
-    # A polygon far smaller than the drawing (a subpath shrunk to a point by
-    # --unpaired shrink) can have neighbours that round onto each other: a
-    # zero-length edge in the file. Frames with such a polygon are written
-    # polygon by polygon, that one with more decimals.
-    slow = np.zeros(T, dtype=bool)
+    if not arrays:
+        return []
     for F in arrays:
-        if F.shape[1] < 2:
-            slow[:] = True
-            break
-        R = np.round(F, decimals)
-        slow |= (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
-    out = [None] * T
-    fast = np.flatnonzero(~slow)
-    if fast.size:
-        values = np.concatenate([F[fast].reshape(fast.size, -1) for F in arrays], axis=1)
-        prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
-        suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
-        texts = fixed_rows(values, decimals, prefix, suffix)
-        if texts is None:  # non-finite or huge numbers: one by one
-            slow[:] = True
-        else:
-            for f, text in zip(fast.tolist(), texts):
-                out[f] = text
-    for f in np.flatnonzero(slow).tolist():
-        out[f] = "".join(_polygon_d(F[f], decimals) for F in arrays)
+        if not np.isfinite(F).all():
+            raise ValueError("path data needs finite coordinates")
+    T = arrays[0].shape[0]
+    dec = safe_decimals(arrays, decimals)
+    prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
+    suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
+    out: list = [None] * T
+    for D in np.unique(dec).tolist():
+        frames = np.flatnonzero(dec == D)
+        moves = _moves(arrays, frames, D)
+        texts = None if moves is None else compact_rows(moves, D, prefix, suffix)
+        if texts is None:  # beyond exact integers: Python integers, one frame at a time
+            texts = [compact_text(row, D, prefix, suffix) for row in _moves(arrays, frames, D, exact=True)]
+        for f, text in zip(frames.tolist(), texts):
+            out[f] = text
     return out
+
+
+#: Decimals added at most, one at a time, to a frame whose rounding is not safe.
+MAX_EXTRA_DECIMALS = 9
+#: Vertices (over all frames) up to which the rounding of every frame is checked; a
+#: bigger job is written with :data:`UNCHECKED_EXTRA` more decimals instead, unchecked.
+MAX_CHECKED_VERTICES = 2_000_000
+UNCHECKED_EXTRA = 3
+
+
+def safe_decimals(arrays, decimals: int) -> np.ndarray:
+    """(T,) decimals per frame of the closed polygons ``arrays`` (each (T, n_i, 2)).
+
+    Rounding to d decimals moves every vertex by at most r = sqrt(2)/2 10^-d, and
+    every point of an edge by no more (along the straight path from the exact
+    to the rounded polygons). If every vertex is farther than 2r from every edge
+    not ending at it, in all polygons of the frame together, no vertex meets an
+    edge along the way: the rounded frame has the same crossings, the same
+    nesting and no new zero-length edge or fold. A frame where some vertex is
+    nearer gets one more decimal until it is safe (at most
+    :data:`MAX_EXTRA_DECIMALS`). Found with one R-tree of all frames' edges
+    (shapely's STRtree, ``dwithin``), the frames side by side.
+    """
+    T = arrays[0].shape[0]
+    dec = np.full(T, decimals, dtype=np.int64)
+    total = sum(F.shape[1] for F in arrays)
+    if T * total > MAX_CHECKED_VERTICES:
+        return dec + UNCHECKED_EXTRA
+    todo = np.arange(T)
+    for extra in range(MAX_EXTRA_DECIMALS + 1):
+        reach = math.sqrt(2) * 10.0 ** -(decimals + extra)  # 2r
+        todo = todo[_near(arrays, todo, reach)]
+        if not todo.size or extra == MAX_EXTRA_DECIMALS:
+            break
+        dec[todo] += 1
+    return dec
+
+
+def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
+    """Mask over ``frames``: some vertex is within ``reach`` of an edge that does not end at it.
+
+    A uniform grid (cells about an edge long): each vertex in its cell, each
+    edge in the cells its box (grown by ``reach``) covers; the pairs that share
+    a cell get the exact point-segment distance. All in arrays, O(vertices +
+    covered cells).
+    """
+    k = frames.size
+    if not k:
+        return np.zeros(0, dtype=bool)
+    V = np.concatenate([F[frames] for F in arrays], axis=1)  # (k, N, 2), polygons one after another
+    N = V.shape[1]
+    offs = np.cumsum([0] + [F.shape[1] for F in arrays])
+    nxt = np.concatenate([np.roll(np.arange(a, b), -1) for a, b in zip(offs[:-1], offs[1:])])
+    A = V.reshape(-1, 2)
+    B = V[:, nxt].reshape(-1, 2)
+    frame = np.repeat(np.arange(k), N)
+    lo = A.min(axis=0) - 2 * reach
+    span = A.max(axis=0) + 2 * reach - lo
+    length = np.hypot(*(B - A).T)
+    h = max(float(np.median(length)), reach, float(span.max()) * 1e-9)
+    while True:
+        nx, ny = (np.floor(span / h) + 3).astype(np.int64)
+        cell = np.floor((A - lo) / h).astype(np.int64)
+        e0 = np.floor((np.minimum(A, B) - reach - lo) / h).astype(np.int64)
+        e1 = np.floor((np.maximum(A, B) + reach - lo) / h).astype(np.int64)
+        w = e1 - e0 + 1
+        covered = w[:, 0] * w[:, 1]
+        if covered.sum() <= 64 * A.shape[0] + 1024:
+            break
+        h *= 2  # long edges cover too many cells: coarser cells
+    vkey = (frame * nx + cell[:, 0]) * ny + cell[:, 1]
+    eid = np.repeat(np.arange(A.shape[0]), covered)
+    local = np.arange(eid.size) - np.repeat(np.cumsum(covered) - covered, covered)
+    ekey = (frame[eid] * nx + e0[eid, 0] + local % w[eid, 0]) * ny + e0[eid, 1] + local // w[eid, 0]
+    order = np.argsort(vkey, kind="stable")
+    first = np.searchsorted(vkey[order], ekey, side="left")
+    count = np.searchsorted(vkey[order], ekey, side="right") - first
+    pe = np.repeat(eid, count)
+    pv = order[np.repeat(first, count) + np.arange(pe.size) - np.repeat(np.cumsum(count) - count, count)]
+    second = (pe // N) * N + nxt[pe % N]
+    keep = (pv != pe) & (pv != second)
+    pv, pe, second = pv[keep], pe[keep], second[keep]
+    a, d, p = A[pe], B[pe] - A[pe], A[pv]
+    dd = np.einsum("ij,ij->i", d, d)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(np.where(dd > 0, np.einsum("ij,ij->i", p - a, d) / dd, 0.0), 0.0, 1.0)
+    gap = p - a - t[:, None] * d
+    close = np.einsum("ij,ij->i", gap, gap) < reach * reach
+    out = np.zeros(k, dtype=bool)
+    out[frame[pv[close]]] = True
+    return out
+
+
+def _moves(arrays, frames, D: int, exact: bool = False):
+    """The numbers of ``m dx dy dx dy ... z`` per polygon as integers in units of 10^-D, one row per frame.
+
+    None when some integer is not exact in an int64 array (then ``exact=True``
+    gives Python integers).
+    """
+    rows = []
+    prev = None
+    for F in arrays:
+        K = np.rint(F[frames] * 10.0 ** D)
+        if exact:
+            K = np.array([int(v) for v in K.ravel()], dtype=object).reshape(K.shape)
+        elif not np.abs(K).max(initial=0) < 2.0 ** 51:
+            return None
+        else:
+            K = K.astype(np.int64)
+        start = K[:, 0] if prev is None else K[:, 0] - prev
+        prev = K[:, 0]
+        rows.append(start)
+        rows.append((K[:, 1:] - K[:, :-1]).reshape(len(frames), -1))
+    return np.concatenate(rows, axis=1)
 
 
 @functools.lru_cache(maxsize=64)
 def _marks(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Bytes before and after each of the 2n numbers of a polygon: ``Mx yLx y ... x yZ``."""
+    """Bytes before and after each of the 2n numbers of a polygon: ``mx y x y ... x yz``."""
     prefix = np.zeros(2 * n, dtype=np.uint8)
-    prefix[0] = ord("M")
-    suffix = np.full(2 * n, ord(" "), dtype=np.uint8)
-    suffix[1] = ord("L")
-    suffix[-1] = ord("Z")
+    prefix[0] = ord("m")
+    suffix = np.zeros(2 * n, dtype=np.uint8)
+    suffix[-1] = ord("z")
     return prefix, suffix
-
-
-def _polygon_d(P: np.ndarray, decimals: int) -> str:
-    """One polygon's ``M ... Z`` number by number, with more decimals if neighbours coincide."""
-    dec = decimals
-    while dec < decimals + 9:
-        R = np.round(P, dec)
-        if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):
-            break
-        dec += 1
-    # One %-format call per polygon (same text as _fmt: fixed decimals, -0 as 0).
-    r = np.round(P.reshape(-1), dec) + 0.0
-    return _polygon_template(len(P), dec) % tuple(r.tolist())
-
-
-@functools.lru_cache(maxsize=64)
-def _polygon_template(n: int, decimals: int) -> str:
-    """``M%.Nf %.NfL%.Nf %.Nf ... Z`` for a polygon of ``n`` vertices."""
-    pt = f"%.{decimals}f %.{decimals}f"
-    return "M" + pt + "L" + " ".join([pt] * (n - 1)) + "Z"
 
 
 def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, float, float, float]:
@@ -210,13 +317,15 @@ def animated_svg(
     *,
     duration: float = 2.0,
     repeat: str = "indefinite",
-    precision: int = DEFAULT_PRECISION,
+    precision: int | None = DEFAULT_PRECISION,
     key_splines: str | None = None,
     box: tuple[float, float, float, float] | None = None,
 ) -> str:
     """An SVG document whose paths step through their frames with SMIL ``<animate>``.
 
-    ``times`` (T,) in [0, 1] become ``keyTimes``; ``duration`` is in seconds.
+    ``times`` (T,) in [0, 1] become ``keyTimes`` (left out when they are evenly
+    spaced and the animation is linear: SMIL then spaces the values so itself);
+    ``duration`` is in seconds.
     With ``key_splines`` (one spline per interval) the animation eases with
     ``calcMode="spline"``. ``box`` overrides the viewBox computed from the frames
     (the streaming writer, :mod:`io_svg.stream`, knows it before the frames).
@@ -224,30 +333,34 @@ def animated_svg(
     box = view_box(shapes) if box is None else box
     dec = decimals_for(max(box[2], box[3]), precision)
     dwg = _drawing(box, dec)
-    key_times = _times_list(np.asarray(times))
+    times = np.asarray(times)
+    key_times = _times_list(times)
+    # Linear animation with evenly spaced values: SMIL spaces them so without keyTimes.
+    timing = {} if not key_splines and key_times == _times_list(np.linspace(0.0, 1.0, len(times))) \
+        else {"keyTimes": key_times}
     for shape in shapes:
         ds = shape.ds(dec)
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
-        anim = dict(attributeName="d", values=";".join(ds), keyTimes=key_times,
+        anim = dict(attributeName="d", values=";".join(ds), **timing,
                     dur=f"{duration:g}s", repeatCount=repeat, fill="freeze")
         if key_splines:
             anim.update(calcMode="spline", keySplines=key_splines)
         path.add(dwg.animate(**anim))
         if shape.fill_values:
             path.add(dwg.animate(attributeName="fill", values=";".join(shape.fill_values),
-                                 keyTimes=key_times, dur=f"{duration:g}s", repeatCount=repeat,
+                                 **timing, dur=f"{duration:g}s", repeatCount=repeat,
                                  fill="freeze"))
         for name, vals in (shape.values or {}).items():  # the layer's paint, animated
-            path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
+            path.add(dwg.animate(attributeName=name, values=";".join(vals), **timing,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
     return dwg.tostring() + "\n"
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
-               precision: int = DEFAULT_PRECISION) -> str:
+               precision: int | None = DEFAULT_PRECISION) -> str:
     """One frame of every shape as a static SVG (for frame sequences)."""
     box = view_box(shapes) if box is None else box
     dec = decimals_for(max(box[2], box[3]), precision)

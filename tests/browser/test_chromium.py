@@ -75,8 +75,12 @@ Image = pytest.importorskip("PIL.Image", reason="the browser test needs Pillow: 
 # ----------------------------------------------------------------------------- SMIL, evaluated here
 
 
+#: A number of path data: "12", "-3.5", ".25" (".5.25" is two numbers).
+NUMBER = r"-?(?:\d+\.?\d*|\.\d+)(?:e-?\d+)?"
+
+
 def _numbers(d: str) -> np.ndarray:
-    return np.array([float(v) for v in re.findall(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", d)])
+    return np.array([float(v) for v in re.findall(NUMBER, d)])
 
 
 def _bezier(c1: float, c2: float, u: float) -> float:
@@ -103,7 +107,9 @@ class Animation:
         self.values = anim.get("values").split(";")
         self.template = self.values[0]
         self.coords = [_numbers(v) for v in self.values]
-        self.key_times = [float(v) for v in anim.get("keyTimes").split(";")]
+        key_times = anim.get("keyTimes")  # none: evenly spaced (linear animation)
+        self.key_times = ([float(v) for v in key_times.split(";")] if key_times
+                          else np.linspace(0.0, 1.0, len(self.values)).tolist())
         self.splines = None
         if anim.get("calcMode") == "spline":
             self.splines = [[float(v) for v in s.split()] for s in anim.get("keySplines").split(";")]
@@ -129,7 +135,9 @@ class Animation:
     def static(self, coords: np.ndarray) -> str:
         """A static SVG with the same root and path style drawing ``coords``."""
         it = iter(f"{v:.6f}" for v in coords)
-        d = re.sub(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", lambda m: next(it), self.template)
+        # A space before each number: the template may join numbers with no separator
+        # (".5.25", "3-4"), which other values would not keep apart.
+        d = re.sub(NUMBER, lambda m: " " + next(it), self.template)
         attrs = " ".join(f'{k}="{self.root.get(k)}"' for k in ("width", "height", "viewBox"))
         style = " ".join(f'{k}="{v}"' for k, v in self.path_attrs.items())
         fill = "" if "fill" in self.path_attrs else ' fill="black"'

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -11,11 +10,16 @@ SVG = "{http://www.w3.org/2000/svg}"
 
 
 def polygons_of(d: str) -> list[np.ndarray]:
-    """The closed polygons of a ``d`` written by regmorph (M x y L x y ... Z)."""
+    """The closed polygons of a ``d`` written by regmorph (``m x y dx dy ... z``), read by io_svg's own parser."""
+    from io_svg.pathdata import parse_path_data
+
     out = []
-    for sub in re.findall(r"M([^Z]*)Z", d):
-        nums = np.array(re.split(r"[\s,L]+", sub.strip()), dtype=float)
-        out.append(nums.reshape(-1, 2))
+    for sub in parse_path_data(d):
+        assert sub.closed and all(seg[0] == "L" for seg in sub.segments)
+        pts = [sub.start] + [seg[-1] for seg in sub.segments]
+        if len(pts) > 1 and pts[-1] == sub.start:  # z drew the closing edge as a segment
+            pts = pts[:-1]
+        out.append(np.array([[p.real, p.imag] for p in pts]))
     return out
 
 

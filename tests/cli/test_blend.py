@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -12,6 +11,8 @@ import pytest
 from click.testing import CliRunner
 
 from regmorph_cli.main import main
+
+from .svg_output import polygons_of
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 GLYPHS = [SAMPLES / f"glyph-{name}-a.svg" for name in ("dejavusans", "dejavuserif", "dejavusans-bold", "dejavusansmono")]
@@ -50,7 +51,7 @@ def test_unit_weights_give_back_an_input(tmp_path):
     r = run("blend", STAR, PENTAGON, "--weights", "0,1", "-o", out)
     assert r.exit_code == 0, r.output
     d = paths(out.read_text())[0]
-    pts = np.array(re.split(r"[\sMLZ]+", d.strip("MZ ")), dtype=float).reshape(-1, 2)
+    pts = np.concatenate(polygons_of(d))
     # bootstrap's pentagon spans 0..16 in both directions
     assert pts.min() > -0.1 and pts.max() < 16.1
 
@@ -61,7 +62,7 @@ def test_grid_of_four_glyphs(tmp_path):
     assert r.exit_code == 0, r.output
     ds = paths(out.read_text())
     assert len(ds) == 12
-    assert all(d.count("M") == 2 for d in ds)  # the 'a' keeps its hole in every cell
+    assert all(len(polygons_of(d)) == 2 for d in ds)  # the 'a' keeps its hole in every cell
     data = json.loads(rep.read_text())
     assert data["grid"] == [3, 4]
     assert len(data["subpaths"]) == 2

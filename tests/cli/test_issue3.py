@@ -295,7 +295,8 @@ def test_select_unknown_id_lists_the_ids(tmp_path):
 @pytest.mark.parametrize("k, bar", [(0, (4.6035, 9.5352, 1.019, 4.868)), (1, (14.4648, 19.3965, 9.962, 13.812))])
 def test_subpath_morphs_one_subpath_without_unpaired(tmp_path, k, bar):
     out = tmp_path / "bar.svg"
-    ok(SI_2, SI_3, "--subpath", str(k), "-o", str(out), "--frames", "5", "-q")
+    # --precision 6: coordinates to 1e-4 here (the default rounds to the sampling tolerance)
+    ok(SI_2, SI_3, "--subpath", str(k), "-o", str(out), "--frames", "5", "-q", "--precision", "6")
     frames = frames_of(out)
     assert_every_frame_regular(frames, 1)
     first, last = frames[0][0][:, 0], frames[-1][0][:, 0]
@@ -342,7 +343,7 @@ def test_nodes_on_contours_with_equal_segment_counts(tmp_path):
     # the counters of the two 'O's: 8 quadratic segments each
     out = tmp_path / "nodes.svg"
     ok(O_SANS, O_SERIF, "--subpath", "0", "--correspondence", "nodes", "--fit", "none", "-o", str(out),
-       "--frames", "5", "-q")
+       "--frames", "5", "-q", "--precision", "6")  # 2 decimals: the joints to 0.01
     frames = frames_of(out)
     assert_every_frame_regular(frames, 1)
     first, last = frames[0][0], frames[-1][0]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -11,7 +10,10 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
+from io_svg.pathdata import parse_path_data
 from regmorph_cli.main import main
+
+from .svg_output import polygons_of
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
 SNAKE_A, SNAKE_B = SAMPLES / "snake-a.svg", SAMPLES / "snake-b.svg"
@@ -29,8 +31,12 @@ def animations(text: str) -> list[list[str]]:
 
 
 def polygon(d: str) -> np.ndarray:
-    sub = re.findall(r"M([^Z]*)Z", d)[0]
-    return np.array(re.split(r"[\s,L]+", sub.strip()), dtype=float).reshape(-1, 2)
+    return polygons_of(d)[0]
+
+
+def segments(d: str) -> list[tuple]:
+    """The segments of every subpath of ``d`` (io_svg's own parser: relative and short forms too)."""
+    return [seg for sub in parse_path_data(d) for seg in sub.segments]
 
 
 def anchor(path: Path, name: str) -> np.ndarray:
@@ -86,7 +92,7 @@ def test_snake_with_and_without_diagonal(tmp_path):
     assert data["all_regular"] and all(c["regular"] for c in data["certificates"])
     anims = animations(net.read_text())
     assert len(anims) == 2  # the outline and the diagonal
-    assert all(d.count("M") == 1 and "L" in d for d in anims[1])
+    assert all(len(parse_path_data(d)) == 1 and [k for k, *_ in segments(d)] == ["L"] for d in anims[1])
 
 
 def test_snake_keeps_its_body_by_default(tmp_path):
@@ -166,10 +172,8 @@ def cubic_frames(text: str) -> list[np.ndarray]:
     """(n, 4, 2) Bezier pieces of every frame of an animated cubic path."""
     out = []
     for d in animations(text)[0]:
-        nums = np.array(re.split(r"[\sMCZ]+", d.strip("MZ ")), dtype=float).reshape(-1, 2)
-        start, rest = nums[0], nums[1:].reshape(-1, 3, 2)
-        starts = np.vstack([start, rest[:-1, 2]])
-        out.append(np.concatenate([starts[:, None], rest], axis=1))
+        pieces = [seg[1:] for seg in segments(d) if seg[0] == "C"]
+        out.append(np.array([[[p.real, p.imag] for p in piece] for piece in pieces]))
     return out
 
 
@@ -202,7 +206,8 @@ def test_bspline_quadratic(tmp_path):
     r = run("morph", PLUS, TREFOIL, "--bspline", "2", "--frames", "5", "-o", out, "-q")
     assert r.exit_code == 0, r.output
     d = animations(out.read_text())[0][2]
-    assert d.count("Q") == 12 and "C" not in d  # quadratics pass without subdivision
+    kinds = [k for k, *_ in segments(d)]
+    assert kinds.count("Q") == 12 and "C" not in kinds  # quadratics pass without subdivision
 
 
 @pytest.mark.parametrize("degree", ["1", "4"])

@@ -111,11 +111,30 @@ def test_a_real_report_has_exactly_the_documented_fields(tmp_path, pair, options
     assert not missing, f"documented fields missing from the report: {sorted(missing)}"
 
 
+def test_report_gives_the_vertices_adaptive_sampling_chose(tmp_path):
+    """Default sampling: no sample count in the report, but every subpath's real vertex counts."""
+    from io_svg.inputs import prepare_inputs
+    from io_svg.sample import DEFAULT_TOLERANCE
+
+    result = run(["morph", O_SANS, O_SERIF, "-o", str(tmp_path / "o.svg"), "-q", "--frames", "3",
+                  "--report", str(tmp_path / "r.json")])
+    assert result.exit_code == 0, result.output + result.stderr
+    sampling = read_report(tmp_path / "r.json")["sampling"]
+    assert sampling["mode"] == "adaptive" and sampling["samples"] is None
+    assert sampling["tolerance"] == DEFAULT_TOLERANCE
+    pairs = prepare_inputs(O_SANS, O_SERIF).pairs  # the same sampling, directly
+    assert sampling["subpaths"] == [{"layer": p.layer, "source_subpath": p.source_index,
+                                     "target_subpath": p.target_index, "source_vertices": len(p.P0),
+                                     "target_vertices": len(p.P1)} for p in pairs]
+    counts = [e["source_vertices"] for e in sampling["subpaths"]]
+    assert len(counts) == 2 and 400 not in counts and counts[0] != counts[1]
+
+
 def test_report_values(tmp_path):
     morph(tmp_path, "a.svg", "--frames", "7", "--report", str(tmp_path / "r.json"))
     r = read_report(tmp_path / "r.json")
     assert r["frames"] == 7 and r["times"] == pytest.approx(np.linspace(0, 1, 7).tolist())
-    assert r["sampling"]["samples"] == 80
+    assert r["sampling"]["samples"] == 80 and r["sampling"]["mode"] == "fixed"
     assert r["sampling"]["vertices"] == [p["vertices"] for p in r["pairs"]]
     assert r["inputs"]["source"]["sha256"] == __import__("hashlib").sha256(
         Path(STAR).read_bytes()).hexdigest()
@@ -207,8 +226,8 @@ def test_loop_modes(tmp_path, loop, repeat, values, dur):
     vals = anim.get("values").split(";")
     assert len(vals) == values and anim.get("dur") == dur
     assert vals == vals[::-1] if loop == "pingpong" else vals[0] != vals[-1]
-    kt = [float(v) for v in anim.get("keyTimes").split(";")]
-    assert kt[0] == 0 and kt[-1] == 1 and kt == sorted(kt)
+    # Linear and evenly spaced: no keyTimes, SMIL spaces the values evenly itself.
+    assert anim.get("keyTimes") is None and anim.get("calcMode") is None
 
 
 def test_ease_in_out_uses_key_splines_with_uniform_frames(tmp_path):

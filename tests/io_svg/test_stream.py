@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from io_svg.stream import Bounds, bounds_box, write_animated_svg
-from io_svg.write import ShapeFrames, _fmt, animated_svg, path_d, view_box
+from io_svg.write import ShapeFrames, animated_svg, path_d, safe_decimals, view_box
+from tests.cli.svg_output import polygons_of
 
 
 def _frames(T, n, seed, scale=1.0, offset=0.0):
@@ -54,15 +55,13 @@ def test_stream_writes_the_same_bytes(name, block):
 
 
 @pytest.mark.parametrize("decimals", [0, 1, 3, 6, 9])
-def test_path_d_text_is_fixed_decimals_with_no_negative_zero(decimals):
+def test_path_d_reads_back_as_the_rounded_polygon(decimals):
     rng = np.random.default_rng(decimals)
     P = rng.normal(size=(40, 2)) * 10
     P[0] = [-1e-12, 5.0]  # rounds to -0: written as 0
     d = path_d([P], decimals)
-    s = _fmt(P.reshape(-1), decimals)
-    pts = [f"{s[2 * i]} {s[2 * i + 1]}" for i in range(len(P))]
-    R = np.round(P, decimals)
-    if not np.any(np.all(R == np.roll(R, -1, axis=0), axis=1)):  # no bump of decimals
-        assert d == "M" + pts[0] + "L" + " ".join(pts[1:]) + "Z"
-    assert "-0 " not in d and not d.startswith("M-0")
-    assert d.count("L") == 1 and d.endswith("Z")
+    (Q,) = polygons_of(d)
+    R = np.round(P, int(safe_decimals([P[None]], decimals)[0]))  # more where rounding could touch
+    np.testing.assert_allclose(Q, R, rtol=0, atol=1e-9)
+    assert d.startswith("m0 5") and "-0 " not in d
+    assert d.count("m") == 1 and d.endswith("z")
