@@ -20,7 +20,11 @@ Prints, measured side by side in one run on this machine:
    one regmorph batch -j2, and whether every output is byte-identical;
 11. the limits table (bench/limits.py, issue 17): every command at the
     largest input each limit allows, with its time and peak memory.
-12. tree matching of compound shapes with 1,000 and 3,000 parts (bench/pairing.py).
+12. tree matching of compound shapes with 1,000 and 3,000 parts (bench/pairing.py);
+13. sampling (issue 13, bench/sampling.py): adaptive sampling's time and vertex counts
+    against the old fixed 400 samples and against closing the 60 frames of the morph;
+14. output size (issue 13, bench/output_size.py): the default animated SVG of every
+    bundled sample pair against its size before issue 13, and its fidelity (IoU).
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -300,7 +304,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
     ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,"
-                                          "imports,batch,drawing,limits,pairing")
+                                          "imports,batch,drawing,limits,pairing,sampling,output-size")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -382,6 +386,20 @@ def main(argv=None):
         print("12. Tree matching of compound shapes (io_svg.pairing.match_parts), a path of k small squares "
               "against itself; before the sort-and-sweep, k = 1000 took 66.5 s")
         print(pairing_table((1000, 3000), repeats=1 if quick else 3))
+    if want("sampling"):
+        from sampling import sampling_table  # issue 13's section
+
+        print("13. Sampling (issue 13): adaptive (the default, within 1/1600 of the drawing's size) vs "
+              "the old fixed --samples 400, vertices over both drawings' subpaths, next to closing the "
+              "60 frames of the default morph (and the whole 60-frame morph)")
+        print(sampling_table(repeats=1 if quick else 3))
+    if want("output-size"):
+        from output_size import output_size_table  # issue 13's section
+
+        print("14. Output size (issue 13): the default animated SVG of each bundled sample pair, bytes "
+              "before issue 13 and now; smallest silhouette IoU of a frame (60 frames at 512 px) against "
+              "--samples 4000 --precision 8, and against --precision 8 alone (rounding only)")
+        print(output_size_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

@@ -3,9 +3,12 @@
 For every pair of the README's sample commands (and the batch Makefile's), this
 morphs with the default options and with ``--samples 4000 --precision 8`` (the
 dense reference), renders every keyframe of both animations at 512 px with
-cairosvg, thresholds the alpha channel into a silhouette and reports the
-largest 1 - IoU over the frames. ``python bench/output_size.py`` (part of
-``make bench``); it needs the raster extra (cairosvg, Pillow).
+cairosvg (each frame as a static SVG), thresholds the alpha channel into a
+silhouette and reports the smallest IoU over the frames, next to the size the
+same command gave before issue 13. ``python bench/output_size.py``, and
+section 13 of ``make bench``; it needs the raster extra (cairosvg, Pillow).
+tests/cli/test_output_size.py asserts the sizes (a third of before at most) and
+the IoU on two pairs.
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from helpers import Table  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 REGMORPH = str(Path(sys.executable).parent / "regmorph")
@@ -82,29 +88,41 @@ def silhouette(box: str, paths: list[tuple[str, str]]) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))[:, :, 3] > 127
 
 
-def worst_iou_loss(svg: str, ref: str) -> float:
+def frame_ious(svg: str, ref: str) -> list[float]:
+    """IoU of the silhouettes of every keyframe of ``svg`` and of ``ref`` (each in its own viewBox)."""
     box, fa = frames(svg)
-    _, fb = frames(ref)
-    worst = 0.0
+    ref_box, fb = frames(ref)
+    out = []
     for a, b in zip(fa, fb):
-        A, B = silhouette(box, a), silhouette(box, b)
+        A, B = silhouette(box, a), silhouette(ref_box, b)
         union = np.logical_or(A, B).sum()
-        if union:
-            worst = max(worst, 1 - np.logical_and(A, B).sum() / union)
-    return worst
+        out.append(float(np.logical_and(A, B).sum() / union) if union else 1.0)
+    return out
 
 
-def main() -> None:
-    rows = []
+def output_size_table() -> Table:
+    """Before and after bytes, their ratio, the gzipped size and the smallest IoUs per pair.
+
+    "min IoU" is against ``--samples 4000 --precision 8`` (the issue's criterion: sampling
+    and rounding together); "rounding only" against ``--precision 8`` with the default
+    sampling, which separates what the lean number format costs from what the sampling does
+    to the morph itself.
+    """
+    tab = Table(["pair", "before", "after", "ratio", "gzipped", "min IoU", "rounding only"])
     with tempfile.TemporaryDirectory() as tmp:
         for name, src, tgt, extra in PAIRS:
             out = morph(src, tgt, extra, Path(tmp) / f"{name}.svg")
             ref = morph(src, tgt, [*extra, "--samples", "4000", "--precision", "8"], Path(tmp) / f"{name}-ref.svg")
-            loss = worst_iou_loss(out.decode(), ref.decode())
-            rows.append((name, BEFORE[name], len(out), len(gzip.compress(out)), loss))
-    print(f"{'pair':<17}{'before':>10}{'after':>10}{'ratio':>8}{'gzipped':>10}{'max 1-IoU':>11}")
-    for name, before, after, gz, loss in rows:
-        print(f"{name:<17}{before:>10}{after:>10}{after / before:>8.3f}{gz:>10}{loss:>11.4f}")
+            fine = morph(src, tgt, [*extra, "--precision", "8"], Path(tmp) / f"{name}-fine.svg")
+            worst = min(frame_ious(out.decode(), ref.decode()))
+            rounding = min(frame_ious(out.decode(), fine.decode()))
+            tab.row(name, f"{BEFORE[name]:,}", f"{len(out):,}", f"{len(out) / BEFORE[name]:.3f}",
+                    f"{len(gzip.compress(out)):,}", f"{worst:.4f}", f"{rounding:.4f}")
+    return tab
+
+
+def main() -> None:
+    print(output_size_table())
 
 
 if __name__ == "__main__":

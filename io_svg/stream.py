@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .write import DEFAULT_PRECISION, ShapeFrames, animated_svg, decimals_for, path_d, path_ds, view_box
+from .write import DEFAULT_PRECISION, ShapeFrames, animated_svg, path_d, path_ds, units, view_box
 
 __all__ = ["Bounds", "bounds_box", "write_animated_svg"]
 
@@ -48,7 +48,7 @@ def write_animated_svg(fh, shapes: list[ShapeFrames], times, blocks, *, box, dur
     shape k's frames in order, as lists of ``(B, n_i, 2)`` arrays (one per
     subpath, B frames per block). ``box`` is the viewBox (see :func:`bounds_box`).
     """
-    dec = decimals_for(max(box[2], box[3]), precision)
+    scale, dec = units(box, precision)  # as animated_svg writes them
     firsts = [ShapeFrames([np.asarray(F)[:1] for F in s.subpaths], s.style, s.fill_values, s.id)
               for s in shapes]
     doc = animated_svg(firsts, times, duration=duration, repeat=repeat, precision=precision,
@@ -57,13 +57,13 @@ def write_animated_svg(fh, shapes: list[ShapeFrames], times, blocks, *, box, dur
     for k, shape in enumerate(firsts):
         # With one frame, the animation's values are that frame's d: write the
         # document up to them, then every frame's d, then carry on.
-        d0 = path_d([F[0] for F in shape.subpaths], dec)
+        d0 = path_d([np.asarray(F[0]) * scale for F in shape.subpaths], dec)
         marker = f'values="{d0}"'
         at = doc.index(marker, pos) + len('values="')
         fh.write(doc[pos:at])
         first = True
         for block in blocks(k):
-            ds = path_ds(block, dec)  # every frame of the block formatted at once
+            ds = path_ds([np.asarray(F) * scale for F in block], dec)  # the block's frames at once
             if ds:
                 if not first:
                     fh.write(";")

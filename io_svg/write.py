@@ -21,6 +21,7 @@ __all__ = [
     "DEFAULT_PRECISION",
     "ShapeFrames",
     "decimals_for",
+    "units",
     "path_d",
     "path_ds",
     "view_box",
@@ -105,18 +106,18 @@ def path_d(polygons, decimals: int) -> str:
 def path_ds(subpaths, decimals: int) -> list[str]:
     """``d`` of every frame: ``subpaths[i]`` is ``(T, n_i, 2)``; one string per frame.
 
-    Relative coordinates: each polygon is ``m`` (its first vertex, relative to
-    the previous polygon's first vertex, which is where ``z`` leaves the pen)
-    then the n - 1 moves to the next vertices and ``z``, as numbers in the
-    fewest characters (:mod:`io_svg.numbers`). The moves are differences of
-    the vertices rounded to ``decimals`` (as integers), so the written vertices
-    are the rounded ones exactly, with no drift along the polygon. A frame in
+    Mostly relative coordinates: each polygon is ``M`` (its first vertex), then
+    ``l`` and the moves to the next vertices, every :data:`RELATIVE_RUN`-th
+    vertex again absolute (``L``), then ``z``; numbers in the fewest characters
+    (:mod:`io_svg.numbers`). The moves are differences of the vertices rounded
+    to ``decimals`` (as integers), so the written vertices are the rounded ones
+    exactly, with no drift along the polygon. A frame in
     which rounding could change what touches what (:func:`safe_decimals`) is
     written with more decimals. Every frame has the same commands, so SMIL
     interpolates between them (moves interpolate as the vertices do).
 
     >>> path_ds([np.array([[[0, 0], [1.5, 0], [1.5, 2]]])], 1)
-    ['m0 0 1.5 0 0 2z']
+    ['M0 0l1.5 0 0 2z']
     """
     from .numbers import compact_rows, compact_text
 
@@ -234,13 +235,13 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
 
 
 def _moves(arrays, frames, D: int, exact: bool = False):
-    """The numbers of ``m dx dy dx dy ... z`` per polygon as integers in units of 10^-D, one row per frame.
+    """The numbers of every polygon's ``M x y l dx dy ... L x y l ... z`` as integers in units of
+    10^-D, one row per frame (see :func:`_marks`).
 
     None when some integer is not exact in an int64 array (then ``exact=True``
     gives Python integers).
     """
     rows = []
-    prev = None
     for F in arrays:
         K = np.rint(F[frames] * 10.0 ** D)
         if exact:
@@ -249,18 +250,27 @@ def _moves(arrays, frames, D: int, exact: bool = False):
             return None
         else:
             K = K.astype(np.int64)
-        start = K[:, 0] if prev is None else K[:, 0] - prev
-        prev = K[:, 0]
-        rows.append(start)
-        rows.append((K[:, 1:] - K[:, :-1]).reshape(len(frames), -1))
+        out = K.copy()
+        rel = np.arange(K.shape[1]) % RELATIVE_RUN != 0  # the others are written absolute
+        out[:, rel] = K[:, rel] - K[:, np.flatnonzero(rel) - 1]
+        rows.append(out.reshape(len(frames), -1))
     return np.concatenate(rows, axis=1)
+
+
+#: Vertices per run of relative moves: every RELATIVE_RUN-th vertex is written absolute
+#: (``L x y``), so that a renderer that adds moves in fixed point (cairo, 1/256 pixel)
+#: drifts over at most this many of them.
+RELATIVE_RUN = 32
 
 
 @functools.lru_cache(maxsize=64)
 def _marks(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Bytes before and after each of the 2n numbers of a polygon: ``mx y x y ... x yz``."""
+    """Bytes before and after each of the 2n numbers of a polygon: ``Mx yldx dy ... Lx yldx dy ... z``."""
     prefix = np.zeros(2 * n, dtype=np.uint8)
-    prefix[0] = ord("m")
+    j = np.arange(n)
+    prefix[0::2][j % RELATIVE_RUN == 0] = ord("L")
+    prefix[0::2][j % RELATIVE_RUN == 1] = ord("l")
+    prefix[0] = ord("M")
     suffix = np.zeros(2 * n, dtype=np.uint8)
     suffix[-1] = ord("z")
     return prefix, suffix
@@ -284,6 +294,44 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
     width = max(float(size[0] + 2 * pad), 1e-12)
     height = max(float(size[1] + 2 * pad), 1e-12)
     return float(lo[0] - pad), float(lo[1] - pad), width, height
+
+
+def units(box, precision: int | None = DEFAULT_PRECISION) -> tuple[float, int]:
+    """(scale, decimals) of the numbers written for a drawing in ``box``.
+
+    In the source's frame (an :class:`io_svg.fit.OutputBox`) coordinates are
+    the source's, with :func:`decimals_for` decimals. In a frame regmorph chose
+    itself (a plain tuple: :func:`view_box` of the frames), the file's unit is
+    the rounding step instead: everything is scaled by 10^decimals and written
+    as integers (no decimal points), the viewBox with it, so the drawing looks
+    the same at the same width and height.
+    """
+    dec = decimals_for(max(box[2], box[3]), precision)
+    if hasattr(box, "preserve_aspect_ratio") or dec == 0:
+        return 1.0, dec
+    return 10.0 ** dec, 0
+
+
+def scaled(shapes: list[ShapeFrames], box, scale: float):
+    """``shapes`` and ``box`` in units ``1 / scale`` of the original ones (lengths too: stroke widths)."""
+    if scale == 1.0:
+        return shapes, box
+    import dataclasses
+
+    def length(value):
+        return f"{float(value) * scale:.6g}"
+
+    out = []
+    for shape in shapes:
+        style = dict(shape.style)
+        if style.get("stroke-width") is not None:
+            style["stroke-width"] = length(style["stroke-width"])
+        values = dict(shape.values or {}) or None
+        if values and "stroke-width" in values:
+            values["stroke-width"] = [length(v) for v in values["stroke-width"]]
+        out.append(dataclasses.replace(shape, subpaths=[np.asarray(F) * scale for F in shape.subpaths],
+                                       style=style, values=values))
+    return out, tuple(float(v) * scale for v in box)
 
 
 def _drawing(box, decimals):
@@ -331,7 +379,8 @@ def animated_svg(
     (the streaming writer, :mod:`io_svg.stream`, knows it before the frames).
     """
     box = view_box(shapes) if box is None else box
-    dec = decimals_for(max(box[2], box[3]), precision)
+    scale, dec = units(box, precision)
+    shapes, box = scaled(shapes, box, scale)
     dwg = _drawing(box, dec)
     times = np.asarray(times)
     key_times = _times_list(times)
@@ -363,7 +412,8 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
                precision: int | None = DEFAULT_PRECISION) -> str:
     """One frame of every shape as a static SVG (for frame sequences)."""
     box = view_box(shapes) if box is None else box
-    dec = decimals_for(max(box[2], box[3]), precision)
+    scale, dec = units(box, precision)
+    shapes, box = scaled(shapes, box, scale)
     dwg = _drawing(box, dec)
     for shape in shapes:
         style = dict(shape.style)

@@ -108,16 +108,16 @@ def test_path_d_is_relative_moves_between_rounded_vertices():
     Q = np.array([[20.0, 10.0], [21.0, 10.0], [20.0, 11.0]])
     # 9.96 rounds to 10.0: the moves are differences of rounded vertices, so the last
     # one goes back by exactly 1.2 and z returns to the start.
-    assert path_d([P, Q], 1) == "m10 10 1.2 0 0 2.5-1.2 0zm10 0 1 0-1 1z"
+    assert path_d([P, Q], 1) == "M10 10l1.2 0 0 2.5-1.2 0zM20 10l1 0-1 1z"
 
 
 def test_huge_coordinates_are_written_exactly():
     P = np.array([[0.0, 0.0], [1e300, 1.0], [2.0, 1.0]])
     d = path_d([P], 3)
-    assert d.startswith("m0 0 1") and d.endswith("z")
+    assert d.startswith("M0 0l1") and d.endswith("z")
     # Summed exactly (a float reader loses the 2 beside 1e300, as it would any such drawing).
     moves = [Fraction(t) for t in re.findall(r"-?(?:\d+\.?\d*|\.\d+)", d)]
-    xs = np.cumsum(moves[0::2])
+    xs = np.cumsum(moves[0::2])  # M then l: vertex 0 absolute, the others moves
     assert xs[1] == Fraction(int(np.rint(1e300 * 1000.0)), 1000) and xs[2] == 2
 
 
@@ -133,7 +133,7 @@ def test_frames_where_rounding_could_touch_get_more_decimals_in_that_frame_only(
     big = np.array([[[5.0, 5.0], [9.0, 5.0], [5.0, 9.0]]] * 2)
     texts = path_ds([F, big], 2)
     read_back(texts, [F, big], 2)
-    assert texts == ["m0 0 1 0-1 1zm5 5 4 0-4 4z", "m0 0 .0001 0-.0001.0002zm5 5 4 0-4 4z"]
+    assert texts == ["M0 0l1 0-1 1zM5 5l4 0-4 4z", "M0 0l.0001 0-.0001.0002zM5 5l4 0-4 4z"]
 
 
 def test_every_frame_has_the_same_commands():
@@ -142,7 +142,7 @@ def test_every_frame_has_the_same_commands():
     G = rng.normal(size=(6, 5, 2)) * 1e-5  # tiny: more decimals in some frames
     texts = path_ds([F, G], 2)
     letters = {"".join(c for c in t if c.isalpha()) for t in texts}
-    assert letters == {"mzmz"}
+    assert letters == {"MlzMlz"}
     assert all(len(parse_path_data(t)) == 2 for t in texts)
 
 
@@ -210,3 +210,12 @@ def _nesting(polys):
         return int(np.count_nonzero(straddle & (p[0] < cut))) % 2 == 1
 
     return [[inside(P[0], Q) for k, Q in enumerate(polys) if k != i] for i, P in enumerate(polys)]
+
+
+def test_every_32nd_vertex_is_absolute():
+    """A renderer adding moves in fixed point (cairo: 1/256 px) drifts over 31 moves at most."""
+    P = np.c_[np.arange(70.0), (np.arange(70) % 2) * 3.0]
+    d = path_d([P], 0)
+    assert d.count("L") == 2 and d.count("l") == 3  # vertices 32 and 64 absolute
+    assert "L32 0l" in d and "L64 0l" in d
+    np.testing.assert_array_equal(polygons_of(d)[0], P)

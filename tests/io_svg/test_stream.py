@@ -63,5 +63,5 @@ def test_path_d_reads_back_as_the_rounded_polygon(decimals):
     (Q,) = polygons_of(d)
     R = np.round(P, int(safe_decimals([P[None]], decimals)[0]))  # more where rounding could touch
     np.testing.assert_allclose(Q, R, rtol=0, atol=1e-9)
-    assert d.startswith("m0 5") and "-0 " not in d
-    assert d.count("m") == 1 and d.endswith("z")
+    assert d.startswith("M0 5l") and "-0 " not in d
+    assert d.count("M") == 1 and d.endswith("z")
