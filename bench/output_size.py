@@ -13,6 +13,7 @@ the IoU on two pairs.
 
 from __future__ import annotations
 
+import functools
 import gzip
 import io
 import re
@@ -75,28 +76,46 @@ def frames(svg: str) -> tuple[str, list[list[tuple[str, str]]]]:
     return box, [[p[min(f, len(p) - 1)] for p in per_path] for f in range(T)]
 
 
-def silhouette(box: str, paths: list[tuple[str, str]]) -> np.ndarray:
+def coverage(box: str, paths: list[tuple[str, str]]) -> np.ndarray:
+    """Alpha in [0, 1] of ``paths`` filled black, drawn in ``box`` at RASTER_PX on the longer side."""
+    return _coverage(box, tuple(paths), RASTER_PX)
+
+
+@functools.lru_cache(maxsize=128)  # each frame is compared twice: thresholded and by coverage
+def _coverage(box: str, paths: tuple, px: int) -> np.ndarray:
     import cairosvg
     from PIL import Image
 
     x, y, w, h = (float(v) for v in box.split())
-    k = RASTER_PX / max(w, h)
+    k = px / max(w, h)
     body = "".join(f'<path d="{d}" fill="#000" fill-rule="{r}"/>' for d, r in paths)
     doc = (f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{box}" width="{w * k:.0f}" '
            f'height="{h * k:.0f}">{body}</svg>')
     png = cairosvg.svg2png(bytestring=doc.encode())
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))[:, :, 3] > 127
+    return (np.asarray(Image.open(io.BytesIO(png)).convert("RGBA"))[:, :, 3] / 255.0).astype(np.float32)
 
 
-def frame_ious(svg: str, ref: str) -> list[float]:
-    """IoU of the silhouettes of every keyframe of ``svg`` and of ``ref`` (each in its own viewBox)."""
+def silhouette(box: str, paths: list[tuple[str, str]]) -> np.ndarray:
+    """The pixels more than half covered."""
+    return coverage(box, paths) > 127 / 255
+
+
+def frame_ious(svg: str, ref: str, soft: bool = False) -> list[float]:
+    """IoU of the silhouettes of every keyframe of ``svg`` and of ``ref`` (each in its own viewBox).
+
+    ``soft``: of the pixels' coverage instead (sum of min over sum of max), which a
+    sub-pixel move changes in proportion; a thresholded silhouette loses a whole column
+    of pixels when a straight edge crosses their centres, whatever little it moves.
+    """
     box, fa = frames(svg)
     ref_box, fb = frames(ref)
     out = []
     for a, b in zip(fa, fb):
-        A, B = silhouette(box, a), silhouette(ref_box, b)
-        union = np.logical_or(A, B).sum()
-        out.append(float(np.logical_and(A, B).sum() / union) if union else 1.0)
+        A, B = coverage(box, a), coverage(ref_box, b)
+        if not soft:
+            A, B = A > 127 / 255, B > 127 / 255
+        union = np.maximum(A, B).sum()
+        out.append(float(np.minimum(A, B).sum() / union) if union else 1.0)
     return out
 
 
@@ -106,18 +125,20 @@ def output_size_table() -> Table:
     "min IoU" is against ``--samples 4000 --precision 8`` (the issue's criterion: sampling
     and rounding together); "rounding only" against ``--precision 8`` with the default
     sampling, which separates what the lean number format costs from what the sampling does
-    to the morph itself.
+    to the morph itself. The last two columns are the same with coverage IoU (see
+    :func:`frame_ious`).
     """
-    tab = Table(["pair", "before", "after", "ratio", "gzipped", "min IoU", "rounding only"])
+    tab = Table(["pair", "before", "after", "ratio", "gzipped", "min IoU", "rounding only", "coverage IoU",
+                 "rounding only (coverage)"])
     with tempfile.TemporaryDirectory() as tmp:
         for name, src, tgt, extra in PAIRS:
             out = morph(src, tgt, extra, Path(tmp) / f"{name}.svg")
             ref = morph(src, tgt, [*extra, "--samples", "4000", "--precision", "8"], Path(tmp) / f"{name}-ref.svg")
             fine = morph(src, tgt, [*extra, "--precision", "8"], Path(tmp) / f"{name}-fine.svg")
-            worst = min(frame_ious(out.decode(), ref.decode()))
-            rounding = min(frame_ious(out.decode(), fine.decode()))
+            ious = [min(frame_ious(out.decode(), other.decode(), soft)) for soft in (False, True)
+                    for other in (ref, fine)]
             tab.row(name, f"{BEFORE[name]:,}", f"{len(out):,}", f"{len(out) / BEFORE[name]:.3f}",
-                    f"{len(gzip.compress(out)):,}", f"{worst:.4f}", f"{rounding:.4f}")
+                    f"{len(gzip.compress(out)):,}", *(f"{v:.4f}" for v in ious))
     return tab
 
 

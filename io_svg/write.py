@@ -74,19 +74,28 @@ class ShapeFrames:
         return [self.d(f, decimals) for f in range(self.subpaths[0].shape[0])]
 
 
-def decimals_for(extent: float, precision: int | None = DEFAULT_PRECISION) -> int:
+#: Share of the sampling tolerance that rounding may add to a sampled polygon (which is
+#: already up to the whole tolerance from its curve): rounding moves straight edges, and
+#: a tenth keeps the silhouettes of axis-aligned bars within 0.995 IoU at 512 px. Exact
+#: curves (B-splines) may use the whole tolerance.
+POLYGON_ROUNDING_SHARE = 0.1
+
+
+def decimals_for(extent: float, precision: int | None = DEFAULT_PRECISION, *, share: float = POLYGON_ROUNDING_SHARE
+                 ) -> int:
     """Decimals of the coordinates of a drawing whose longer side is ``extent``.
 
     With ``precision``: those that keep ``precision`` significant digits of
     ``extent``. Without (the default): the fewest that keep every written point
-    within the sampling tolerance (:data:`io_svg.sample.DEFAULT_TOLERANCE`, a
-    pixel at four times the display size) of the exact one: rounding to d
+    within ``share`` of the sampling tolerance (:data:`io_svg.sample.DEFAULT_TOLERANCE`,
+    a pixel at four times the display size) of the exact one: rounding to d
     decimals moves a point by at most sqrt(2)/2 10^-d, so d is the smallest with
-    10^-d <= sqrt(2) tolerance extent. A star 16 units wide gets 2 decimals, a
-    glyph 2,048 units tall none.
+    10^-d <= sqrt(2) share tolerance extent. A star 16 units wide gets 3
+    decimals, a glyph 2,048 units tall 1, a B-spline drawing 122 units wide (an
+    exact curve, share 1) 1.
 
-    >>> decimals_for(16.0), decimals_for(2384.0), decimals_for(122.4), decimals_for(16.0, 6)
-    (2, 0, 1, 4)
+    >>> decimals_for(16.0), decimals_for(2384.0), decimals_for(122.4, share=1), decimals_for(16.0, 6)
+    (3, 1, 1, 4)
     """
     if not extent > 0 or not math.isfinite(extent):
         return FALLBACK_DECIMALS if precision is None else precision
@@ -94,7 +103,7 @@ def decimals_for(extent: float, precision: int | None = DEFAULT_PRECISION) -> in
         return max(0, precision - 1 - math.floor(math.log10(extent)))
     from .sample import DEFAULT_TOLERANCE
 
-    step = math.sqrt(2) * DEFAULT_TOLERANCE * extent
+    step = math.sqrt(2) * share * DEFAULT_TOLERANCE * extent
     return max(0, math.ceil(-math.log10(step) - 1e-12))
 
 
@@ -259,8 +268,8 @@ def _moves(arrays, frames, D: int, exact: bool = False):
 
 #: Vertices per run of relative moves: every RELATIVE_RUN-th vertex is written absolute
 #: (``L x y``), so that a renderer that adds moves in fixed point (cairo, 1/256 pixel)
-#: drifts over at most this many of them.
-RELATIVE_RUN = 32
+#: drifts over at most this many of them (an eighth of a pixel).
+RELATIVE_RUN = 64
 
 
 @functools.lru_cache(maxsize=64)
@@ -296,20 +305,26 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
     return float(lo[0] - pad), float(lo[1] - pad), width, height
 
 
-def units(box, precision: int | None = DEFAULT_PRECISION) -> tuple[float, int]:
+def units(box, precision: int | None = DEFAULT_PRECISION, *, exact_curves: bool = False) -> tuple[float, int]:
     """(scale, decimals) of the numbers written for a drawing in ``box``.
 
     In the source's frame (an :class:`io_svg.fit.OutputBox`) coordinates are
-    the source's, with :func:`decimals_for` decimals. In a frame regmorph chose
-    itself (a plain tuple: :func:`view_box` of the frames), the file's unit is
-    the rounding step instead: everything is scaled by 10^decimals and written
-    as integers (no decimal points), the viewBox with it, so the drawing looks
-    the same at the same width and height.
+    the source's, with :func:`decimals_for` decimals (``exact_curves``: a
+    drawing of exact curves only, which may round to the whole tolerance). In a
+    frame regmorph chose itself (a plain tuple: :func:`view_box` of the frames),
+    the file's unit is the rounding step instead: everything is scaled by
+    10^decimals and written as integers (no decimal points), the viewBox with
+    it, so the drawing looks the same at the same width and height.
     """
-    dec = decimals_for(max(box[2], box[3]), precision)
+    dec = decimals_for(max(box[2], box[3]), precision, share=1.0 if exact_curves else POLYGON_ROUNDING_SHARE)
     if hasattr(box, "preserve_aspect_ratio") or dec == 0:
         return 1.0, dec
     return 10.0 ** dec, 0
+
+
+def _exact_curves(shapes) -> bool:
+    """Every shape draws exact curves of its own (B-spline pieces), none a sampled polygon."""
+    return bool(shapes) and all(s.draw is not None for s in shapes)
 
 
 def scaled(shapes: list[ShapeFrames], box, scale: float):
@@ -355,6 +370,21 @@ def _drawing(box, decimals):
     return dwg
 
 
+#: What svgwrite writes that these documents do not use (no links, no events, no defs).
+_UNUSED = (' baseProfile="full"', ' xmlns:ev="http://www.w3.org/2001/xml-events"',
+           ' xmlns:xlink="http://www.w3.org/1999/xlink"', '<defs />')
+
+
+def _document(dwg) -> str:
+    """The drawing's text without what it does not use, and a final newline."""
+    text = dwg.tostring()
+    head = text.index(">") + len("<defs />") + 1  # the root's start tag and svgwrite's empty defs
+    top = text[:head]
+    for unused in _UNUSED:
+        top = top.replace(unused, "")
+    return top + text[head:] + "\n"
+
+
 def _times_list(times: np.ndarray) -> str:
     return ";".join(f"{t:.6f}".rstrip("0").rstrip(".") if t else "0" for t in times)
 
@@ -379,7 +409,7 @@ def animated_svg(
     (the streaming writer, :mod:`io_svg.stream`, knows it before the frames).
     """
     box = view_box(shapes) if box is None else box
-    scale, dec = units(box, precision)
+    scale, dec = units(box, precision, exact_curves=_exact_curves(shapes))
     shapes, box = scaled(shapes, box, scale)
     dwg = _drawing(box, dec)
     times = np.asarray(times)
@@ -405,14 +435,14 @@ def animated_svg(
             path.add(dwg.animate(attributeName=name, values=";".join(vals), **timing,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
-    return dwg.tostring() + "\n"
+    return _document(dwg)
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
                precision: int | None = DEFAULT_PRECISION) -> str:
     """One frame of every shape as a static SVG (for frame sequences)."""
     box = view_box(shapes) if box is None else box
-    scale, dec = units(box, precision)
+    scale, dec = units(box, precision, exact_curves=_exact_curves(shapes))
     shapes, box = scaled(shapes, box, scale)
     dwg = _drawing(box, dec)
     for shape in shapes:
@@ -425,7 +455,7 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
         if shape.id:
             path["id"] = shape.id
         dwg.add(path)
-    return dwg.tostring() + "\n"
+    return _document(dwg)
 
 
 def _style_attrs(style: dict) -> dict:

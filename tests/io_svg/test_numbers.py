@@ -14,7 +14,7 @@ from hypothesis.extra import numpy as hnp
 
 from io_svg.numbers import compact_rows, compact_text
 from io_svg.pathdata import parse_path_data
-from io_svg.write import path_d, path_ds, safe_decimals
+from io_svg.write import RELATIVE_RUN, path_d, path_ds, safe_decimals
 from tests.cli.svg_output import polygons_of
 
 #: Parsed coordinates are sums of decimal numbers in floats: equal to the rounded
@@ -212,10 +212,11 @@ def _nesting(polys):
     return [[inside(P[0], Q) for k, Q in enumerate(polys) if k != i] for i, P in enumerate(polys)]
 
 
-def test_every_32nd_vertex_is_absolute():
-    """A renderer adding moves in fixed point (cairo: 1/256 px) drifts over 31 moves at most."""
-    P = np.c_[np.arange(70.0), (np.arange(70) % 2) * 3.0]
+def test_every_run_of_relative_moves_starts_absolute():
+    """A renderer adding moves in fixed point (cairo: 1/256 px) drifts over RELATIVE_RUN - 1 moves at most."""
+    n = 2 * RELATIVE_RUN + 6
+    P = np.c_[np.arange(float(n)), (np.arange(n) % 2) * 3.0]
     d = path_d([P], 0)
-    assert d.count("L") == 2 and d.count("l") == 3  # vertices 32 and 64 absolute
-    assert "L32 0l" in d and "L64 0l" in d
+    assert d.count("L") == 2 and d.count("l") == 3  # vertices RELATIVE_RUN and 2 RELATIVE_RUN absolute
+    assert f"L{RELATIVE_RUN} 0l" in d and f"L{2 * RELATIVE_RUN} 0l" in d
     np.testing.assert_array_equal(polygons_of(d)[0], P)
