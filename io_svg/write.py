@@ -96,7 +96,7 @@ def path_ds(subpaths, decimals: int) -> list[str]:
     polygon whose neighbours would round onto each other written with more
     decimals), formatted for all frames at once (:mod:`io_svg.numbers`).
     """
-    from .numbers import fixed_rows
+    from .numbers import coincident_neighbours, fixed_rows
 
     arrays = [np.asarray(F, dtype=np.float64) for F in subpaths]
     T = arrays[0].shape[0] if arrays else 0
@@ -109,8 +109,7 @@ def path_ds(subpaths, decimals: int) -> list[str]:
         if F.shape[1] < 2:
             slow[:] = True
             break
-        R = np.round(F, decimals)
-        slow |= (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
+        slow |= coincident_neighbours(F, decimals)
     out = [None] * T
     fast = np.flatnonzero(~slow)
     if fast.size:
@@ -169,9 +168,10 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
     hi = -lo
     for shape in shapes:
         for F in shape.subpaths:
-            F = np.asarray(F).reshape(-1, 2)
-            lo = np.minimum(lo, F.min(axis=0))
-            hi = np.maximum(hi, F.max(axis=0))
+            F = np.asarray(F)
+            x, y = F[..., 0], F[..., 1]  # planes apart: a reduction over an axis of two is slow
+            lo = np.minimum(lo, [x.min(), y.min()])
+            hi = np.maximum(hi, [x.max(), y.max()])
     size = hi - lo
     pad = margin * max(size.max(), 1e-12)
     width = max(float(size[0] + 2 * pad), 1e-12)
@@ -243,7 +243,15 @@ def animated_svg(
             path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
-    return dwg.tostring() + "\n"
+    return _svg_text(dwg)
+
+
+def _svg_text(dwg) -> str:
+    """The document as text: svgwrite's ``tostring`` encodes to UTF-8 and decodes back
+    (a few passes over megabytes of frames); ElementTree gives the same text directly."""
+    from xml.etree import ElementTree
+
+    return ElementTree.tostring(dwg.get_xml(), encoding="unicode") + "\n"
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
