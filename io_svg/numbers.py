@@ -25,6 +25,7 @@ byte-column assembly.
 from __future__ import annotations
 
 import functools
+from fractions import Fraction
 
 import numpy as np
 
@@ -41,6 +42,8 @@ _DIGITS4_WORDS = _DIGITS4.view(np.uint32).reshape(-1)
 _POW10F = 10.0 ** np.arange(20)
 
 
+#: Largest |rint(v 10^d)| of the lane layout: its divisions by powers of ten are exact (:func:`_divmod_exact`).
+_FAST_LIMIT = float(2 ** 49)
 #: Numbers per block of frames formatted together (the working arrays stay in cache).
 _BLOCK_NUMBERS = 1 << 15
 #: Widest integer part and most decimals the lane layout handles (two 4-digit groups each).
@@ -69,7 +72,7 @@ def fixed_rows(values: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     if not top < EXACT_LIMIT:  # also NaN and infinity
         return None
     wi = max(1, len(str(int(top))) - decimals)  # integer digits of the widest number
-    if wi > _LANE_DIGITS or decimals > _LANE_DIGITS:
+    if wi > _LANE_DIGITS or decimals > _LANE_DIGITS or not top < _FAST_LIMIT:
         return _rows_wide(values, decimals, prefix, suffix)
     layout = _Layout(wi, decimals, np.asarray(prefix, dtype=np.uint8), np.asarray(suffix, dtype=np.uint8))
     lead = chr(int(prefix[0])) if prefix[0] else ""
@@ -85,8 +88,10 @@ class _Layout:
     """The slot of every number of a row: ``[sign][integer digits][.][decimals][separator]``.
 
     The separator of number j is ``suffix[j]`` then ``prefix[j + 1]`` (the
-    row's first prefix is written before the row). Each field is a table
-    word OR-ed into the slot's 64-bit lanes at its byte offset.
+    row's first prefix is written before the row). The point and the
+    separators are the same in every row: one constant per column and lane.
+    The sign with the integer digits, and the decimals, are table words
+    (already shifted to their byte offset) OR-ed into the lanes.
     """
 
     def __init__(self, wi: int, d: int, prefix: np.ndarray, suffix: np.ndarray) -> None:
@@ -109,39 +114,59 @@ class _Layout:
         for c in range(ws):
             _or_field(const, o + c, 1, sep[:, c])
         self.const = const
-        self.int_at, self.frac_at = 1, 2 + wi
+        # Lanes holding any per-number byte (the others are constants).
+        self.varying = sorted({b // 8 for b in range(0, 1 + wi + (1 + d if d else 0)) if b != 1 + wi or not d})
 
     def slots(self, values: np.ndarray, scale: float) -> np.ndarray:
         """The slots of a block of rows, as a ``(rows, N * width)`` uint8 array."""
         B, N = values.shape
         wi, d = self.wi, self.d
-        k = values * scale
+        M = B * N
+        k = values.reshape(M) * scale
         np.rint(k, out=k)
         neg = k < 0
         np.abs(k, out=k)
-        lanes = np.empty((B, N, self.lanes), dtype=np.uint64)
-        lanes[...] = self.const
-        lanes = lanes.reshape(B * N, self.lanes)
-        k = k.reshape(-1)
-        _or_field(lanes, 0, 1, neg.reshape(-1).astype(np.uint64) * np.uint64(ord("-")))
-        ip, fp = _divmod_exact(k, scale) if d else (k, None)
-        # Integer digits, right-aligned, NUL-padded; "0" when the integer part is 0.
+        lanes = {lane: np.empty(M, dtype=np.uint64) for lane in self.varying}
+        filled = set()
+
+        def put(offset, width, kind, idx):
+            for lane, table in _shifted(width, kind, offset):
+                if lane in filled:
+                    lanes[lane] |= table[idx]
+                else:
+                    np.take(table, idx, out=lanes[lane])
+                    filled.add(lane)
+
+        ip, fp = _divmod_exact(k, 10 ** d) if d else (k, None)
+        # Sign and integer digits (right-aligned, NUL-padded; "0" when the integer part is 0).
         if wi <= 4:
-            _or_field(lanes, self.int_at, wi, _table(wi, "units")[ip.astype(np.intp)])
+            idx = ip.astype(np.intp)
+            idx += neg * (10 ** wi)
+            put(0, 1 + wi, "signed", idx)
         else:
-            hi, low = _divmod_exact(ip, 1e4)
-            _or_field(lanes, self.int_at, wi - 4, _table(wi - 4, "lead")[hi.astype(np.intp)])
+            hi, low = _divmod_exact(ip, 10 ** 4)
+            idx = hi.astype(np.intp)
+            idx += neg * (10 ** (wi - 4))
+            put(0, wi - 3, "signed lead", idx)
             idx = low.astype(np.intp)
             idx[hi > 0] += 10_000  # zero-padded when digits precede them
-            _or_field(lanes, self.int_at + wi - 4, 4, _table(4, "units+zeros")[idx])
+            put(1 + wi - 4, 4, "units+zeros", idx)
         if d:  # d decimals, zero-padded
             if d <= 4:
-                _or_field(lanes, self.frac_at, d, _table(d, "zeros")[fp.astype(np.intp)])
+                put(2 + wi, d, "zeros", fp.astype(np.intp))
             else:
-                hi, low = _divmod_exact(fp, 1e4)
-                _or_field(lanes, self.frac_at, d - 4, _table(d - 4, "zeros")[hi.astype(np.intp)])
-                _or_field(lanes, self.frac_at + d - 4, 4, _table(4, "zeros")[low.astype(np.intp)])
-        return _pack(lanes, self.width).reshape(B, N * self.width)
+                hi, low = _divmod_exact(fp, 10 ** 4)
+                put(2 + wi, d - 4, "zeros", hi.astype(np.intp))
+                put(2 + wi + d - 4, 4, "zeros", low.astype(np.intp))
+        full = []
+        for lane in range(self.lanes):
+            if lane in lanes:
+                v = lanes[lane].reshape(B, N)
+                v |= self.const[:, lane]
+                full.append(v.reshape(M))
+            else:
+                full.append(np.broadcast_to(self.const[:, lane], (B, N)).reshape(M))
+        return _pack(full, self.width).reshape(B, N * self.width)
 
 
 def coincident_neighbours(frames: np.ndarray, decimals: int) -> np.ndarray:
@@ -166,20 +191,26 @@ def coincident_neighbours(frames: np.ndarray, decimals: int) -> np.ndarray:
     return out
 
 
-def _divmod_exact(a: np.ndarray, p: float) -> tuple[np.ndarray, np.ndarray]:
-    """floor(a / p) and a mod p for integers 0 <= a < 2^53 held as floats (p a power of ten)."""
-    q = a * (1.0 / p)
+def _divmod_exact(a: np.ndarray, p: int) -> tuple[np.ndarray, np.ndarray]:
+    """floor(a / p) and a mod p for integers 0 <= a < :data:`_FAST_LIMIT` held as floats.
+
+    With w >= 1/p the float just above or at 1/p (:func:`_reciprocal_up`), a w
+    is never below the integer floor(a / p), and its excess (at most
+    (a + p) 2^-51 / p, under 1/(2p) for such a) cannot reach the next
+    integer: the floor of the rounded product is exact, so is the remainder.
+    """
+    q = a * _reciprocal_up(p)
     np.floor(q, out=q)
-    r = a - q * p  # exact: every term is an integer below 2^53
-    # The product by 1/p can round across an integer: one step back or forward.
-    low, high = r < 0, r >= p
-    if low.any():
-        q[low] -= 1.0
-        r[low] += p
-    if high.any():
-        q[high] += 1.0
-        r[high] -= p
+    r = q * float(p)
+    np.subtract(a, r, out=r)
     return q, r
+
+
+@functools.lru_cache(maxsize=32)
+def _reciprocal_up(p: int) -> float:
+    """The float nearest 1/p from above (1/p itself when exact)."""
+    w = 1.0 / p
+    return w if Fraction(w) >= Fraction(1, p) else float(np.nextafter(w, np.inf))
 
 
 def _or_field(lanes: np.ndarray, offset: int, width: int, words) -> None:
@@ -194,33 +225,50 @@ def _or_field(lanes: np.ndarray, offset: int, width: int, words) -> None:
         lanes[:, lane + 1] |= words >> np.uint64(64 - 8 * shift)
 
 
-def _pack(lanes: np.ndarray, width: int) -> np.ndarray:
-    """The first ``width`` bytes of every row of ``lanes`` (M, L), back to back: (M * width,) uint8."""
-    M, L = lanes.shape
+def _pack(lanes: list, width: int) -> np.ndarray:
+    """The first ``width`` bytes of every slot's lanes (each (M,) uint64), back to back: (M * width,) uint8."""
+    M = lanes[0].shape[0]
     buf = np.empty(M * width, dtype=np.uint8)
-    for lane in range(L):
+    for lane, word in enumerate(lanes):
         rest = min(8, width - 8 * lane)
         done = 0
         for size in (8, 4, 2, 1):
             while rest - done >= size:
                 view = np.ndarray((M,), dtype=f"<u{size}", buffer=buf, offset=8 * lane + done,
                                   strides=(width,))
-                word = lanes[:, lane] >> np.uint64(8 * done) if done else lanes[:, lane]
-                view[...] = word  # truncating cast: the low bytes
+                view[...] = word >> np.uint64(8 * done) if done else word  # the low bytes
                 done += size
     return buf
 
 
-@functools.lru_cache(maxsize=16)
+@functools.lru_cache(maxsize=32)
+def _shifted(width: int, kind: str, offset: int) -> tuple:
+    """``(lane, words)`` pairs placing :func:`_table` words at byte ``offset`` of a slot's lanes."""
+    words = _table(width, kind)
+    lane, shift = divmod(offset, 8)
+    if shift == 0:
+        return ((lane, words),)
+    out = [(lane, words << np.uint64(8 * shift))]
+    if shift + width > 8:
+        out.append((lane + 1, words >> np.uint64(64 - 8 * shift)))
+    return tuple(out)
+
+
+@functools.lru_cache(maxsize=32)
 def _table(width: int, kind: str) -> np.ndarray:
     """Text of 0 ... 10^width - 1 in ``width`` bytes as little-endian words.
 
     ``zeros``: zero-padded; ``units``: right-aligned NUL-padded, 0 as "0";
     ``lead``: the same but 0 all NUL (more digits follow); ``units+zeros``:
-    ``units`` then ``zeros`` (indices 10^width and up).
+    ``units`` then ``zeros`` (indices 10^width and up); ``signed`` and
+    ``signed lead``: a sign byte (NUL) then ``units`` or ``lead`` of
+    width - 1, then the same with "-" (indices 10^(width - 1) and up).
     """
     if kind == "units+zeros":
         return np.concatenate([_table(width, "units"), _table(width, "zeros")])
+    if kind.startswith("signed"):
+        digits = _table(width - 1, "lead" if kind == "signed lead" else "units") << np.uint64(8)
+        return np.concatenate([digits, digits | np.uint64(ord("-"))])
     i = np.arange(10 ** width, dtype=np.int64)[:, None]
     place = 10 ** np.arange(width - 1, -1, -1, dtype=np.int64)  # most significant first
     digits = (i // place) % 10 + ord("0")

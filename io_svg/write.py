@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -113,7 +114,8 @@ def path_ds(subpaths, decimals: int) -> list[str]:
     out = [None] * T
     fast = np.flatnonzero(~slow)
     if fast.size:
-        values = np.concatenate([F[fast].reshape(fast.size, -1) for F in arrays], axis=1)
+        rows = [F.reshape(T, -1) if fast.size == T else F[fast].reshape(fast.size, -1) for F in arrays]
+        values = rows[0] if len(rows) == 1 else np.concatenate(rows, axis=1)  # no copy for one polygon
         prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
         suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
         texts = fixed_rows(values, decimals, prefix, suffix)
@@ -225,12 +227,13 @@ def animated_svg(
     dec = decimals_for(max(box[2], box[3]), precision)
     dwg = _drawing(box, dec)
     key_times = _times_list(np.asarray(times))
+    raw: list = []  # every frame's d: put in after serialising (see _svg_text)
     for shape in shapes:
         ds = shape.ds(dec)
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
-        anim = dict(attributeName="d", values=";".join(ds), keyTimes=key_times,
+        anim = dict(attributeName="d", values=_raw_value(ds, raw), keyTimes=key_times,
                     dur=f"{duration:g}s", repeatCount=repeat, fill="freeze")
         if key_splines:
             anim.update(calcMode="spline", keySplines=key_splines)
@@ -243,15 +246,48 @@ def animated_svg(
             path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
-    return _svg_text(dwg)
+    return _svg_text(dwg, raw)
 
 
-def _svg_text(dwg) -> str:
-    """The document as text: svgwrite's ``tostring`` encodes to UTF-8 and decodes back
-    (a few passes over megabytes of frames); ElementTree gives the same text directly."""
+#: Placeholder of the i-th raw attribute value in the serialised document.
+_RAW = "regmorph-raw-{}-value"
+_RAW_SPLIT = re.compile(r"regmorph-raw-(\d+)-value")
+
+
+def _raw_value(texts: list[str], raw: list) -> str:
+    """The value ``";".join(texts)``, or a placeholder for it (``texts`` kept in ``raw``)
+    when it needs no XML escaping."""
+    if any(c in t for t in texts for c in '&<>"\n\r\t'):
+        return ";".join(texts)
+    raw.append(texts)
+    return _RAW.format(len(raw) - 1)
+
+
+def _svg_text(dwg, raw: list = ()) -> str:
+    """The document as text, each placeholder i replaced by ``";".join(raw[i])``.
+
+    Megabytes of frames would otherwise go through svgwrite's ``tostring``
+    (UTF-8 encoded and decoded back), ElementTree's escaping and string
+    buffer, and a join of their own; they need no escaping, so they are
+    spliced into the small serialised document, all in one join.
+    """
     from xml.etree import ElementTree
 
-    return ElementTree.tostring(dwg.get_xml(), encoding="unicode") + "\n"
+    text = ElementTree.tostring(dwg.get_xml(), encoding="unicode")
+    if not raw:
+        return text + "\n"
+    parts = _RAW_SPLIT.split(text)
+    out = []
+    for k, part in enumerate(parts):
+        if k % 2 == 0:
+            out.append(part)
+            continue
+        texts = raw[int(part)]
+        sep = [";"] * (2 * len(texts) - 1)
+        sep[::2] = texts
+        out.extend(sep)
+    out.append("\n")
+    return "".join(out)
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
