@@ -18,7 +18,6 @@ import signal
 
 import click
 
-from . import __version__
 from .common import cli_message
 
 #: name -> "module:attribute" of each subcommand.
@@ -93,7 +92,7 @@ def _terminate_cleanly() -> dict:
 
 
 @click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(__version__, "--version", prog_name="regmorph")
+@click.version_option(None, "--version", package_name="regmorph", prog_name="regmorph")  # looked up on use
 def main():
     """Morph closed SVG curves so that every intermediate curve is regular.
 

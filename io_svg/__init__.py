@@ -1,4 +1,4 @@
-"""io_svg: SVG in (svgpathtools) and SVG out (svgwrite).
+"""io_svg: SVG in (svgpathtools) and SVG out (io_svg.svgtree, svgwrite-identical).
 
 Reading shapes (:mod:`io_svg.read`, parsing guarded by :mod:`io_svg.xmlsafe`),
 sampling curves into corresponding polygons (:mod:`io_svg.sample`), pairing
@@ -11,7 +11,7 @@ import importlib
 
 from . import lazy_integrate
 
-lazy_integrate.install()  # svgpathtools without scipy.integrate's half second (see the module)
+lazy_integrate.install()  # svgpathtools without scipy.integrate and svgwrite (0.7 s; see the module)
 
 #: Public name -> submodule. Loaded on first use (PEP 562), so that importing
 #: one light submodule (``io_svg.xmlsafe``, ``io_svg.atomic``) does not pull in

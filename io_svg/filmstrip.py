@@ -19,7 +19,7 @@ import colorsys
 import math
 
 import numpy as np
-import svgwrite
+from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 from .write import DEFAULT_PRECISION, decimals_for
 
@@ -172,7 +172,7 @@ def filmstrip_svg(
     height = top + len(rows) * (CELL + GAP)
     dec = decimals_for(max(width, height), precision)
     f = f"{{:.{dec}f}}".format
-    dwg = svgwrite.Drawing(size=(f(width), f(height)), viewBox=f"0 0 {f(width)} {f(height)}",
+    dwg = Drawing(size=(f(width), f(height)), viewBox=f"0 0 {f(width)} {f(height)}",
                            profile="full", debug=False)
     dwg.add(dwg.rect((0, 0), (f(width), f(height)), fill="white"))
     text = dict(font_family="sans-serif", font_size=f"{FONT_SIZE:g}", fill="#333")

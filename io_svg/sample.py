@@ -251,7 +251,7 @@ def _merge(u: np.ndarray, priority: np.ndarray, tol: float = MERGE_TOL) -> np.nd
     order = np.lexsort((u, priority))  # by priority, then by value
     kept: list[float] = []
     kept_arr = np.empty(0)
-    for level in np.unique(priority):
+    for level in sorted(set(priority.tolist())):  # not np.unique: it imports numpy.ma (0.1 s)
         cand = np.sort(u[priority == level])
         if kept_arr.size:
             idx = np.searchsorted(kept_arr, cand)

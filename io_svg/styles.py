@@ -16,6 +16,7 @@ subtree. Colours are every CSS syntax tinycss2 reads (named, ``#rgb``,
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 from morphcore.errors import InputError
@@ -35,6 +36,12 @@ _PROPS = set(DEFAULTS) | {"transform-origin"}
 _CHANNEL_DECIMALS = 3
 
 
+#: A CSS hex colour (#rgb, #rgba, #rrggbb, #rrggbbaa).
+_HEX = re.compile(r"#([0-9a-fA-F]{3,4}|[0-9a-fA-F]{6}|[0-9a-fA-F]{8})")
+#: The keywords of the defaults (every other name goes to tinycss2's table).
+_COMMON = {"black": (0, 0, 0), "white": (255, 255, 255)}
+
+
 def parse_colour(text: str):
     """(r, g, b, alpha) with channels in 0..255 and alpha in 0..1; ``"currentcolor"``; or None.
 
@@ -45,9 +52,24 @@ def parse_colour(text: str):
     >>> parse_colour("nonsense") is None
     True
     """
+    text = text.strip()
+    low = text.lower()
+    if low == "currentcolor":
+        return "currentcolor"
+    m = _HEX.fullmatch(text)
+    if m or low in _COMMON:  # the common cases, without importing tinycss2 (0.05 s): its arithmetic exactly
+        if m:
+            digits = m.group(1)
+            step = 1 if len(digits) in (3, 4) else 2
+            channels = [int(digits[k:k + step] * (3 - step), 16) / 255 for k in range(0, len(digits), step)]
+        else:
+            channels = [v / 255 for v in _COMMON[low]]
+        alpha = channels.pop() if len(channels) == 4 else 1
+        return (255.0 * _clamp(channels[0]), 255.0 * _clamp(channels[1]), 255.0 * _clamp(channels[2]),
+                _clamp(alpha))
     from tinycss2.color4 import parse_color
 
-    c = parse_color(text.strip())
+    c = parse_color(text)
     if c is None or isinstance(c, str):
         return c
     r, g, b = c.to("srgb").coordinates

@@ -15,7 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import svgwrite
+from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 __all__ = [
     "DEFAULT_PRECISION",
@@ -184,7 +184,7 @@ def _drawing(box, decimals):
     if hasattr(box, "preserve_aspect_ratio"):  # the source's frame (io_svg.fit.OutputBox), as written
         g = "{:.10g}".format
         extra = {"preserveAspectRatio": box.preserve_aspect_ratio} if box.preserve_aspect_ratio else {}
-        dwg = svgwrite.Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
+        dwg = Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
                                **extra)
         if box.width is not None:
             dwg["width"] = box.width
@@ -193,7 +193,7 @@ def _drawing(box, decimals):
         return dwg
     f = f"{{:.{decimals}f}}".format
     k = DISPLAY_SIZE / max(w, h)
-    dwg = svgwrite.Drawing(
+    dwg = Drawing(
         size=(f"{w * k:.0f}", f"{h * k:.0f}"), viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}",
         profile="full", debug=False,
     )

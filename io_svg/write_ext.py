@@ -14,7 +14,7 @@ is :func:`spline_d` or :func:`segments_d`.
 from __future__ import annotations
 
 import numpy as np
-import svgwrite
+from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 from .write import DISPLAY_SIZE, DEFAULT_PRECISION, decimals_for, path_d
 
@@ -60,11 +60,11 @@ def segments_d(P: np.ndarray, pairs: np.ndarray, decimals: int) -> str:
     return "".join(f"M{_pt(s, 2 * d)}L{_pt(s, 2 * d + 1)}" for d in range(len(pairs)))
 
 
-def _drawing(box, decimals: int) -> svgwrite.Drawing:
+def _drawing(box, decimals: int) -> Drawing:
     x, y, w, h = box
     f = f"{{:.{decimals}f}}".format
     k = DISPLAY_SIZE / max(w, h)
-    return svgwrite.Drawing(size=(f"{w * k:.0f}", f"{h * k:.0f}"),
+    return Drawing(size=(f"{w * k:.0f}", f"{h * k:.0f}"),
                             viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}", profile="full", debug=False)
 
 

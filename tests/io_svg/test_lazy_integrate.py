@@ -1,4 +1,5 @@
-"""io_svg loads svgpathtools without scipy.integrate; svgpathtools' quad still works when called."""
+"""io_svg loads svgpathtools without scipy.integrate or svgwrite; svgpathtools' quad and its own
+SVG writer still work when called."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ def _run(code: str) -> str:
     return out.stdout.strip()
 
 
-def test_a_morph_imports_neither_scipy_integrate_nor_optimize(tmp_path):
+def test_a_morph_imports_none_of_the_heavy_modules(tmp_path):
     code = (
         "import sys\n"
         "from regmorph_cli.main import main\n"
@@ -28,7 +29,8 @@ def test_a_morph_imports_neither_scipy_integrate_nor_optimize(tmp_path):
         "    main(args)\n"
         "except SystemExit as e:\n"
         "    assert e.code in (0, None), e.code\n"
-        "heavy = ['scipy.integrate', 'scipy.optimize', 'cvxpy', 'PIL', 'cairosvg']\n"
+        "heavy = ['scipy.integrate', 'scipy.optimize', 'cvxpy', 'PIL', 'cairosvg', 'svgwrite', 'shapely',\n"
+        "         'importlib.metadata', 'urllib.request', 'tinycss2']\n"
         "print(sorted(m for m in heavy if m in sys.modules))\n"
     )
     assert _run(code) == "[]"
@@ -54,3 +56,14 @@ def test_svgpathtools_length_still_integrates():
     polyline = np.hypot(*np.diff(pts, axis=0).T).sum()
     assert abs(float(length) - polyline) < 1e-8 and loaded == "True"
     assert second == "True"
+
+
+def test_svgpathtools_own_writer_still_gets_svgwrite():
+    code = (
+        "import sys, io_svg.read\n"
+        "from svgpathtools import Line, paths2Drawing\n"
+        "assert 'svgwrite' not in sys.modules\n"
+        "d = paths2Drawing([Line(0, 1 + 1j)], text='hi', text_path=[Line(0, 1 + 1j)])\n"
+        "print(type(d).__module__, 'textPath' in d.tostring())\n"
+    )
+    assert _run(code) == "svgwrite.drawing True"

@@ -93,3 +93,23 @@ def test_paint_frames_animate_only_what_differs():
     const, varying = paint_frames(Paint(fill=(255, 0, 0)), Paint(fill=(0, 0, 255), fill_opacity=0.5), [0, 0.5, 1])
     assert const == {"fill": "#ff0000", "fill-opacity": "1", "fill-rule": "nonzero"}
     assert varying == {"fill": ["#ff0000", "#800080", "#0000ff"], "fill-opacity": ["1", "0.75", "0.5"]}
+
+
+def test_hex_colours_without_tinycss2_are_exactly_tinycss2s():
+    """parse_colour reads hex colours, black, white and currentColor itself (no tinycss2 import): the same
+    values as tinycss2, every form."""
+    import random
+
+    from tinycss2.color4 import parse_color
+
+    rng = random.Random(11)
+    texts = [f"#{v:03x}" for v in range(0x1000)] + [f"#{v:04X}" for v in range(0, 0x10000, 97)]
+    texts += [f"#{rng.getrandbits(24):06x}" for _ in range(2000)] + [f"#{rng.getrandbits(32):08X}" for _ in range(2000)]
+    texts += [" #abc ", "#abcde", "#ab", "#abcdefg", "#ggg", "#1234567", "currentColor", " CURRENTCOLOR",
+              "currentcolour", "red", "transparent", "black", "White", " BLACK "]
+    for text in texts:
+        c = parse_color(text.strip())
+        want = c if c is None or isinstance(c, str) else tuple(
+            [255.0 * min(max(float(v), 0.0), 1.0) for v in c.to("srgb").coordinates]
+            + [min(max(float(c.alpha), 0.0), 1.0)])
+        assert parse_colour(text) == want, text
