@@ -107,6 +107,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
                                 f"({json.dumps(b.certificates.frame(bad))}); this is a bug, please report it",
                                 source=label)
         results.append(b)
+        notes += [f"{label}: {note}" for note in b.notes]  # blends the fallback ladder closed with ECOS
     st = shapes[0].style
     style = {"fill": st.fill, "fill-rule": st.fill_rule}
     if st.stroke and st.stroke != "none":

@@ -166,6 +166,7 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
         return m
 
     m = network_frames(times)
+    notes += m.notes  # frames the fallback ladder closed with ECOS
     shapes = build_shapes(inputs, [m], times)
     if show_diagonals:
         box = view_box(shapes)
@@ -183,6 +184,7 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
         "iterations": [int(i) for i in m.iterations],
         "certificates": [dict(t=float(t), **m.certificates.frame(f)) for f, t in enumerate(times)],
         "all_regular": m.certificates.all_regular,
+        "fallback": [dict(rec) for rec in m.fallback],
     }
     rendering = Rendering(
         shapes=shapes,
@@ -261,6 +263,7 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
                          f"run of {degree + 1} consecutive points is monotone (Lemma 8.1)")
         _check_frames(len(times), len(res.P0), n0)
         results.append((label, C0, res, control_frames(res, times)))
+        notes += [f"{label}: {note}" for note in results[-1][-1].notes]  # frames ECOS closed
     st = shape0.style
     style = {"fill": st.fill, "fill-rule": st.fill_rule}
     if st.stroke and st.stroke != "none":
@@ -280,6 +283,7 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
             "certificates": [dict(t=float(t), lemma_8_1=True, **m.certificates.frame(f))
                              for f, t in enumerate(times)],
             "all_regular": m.certificates.all_regular,
+            "fallback": [dict(rec) for rec in m.fallback],
         } for label, C0, res, m in results],
     }
 

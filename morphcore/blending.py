@@ -19,7 +19,7 @@ tau = 0 every blend is checked against Theorem A.1 (angle spread > pi).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -28,9 +28,10 @@ from .angles import aligned_angles
 from .certificate import Certificate, certify
 from .closing import newton_close
 from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
+from .ladder import fallback_note
 from .placement import centre_of_mass, diameter, place, rebuild
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
-from .tolerances import ANGLE_MARGIN, WEIGHT_TOL
+from .tolerances import ANGLE_MARGIN, MAX_NEWTON_ITER, WEIGHT_TOL
 
 __all__ = [
     "BlendSetup",
@@ -71,13 +72,18 @@ class BlendSetup:
 @dataclass(frozen=True)
 class Blend:
     """Result of :func:`blend`: ``frames`` (B, n, 2) for the B weight rows in
-    ``weights`` (B, m), their ``certificates`` and Newton ``iterations``."""
+    ``weights`` (B, m), their ``certificates`` and Newton ``iterations``;
+    ``rungs`` (B,) and ``fallback``: how the fallback ladder closed each frame
+    (:mod:`morphcore.ladder`), with a note in ``notes`` when ECOS closed some."""
 
     frames: np.ndarray
     weights: np.ndarray
     certificates: Certificate
     iterations: np.ndarray
     setup: BlendSetup
+    rungs: np.ndarray | None = None
+    fallback: tuple = ()
+    notes: list = field(default_factory=list)
 
 
 def prepare_blend(polygons, names=None) -> BlendSetup:
@@ -188,7 +194,7 @@ def grid_weights(rows: int, cols: int) -> np.ndarray:
 
 
 def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: BlendSetup | None = None,
-          names: Sequence[str] | None = None) -> Blend:
+          names: Sequence[str] | None = None, max_iter: int = MAX_NEWTON_ITER) -> Blend:
     """Convex combinations of corresponding polygons (section 8, Figure 13).
 
     Parameters
@@ -200,6 +206,9 @@ def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: Bl
         One row of non-negative weights summing to 1 per output polygon.
     setup : BlendSetup, optional
         From :func:`prepare_blend`, to reuse across calls.
+    max_iter : int
+        Newton iterations before a blend climbs to the next rung of the
+        fallback ladder (:mod:`morphcore.ladder`).
 
     Returns
     -------
@@ -234,11 +243,12 @@ def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: Bl
                 f"{', '.join(f'{w:g}' for w in W[b])} spread over only {spread[b]:.4f} rad <= pi: no closed "
                 f"polygon with these angles exists (Theorem A.1); try other weights or another correspondence"
             )
-    res = newton_close(a, phi, warm_start=False)
+    res = newton_close(a, phi, warm_start=False, max_iter=max_iter)  # through the fallback ladder
     L = res.lengths
     E = np.stack([L * np.cos(phi), L * np.sin(phi)], axis=-1)
     unit, closure = rebuild(E)  # (5.3); unit perimeter, so the closure is relative
     frames = place(unit, W @ setup.diam, W @ setup.centre, inplace=True)
     perimeter = edge_lengths(frames).sum(axis=-1)
     cert = certify(frames, setup.tau, closure=closure * perimeter)
-    return Blend(frames=frames, weights=W, certificates=cert, iterations=res.iterations, setup=setup)
+    return Blend(frames=frames, weights=W, certificates=cert, iterations=res.iterations, setup=setup,
+                 rungs=res.rungs, fallback=res.fallback, notes=fallback_note(res.fallback))

@@ -26,7 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError, SolverError
+from .errors import InputError
+from .ladder import COLD, DUAL, NEWTON, climb, polygon_problem
 from .newton import newton_iterate
 from .tolerances import CLOSING_CHUNK_VALUES, KKT_TOL, MAX_NEWTON_ITER, TIME_STEP_TOL
 
@@ -39,7 +40,7 @@ __all__ = [
     "close_interpolated",
     "interpolated_chunks",
     "ClosedChunk",
-    "unconverged_message",
+    "climb_chunk",
 ]
 
 #: With evenly spaced times, directions are rotated chunk to chunk and recomputed
@@ -73,6 +74,11 @@ class ClosingResult:
         Lagrange multipliers v, useful to warm-start a neighbouring problem.
     edges : (T, n, 2) array or None
         Edge vectors L_j (cos phi_j, sin phi_j), when asked for.
+    rungs : (T,) int array or None
+        The rung of the fallback ladder that closed each frame
+        (:data:`morphcore.ladder.RUNGS`).
+    fallback : tuple of dict
+        The frames ECOS closed (:mod:`morphcore.ladder`).
     """
 
     lengths: np.ndarray
@@ -80,6 +86,8 @@ class ClosingResult:
     residual: np.ndarray
     multipliers: np.ndarray
     edges: np.ndarray | None = None
+    rungs: np.ndarray | None = None
+    fallback: tuple = ()
 
 
 def close_lengths(ideal_lengths, angles, *, solver: str = "newton") -> np.ndarray:
@@ -159,14 +167,18 @@ def newton_close(
     ``x0``/``v0`` optionally start the first chunk (ratios L/a and multipliers).
     With ``warm_start`` each later chunk starts from the last solution of the
     chunk before it (the solution is smooth in t, Lemma 5.2); otherwise every
-    frame starts at the ideal curve x = 1, v = 0. ``times`` only serves error
-    messages. Raises :class:`SolverError` naming the first unconverged frame.
+    frame starts at the ideal curve x = 1, v = 0. Frames Newton leaves
+    unconverged climb the fallback ladder (:mod:`morphcore.ladder`); ``times``
+    only serves its messages. Raises :class:`SolverError` naming a frame no
+    rung closes.
     """
     T, n = a.shape
     L = np.empty_like(a)
     iters = np.zeros(T, dtype=np.int64)
     resid = np.zeros(T)
     mult = np.zeros((T, 3))
+    rungs = np.zeros(T, dtype=np.int8)
+    fallback = []
     chunk = max(1, min(T, CLOSING_CHUNK_VALUES // n))
     work = _Chunk(chunk, n)
     x_start, v_start = x0, v0
@@ -174,15 +186,17 @@ def newton_close(
         hi = min(T, lo + chunk)
         m = work.load(a[lo:hi], phi[lo:hi])
         x, v, it, r = _newton_chunk(work, m, x_start, v_start, tol, max_iter)
-        _rescue(work, m, x, v, it, r, tol)
-        _raise_unconverged(r, it, None if times is None else times[lo:hi], tol)
         np.multiply(a[lo:hi], x, out=L[lo:hi])
+        fallback += climb(lambda f: polygon_problem(work.a[f], work.c[f], work.s[f]), L[lo:hi], r, it,
+                          rungs[lo:hi], None if times is None else times[lo:hi], multipliers=v, tol=tol,
+                          first=lo)
         iters[lo:hi] = it
         resid[lo:hi] = r
         mult[lo:hi] = v
-        if warm_start:
-            x_start, v_start = x[-1].copy(), v[-1]
-    return ClosingResult(L, iters, resid, mult)
+        if warm_start:  # from the last frame's solution, whichever rung found it
+            x_start = L[hi - 1] / a[hi - 1] if rungs[hi - 1] >= DUAL else x[-1].copy()
+            v_start = v[-1]
+    return ClosingResult(L, iters, resid, mult, rungs=rungs, fallback=tuple(fallback))
 
 
 def close_interpolated(
@@ -209,7 +223,8 @@ def close_interpolated(
     chunk k+1 are those of chunk k rotated by dt (phi1 - phi0): one complex
     multiplication instead of a cosine and a sine per entry, re-anchored
     exactly every few chunks. With ``edges`` the result carries the edge
-    vectors, computed from the directions already at hand.
+    vectors, computed from the directions already at hand. Frames Newton
+    leaves unconverged climb the fallback ladder (:func:`climb_chunk`).
     """
     times = np.asarray(times, dtype=np.float64)
     T = times.shape[0]
@@ -219,10 +234,12 @@ def close_interpolated(
     resid = np.zeros(T)
     mult = np.zeros((T, 3))
     E = np.empty((T, n, 2)) if edges else None
+    rungs = np.zeros(T, dtype=np.int8)
+    fallback = []
     for ch in interpolated_chunks(L0, L1, phi0, phi1, times, warm_start=warm_start,
                                   tol=tol, max_iter=max_iter):
         idx = ch.index
-        _raise_unconverged(ch.residual, ch.iterations, times[idx], tol)
+        fallback += climb_chunk(ch, times[idx], tol=tol)
         L[idx] = ch.lengths
         if edges:
             E[idx, :, 0] = ch.lengths * ch.cos
@@ -230,7 +247,9 @@ def close_interpolated(
         iters[idx] = ch.iterations
         resid[idx] = ch.residual
         mult[idx] = ch.multipliers
-    return ClosingResult(L, iters, resid, mult, E)
+        rungs[idx] = ch.rungs
+    fallback.sort(key=lambda rec: rec["t"])
+    return ClosingResult(L, iters, resid, mult, E, rungs, tuple(fallback))
 
 
 @dataclass(frozen=True)
@@ -239,10 +258,12 @@ class ClosedChunk:
 
     ``index`` (m,) frame numbers; ``lengths`` (m, n) closed unit lengths;
     ``cos``/``sin`` (m, n) edge directions; ``iterations``, ``residual`` (m,);
-    ``multipliers`` (m, 3); ``ideal`` (m, n) the ideal unit lengths. A frame
-    whose ``residual`` is above the tolerance did not converge (its lengths
-    are not a solution). ``cos``, ``sin`` and ``ideal`` are views into reused
-    working arrays: valid only until the next chunk is produced.
+    ``multipliers`` (m, 3); ``ideal`` (m, n) the ideal unit lengths;
+    ``rungs`` (m,) the ladder rung each frame reached (:mod:`morphcore.ladder`).
+    A frame whose ``residual`` is above the tolerance did not converge (its
+    lengths are not a solution: :func:`climb_chunk` closes it). ``cos``,
+    ``sin`` and ``ideal`` are views into reused working arrays: valid only
+    until the next chunk is produced.
     """
 
     index: np.ndarray
@@ -253,6 +274,14 @@ class ClosedChunk:
     residual: np.ndarray
     multipliers: np.ndarray
     ideal: np.ndarray
+    rungs: np.ndarray
+
+
+def climb_chunk(ch: ClosedChunk, times=None, *, tol: float = KKT_TOL) -> list[dict]:
+    """The fallback ladder (:func:`morphcore.ladder.climb`) on a chunk's
+    unconverged frames, in place; returns the ECOS records."""
+    return climb(lambda f: polygon_problem(ch.ideal[f], ch.cos[f], ch.sin[f]), ch.lengths, ch.residual,
+                 ch.iterations, ch.rungs, times, multipliers=ch.multipliers, tol=tol)
 
 
 def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
@@ -261,10 +290,10 @@ def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
     per chunk of frames (chunk k = frames k, k+K, ...), so that a caller can
     rebuild and place each chunk while its arrays are still in cache.
 
-    Frames are solved by the primal-dual Newton method from the warm start,
-    again from the ideal curve where that fails, then by Newton on the dual
-    (:func:`_rescue`); frames still unconverged are yielded with their
-    residual above ``tol`` (never raised here: see :func:`morphcore.frames.solve_frames`).
+    Frames are solved by the primal-dual Newton method from the warm start
+    and again from the ideal curve where that fails (rungs 0 and 1 of
+    :mod:`morphcore.ladder`); frames still unconverged are yielded with their
+    residual above ``tol``, for the caller to finish with :func:`climb_chunk`.
     """
     times = np.asarray(times, dtype=np.float64)
     T = times.shape[0]
@@ -305,53 +334,14 @@ def interpolated_chunks(L0, L1, phi0, phi1, times, *, warm_start: bool = True,
                 x0 = prev[0][:rows] * (prev[0][:rows] / prev2[0][:rows])
                 v0 = 2.0 * prev[1][:rows] - prev2[1][:rows]
         x, v, it, r = _newton_chunk(work, rows, x0, v0, tol, max_iter)
+        rungs = np.full(rows, NEWTON, dtype=np.int8)
         if x0 is not None and np.any(~(r <= tol)):
-            # A poor extrapolation: retry those frames from the ideal curve.
+            # A poor extrapolation: retry the chunk from the ideal curve.
             x, v, it2, r = _newton_chunk(work, rows, None, None, tol, max_iter)
             it = it + it2
-        _rescue(work, rows, x, v, it, r, tol)
-        yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v, ak)
+            rungs[:] = COLD
+        yield ClosedChunk(idx, ak * x, work.c[:rows], work.s[:rows], it, r, v, ak, rungs)
         prev2, prev = prev, (x.copy(), v)
-
-
-def _rescue(work, rows, x, v, it, r, tol):
-    """Frames the primal-dual iteration left unconverged, solved again on the dual.
-
-    The primal-dual method can stall when the closed lengths are far from the
-    ideal ones (thin triangles, turns near pi); Newton on the three-variable
-    dual (:mod:`morphcore.dual_closing`) converges from any start. Updates
-    ``x``, ``v``, ``it`` and ``r`` in place; frames it cannot close stay
-    unconverged for :func:`_raise_unconverged`.
-    """
-    bad = np.flatnonzero(~(r[:rows] <= tol))
-    if not bad.size:
-        return
-    from .dual_closing import dual_close
-
-    for f in bad:
-        a = work.a[f]
-        try:
-            res = dual_close(a, cos=work.c[f], sin=work.s[f], tol=tol)
-        except SolverError:
-            continue
-        x[f] = res.L / a
-        v[f] = res.v
-        it[f] += res.iterations
-        r[f] = res.residual
-
-
-def _raise_unconverged(r, it, times, tol):
-    bad = np.flatnonzero(~(r <= tol))
-    if bad.size:
-        b = int(bad[0])
-        raise SolverError(unconverged_message(None if times is None else times[b], r[b], it[b], tol, b))
-
-
-def unconverged_message(t, residual, iterations, tol=KKT_TOL, frame=0) -> str:
-    """Why the closing solver gave up on a frame (for errors and fallback records)."""
-    when = f"t = {t:.6g}" if t is not None else f"frame {frame}"
-    return (f"the closing solver did not converge at {when}: relative KKT residual "
-            f"{residual:.3g} after {iterations} iterations (tolerance {tol:g})")
 
 
 class _Chunk:

@@ -1,24 +1,28 @@
 """A globally convergent solver for one closing problem: Newton on the dual.
 
-The primal-dual Newton method of :mod:`morphcore.closing` is fast but, like any
+The primal-dual Newton method of :mod:`morphcore.newton` is fast but, like any
 infeasible-start method globalised on a residual norm, it can stall when the
 closed lengths are far from the ideal ones (a needle-thin triangle whose ideal
-edges are nowhere near closing). This module is the robust second stage.
+edges are nowhere near closing). This module is the robust rung after it on
+the fallback ladder (:mod:`morphcore.ladder`), for polygons (5.1) and
+networks (8.1) alike.
 
-The objective is separable and the constraints are only three, so the dual is
-a smooth concave function of three multipliers v. With u_j = q_j . v,
-q_j = (cos phi_j, sin phi_j, 1) and b = (0, 0, 1),
+Both minimise sum_j c_j a_j g(x_j), g(x) = 1/2 (x^2 - x - 1 + 1/x), in the
+ratios x = L / a, subject to Q (a x) = b with b = (0, ..., 0, 1): for a
+polygon Q has the three rows cos phi, sin phi, 1 and c = 1; for a network of F
+faces the 2F + 1 rows of :func:`morphcore.network.constraint_matrix` and c the
+multiplicities. The objective is separable and the constraints are few, so the
+dual is a smooth concave function of the R multipliers v. With u = Q^T v,
 
-    d(v) = sum_j a_j h(u_j) - b . v,     h(u) = min_{x > 0} g(x) + x u,
+    d(v) = sum_j c_j a_j h(u_j / c_j) - b . v,     h(u) = min_{x > 0} g(x) + x u.
 
-where g(x) = 1/2 (x^2 - x - 1 + 1/x) as in :mod:`morphcore.closing`. The inner
-minimiser x(u) is the one positive root of g'(x) + u = 0, that is
+The inner minimiser x(u) is the one positive root of g'(x) + u = 0, that is
 2 x^3 + (2u - 1) x^2 - 1 = 0, found per edge by Newton's method from a point
 left of the root: g' + u is increasing and concave, so those iterates rise
 monotonically to the root without overshooting. Then
 
-    grad d = sum_j a_j x_j q_j - b          (the primal closure residual),
-    hess d = -sum_j (a_j / g''(x_j)) q_j q_j^T,
+    grad d = Q (a x) - b                          (the primal closure residual),
+    hess d = -Q diag(a / (c g''(x))) Q^T,
 
 and Newton's method on d with a backtracking line search on d itself converges
 from any start whenever the primal problem is strictly feasible (turning number
@@ -34,7 +38,7 @@ from dataclasses import dataclass
 from .errors import SolverError
 from .tolerances import ARMIJO, DUAL_MAX_ITER, DUAL_POLISH_BELOW, KKT_TOL, MIN_STEP
 
-__all__ = ["DualClosing", "dual_close"]
+__all__ = ["DualClosing", "dual_close", "onto_constraints"]
 
 #: Inner per-edge Newton iterations allowed for x(u) (quadratic from the left:
 #: a few dozen at most; the cap only guards against NaN input).
@@ -46,8 +50,8 @@ _INNER_STEP = 1e-15
 
 @dataclass(frozen=True)
 class DualClosing:
-    """Result of :func:`dual_close`: lengths ``L`` (n,), ``iterations``, the
-    closure ``residual`` |sum a x q - b| and the multipliers ``v`` (3,)."""
+    """Result of :func:`dual_close`: lengths ``L`` (M,), ``iterations``, the
+    closure ``residual`` |Q L - b| and the multipliers ``v`` (R,)."""
 
     L: np.ndarray
     iterations: int
@@ -71,9 +75,14 @@ def _x_of_u(u: np.ndarray) -> np.ndarray:
     return x
 
 
-def _onto_constraints(L: np.ndarray, Q: np.ndarray, b: np.ndarray) -> np.ndarray:
+def onto_constraints(L: np.ndarray, Q: np.ndarray, b: np.ndarray) -> np.ndarray:
     """L - W Q^T (Q W Q^T)^{-1} (Q L - b) with W = diag(L^2): the nearest point
-    of the constraints in the relative metric."""
+    of the linear constraints Q L = b in the relative metric.
+
+    Each L_j moves relative to itself only by about the constraint error, so
+    lengths accurate to a solver's tolerance land exactly on the constraints.
+    Raises ``numpy.linalg.LinAlgError`` for degenerate directions.
+    """
     W = L * L
     M = (Q * W) @ Q.T
     return L - W * (Q.T @ np.linalg.solve(M, Q @ L - b))
@@ -91,7 +100,7 @@ def _polished(L: np.ndarray, Q: np.ndarray, b: np.ndarray, resid: float, tol: fl
     """
     if resid > DUAL_POLISH_BELOW:
         return None
-    L = _onto_constraints(L, Q, b)
+    L = onto_constraints(L, Q, b)
     r = float(np.linalg.norm(Q @ L - b))
     return DualClosing(L, it, r, v) if np.all(L > 0) and r <= tol else None
 
@@ -100,12 +109,14 @@ def _g(x: np.ndarray) -> np.ndarray:
     return 0.5 * (x * x - x - 1.0 + 1.0 / x)
 
 
-def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=None,
+def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=None, Q=None, c=None,
                tol: float = KKT_TOL, v0: np.ndarray | None = None, max_iter: int = DUAL_MAX_ITER) -> DualClosing:
     """Close one polygon: ideal lengths ``a`` (sum 1) and angles ``phi``, shape (n,).
 
-    The directions may be given as ``cos``/``sin`` arrays instead of ``phi``.
-    The result's ``residual`` is the closure error |sum a x q - b| (the dual
+    The directions may be given as ``cos``/``sin`` arrays instead of ``phi``,
+    or the whole constraint matrix as ``Q`` (R, M) with multiplicities ``c``
+    (M,) (default 1): a network's (8.1), ``a`` then summing to 1 weighted by c.
+    The result's ``residual`` is the closure error |Q L - b| (the dual
     residual is zero by construction up to the inner solve's rounding).
     Raises :class:`SolverError` if it does not reach ``tol``, or when the line
     search finds no acceptable step (the iterate is never moved by a failed one).
@@ -117,16 +128,18 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
     >>> bool(abs(r.L[0] - r.L[2]) < 1e-13 and r.residual < 1e-12)
     True
     """
-    c = np.cos(phi) if cos is None else cos
-    s = np.sin(phi) if sin is None else sin
-    Q = np.vstack([c, s, np.ones_like(c)])  # (3, n)
-    b = np.array([0.0, 0.0, 1.0])
-    v = np.zeros(3) if v0 is None else np.asarray(v0, dtype=np.float64).copy()
+    if Q is None:
+        cs = np.cos(phi) if cos is None else cos
+        Q = np.vstack([cs, np.sin(phi) if sin is None else sin, np.ones_like(cs)])  # (3, n)
+    c = np.ones(Q.shape[1]) if c is None else np.asarray(c, dtype=np.float64)
+    b = np.zeros(Q.shape[0])
+    b[-1] = 1.0
+    v = np.zeros(Q.shape[0]) if v0 is None else np.asarray(v0, dtype=np.float64).copy()
 
     def evaluate(v):
         u = v @ Q
-        x = _x_of_u(u)
-        value = float(a @ (_g(x) + x * u) - b @ v)
+        x = _x_of_u(u / c)
+        value = float(a @ (c * _g(x) + x * u) - b @ v)
         return x, value
 
     x, value = evaluate(v)
@@ -143,7 +156,7 @@ def dual_close(a: np.ndarray, phi: np.ndarray | None = None, *, cos=None, sin=No
         if it == max_iter:
             break
         inv = 1.0 / x
-        h = a / (1.0 + inv * inv * inv)
+        h = a / (c * (1.0 + inv * inv * inv))
         S = (Q * h) @ Q.T
         try:
             dv = np.linalg.solve(S, grad)

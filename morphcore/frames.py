@@ -6,6 +6,7 @@ each frame (5.1), rebuild it from its edges (5.3), place it (5.4, 5.5) and
 certify it against the turning number that frame must have (one array,
 :func:`morphcore.ideal.expected_turning_numbers`).
 
+Frames are closed by the one fallback ladder of :mod:`morphcore.ladder`.
 The closing works on chunks of frames small enough for its working arrays to
 stay in cache (:func:`morphcore.closing.interpolated_chunks`). Each chunk is
 rebuilt, placed and certified while it is at hand, and only the finished
@@ -24,12 +25,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .certificate import Certificate, certify
-from .closing import ClosedChunk, interpolated_chunks, unconverged_message
-from .errors import InputError, SolverError
+from .closing import ClosedChunk, climb_chunk, interpolated_chunks
+from .errors import InputError
 from .ideal import MorphSetup, expected_turning_numbers
+from .ladder import ECOS
 from .placement import place, rebuild
-
-from .tolerances import KKT_TOL, STREAM_VALUES
+from .tolerances import MAX_NEWTON_ITER, STREAM_VALUES
 
 __all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "SOLVERS"]
 
@@ -56,6 +57,9 @@ class FrameBlock:
     fallback : tuple of dict
         Frames Newton could not close, closed by ECOS instead:
         ``{"t": ..., "newton": "<why Newton failed>"}`` each, by time.
+    rungs : (T,) int array
+        The rung of the fallback ladder that closed each frame
+        (:data:`morphcore.ladder.RUNGS`).
     """
 
     start: int
@@ -64,23 +68,17 @@ class FrameBlock:
     certificates: Certificate
     iterations: np.ndarray
     fallback: tuple = ()
+    rungs: np.ndarray | None = None
 
 
 def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start: bool = True,
-                 out: np.ndarray | None = None) -> FrameBlock:
+                 max_iter: int = MAX_NEWTON_ITER, out: np.ndarray | None = None) -> FrameBlock:
     """Closed, rebuilt, placed and certified frames of ``setup`` at ``times``.
 
-    The fallback ladder, one rung at a time and only for the frames that need it:
-
-    1. primal-dual Newton (:mod:`morphcore.closing`), all frames of a chunk
-       together, warm-started from the chunks before it;
-    2. the same from the ideal curve, for the frames whose warm start failed;
-    3. Newton on the three-variable dual (:mod:`morphcore.dual_closing`),
-       which converges from any start when the problem is strictly feasible;
-    4. the ECOS reference (:mod:`morphcore.reference`), its lengths moved
-       exactly onto the constraints; such frames are listed in ``fallback``.
-
-    A frame that ECOS cannot close either raises :class:`SolverError` naming
+    Every frame is closed by the fallback ladder (:mod:`morphcore.ladder`):
+    batched Newton, warm-started, then from the ideal curve, then Newton on
+    the dual and ECOS, each rung only for the frames the one before left
+    unconverged. A frame no rung closes raises :class:`SolverError` naming
     its t: an unconverged frame is never returned. ``solver="ecos"`` closes
     every frame with the reference instead.
 
@@ -92,6 +90,8 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
     solver : {"newton", "ecos"}
     warm_start : bool
         Start each chunk of frames from the previous ones (Newton only).
+    max_iter : int
+        Newton iterations before a frame climbs to the next rung.
     out : (T, n, 2) array, optional
         Receives the frames.
 
@@ -105,11 +105,13 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
     T, n = times.shape[0], setup.n
     frames = np.empty((T, n, 2)) if out is None else out
     iters = np.zeros(T, dtype=np.int64)
+    rungs = np.zeros(T, dtype=np.int8)
     closure, min_edge, max_turn = np.zeros(T), np.zeros(T), np.zeros(T)
     tau = np.zeros(T, dtype=np.int64)
     expected = expected_turning_numbers(setup, times)
     fallback = []
-    chunks = (interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times, warm_start=warm_start)
+    chunks = (interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times, warm_start=warm_start,
+                                  max_iter=max_iter)
               if solver == "newton" else _ecos_chunks(setup, times))
     buf = ebuf = None
     for ch in chunks:
@@ -117,17 +119,10 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
         m = idx.size
         if buf is None:
             buf, ebuf = np.empty((m, n, 2)), np.empty((m, n, 2))
+        fallback += climb_chunk(ch, times[idx])
         E = ebuf[:m]  # edge vectors L_j (cos phi_j, sin phi_j)
         np.multiply(ch.lengths, ch.cos, out=E[:, :, 0])
         np.multiply(ch.lengths, ch.sin, out=E[:, :, 1])
-        for f in np.flatnonzero(~(ch.residual <= KKT_TOL)):  # rung 4: ECOS
-            t = float(times[idx[f]])
-            why = unconverged_message(t, ch.residual[f], ch.iterations[f])
-            phi = (1 - t) * setup.phi0 + t * setup.phi1
-            L = _reference_lengths(ch.ideal[f], phi, why)
-            E[f, :, 0] = L * np.cos(phi)
-            E[f, :, 1] = L * np.sin(phi)
-            fallback.append({"t": t, "newton": why})
         F, gap = rebuild(E, out=buf[:m])  # (5.3); unit perimeter: the gap is relative
         # (5.5) and (5.4): interpolated diameter and centre of mass.
         t = times[idx]
@@ -141,9 +136,10 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
         max_turn[idx] = cert.max_turn
         tau[idx] = cert.turning_number
         iters[idx] = ch.iterations
+        rungs[idx] = ch.rungs
     fallback.sort(key=lambda rec: rec["t"])
     return FrameBlock(0, times, frames, Certificate(closure, min_edge, max_turn, tau, expected), iters,
-                      tuple(fallback))
+                      tuple(fallback), rungs)
 
 
 def _ecos_chunks(setup: MorphSetup, times: np.ndarray):
@@ -160,50 +156,7 @@ def _ecos_chunks(setup: MorphSetup, times: np.ndarray):
         L = np.stack([ecos_close(a[f], phi[f]) for f in range(len(idx))])
         zeros = np.zeros(len(idx))
         yield ClosedChunk(idx, L, np.cos(phi), np.sin(phi), zeros.astype(np.int64), zeros,
-                          np.zeros((len(idx), 3)), a)
-
-
-def _reference_lengths(a: np.ndarray, phi: np.ndarray, why: str) -> np.ndarray:
-    """The last rung: lengths closing one frame by ECOS (a triangle: solved exactly)."""
-    from .reference import ecos_close  # cvxpy is imported only here
-
-    try:
-        return _triangle(phi) if len(a) == 3 else _exactly_closed(ecos_close(a, phi), phi)
-    except SolverError as exc:
-        raise SolverError(f"{why}; the ECOS reference failed too ({exc.message})") from None
-
-
-def _triangle(phi: np.ndarray) -> np.ndarray:
-    """The only lengths closing a triangle with edge angles ``phi`` (sum 1)."""
-    A = np.vstack([np.cos(phi), np.sin(phi), np.ones(3)])
-    try:
-        L = np.linalg.solve(A, np.array([0.0, 0.0, 1.0]))
-    except np.linalg.LinAlgError:
-        raise SolverError("no triangle has these edge angles") from None
-    if not np.all(L > 0):
-        raise SolverError("no triangle has these edge angles (a length would be negative)")
-    return L
-
-
-def _exactly_closed(L: np.ndarray, phi: np.ndarray) -> np.ndarray:
-    """ECOS's lengths moved onto the constraints sum L e^{i phi} = 0, sum L = 1.
-
-    ECOS is accurate to about 1e-7, looser than the certificate's closure
-    tolerance. The constraints are linear (A L = b, rows cos phi, sin phi, 1),
-    so one correction weighted by L^2, L - W A^T (A W A^T)^{-1} (A L - b) with
-    W = diag(L^2), lands on them exactly while changing each L_j relative to
-    itself only by the (tiny) constraint error.
-    """
-    A = np.vstack([np.cos(phi), np.sin(phi), np.ones_like(phi)])
-    r = A @ L - np.array([0.0, 0.0, 1.0])
-    W = L * L
-    try:
-        Lc = L - W * (A.T @ np.linalg.solve((A * W) @ A.T, r))
-    except np.linalg.LinAlgError:
-        raise SolverError("the ECOS solution cannot be closed (degenerate angles)") from None
-    if not np.all(Lc > 0):
-        raise SolverError("closing the ECOS solution made a length non-positive")
-    return Lc
+                          np.zeros((len(idx), 3)), a, np.full(len(idx), ECOS, dtype=np.int8))
 
 
 def iter_morph(setup: MorphSetup, times, *, block_values: int | None = None, warm_start: bool = True):

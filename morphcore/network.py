@@ -42,10 +42,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .certificate import Certificate, certify
-from .errors import InputError, NotRegularError, SolverError, TurningNumberError
+from .errors import InputError, NotRegularError, TurningNumberError
 from .placement import centre_of_mass, diameter, place
 from .ideal import check_times
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
+from .ladder import ECOS, NEWTON, FrameProblem, climb, fallback_note
 from .newton import newton_iterate
 from .tolerances import FLAT_FACE_TOL, KKT_TOL, MAX_NEWTON_ITER, NETWORK_CHUNK_VALUES
 
@@ -433,12 +434,15 @@ def constraint_matrix(net: Network, phi: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True)
 class NetworkClosing:
     """Solution of a batch of joint closing problems (8.1): lengths (T, M),
-    iterations (T,), relative KKT residual (T,), multipliers (T, 2F+1)."""
+    iterations (T,), relative KKT residual (T,), multipliers (T, 2F+1), the
+    fallback ladder's ``rungs`` (T,) and ``fallback`` records (:mod:`morphcore.ladder`)."""
 
     lengths: np.ndarray
     iterations: np.ndarray
     residual: np.ndarray
     multipliers: np.ndarray
+    rungs: np.ndarray | None = None
+    fallback: tuple = ()
 
 
 class _NetworkProblem:
@@ -478,37 +482,49 @@ def newton_network(a: np.ndarray, Q: np.ndarray, c: np.ndarray, *, tol: float = 
 
     ``a`` (T, M) ideal lengths with sum c a = 1; ``Q`` (T, R, M) from
     :func:`constraint_matrix`; ``c`` (M,) multiplicities. The iteration is
-    :func:`morphcore.newton.newton_iterate`, the polygons' own.
-    Raises :class:`SolverError` naming the first unconverged frame.
+    :func:`morphcore.newton.newton_iterate`, the polygons' own; frames it
+    leaves unconverged after ``max_iter`` iterations climb the fallback ladder
+    (:func:`morphcore.ladder.climb`: Newton on the dual, then ECOS), and
+    ``times`` only serve its messages. Raises :class:`SolverError` naming a
+    frame no rung closes.
     """
     T, M = a.shape
     x, v, iters, rel = newton_iterate(_NetworkProblem(a, Q, c), np.ones((T, M)), np.zeros((T, Q.shape[1])),
                                       tol=tol, max_iter=max_iter)
-    bad = np.flatnonzero(~(rel <= tol))
-    if bad.size:
-        b = int(bad[0])
-        when = f"t = {times[b]:.6g}" if times is not None else f"frame {b}"
-        raise SolverError(f"the network closing solver did not converge at {when}: relative KKT residual "
-                          f"{rel[b]:.3g} after {iters[b]} iterations (tolerance {tol:g})")
-    return NetworkClosing(a * x, iters, rel, v)
+    L = a * x
+    rungs = np.full(T, NEWTON, dtype=np.int8)
+    fallback = climb(lambda f: FrameProblem(a[f], Q[f], c), L, rel, iters, rungs, times, multipliers=v,
+                     tol=tol, what="network closing solver")
+    return NetworkClosing(L, iters, rel, v, rungs, tuple(fallback))
 
 
-def close_network(setup: NetworkSetup, times, *, solver: str = "newton") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Solve (8.1) at ``times``: (lengths (T, M), angles (T, M), iterations (T,))."""
+def close_network(setup: NetworkSetup, times, *, solver: str = "newton",
+                  max_iter: int = MAX_NEWTON_ITER) -> NetworkClosing:
+    """Solve (8.1) at ``times`` in chunks (every frame through the fallback ladder,
+    or by ECOS alone with ``solver="ecos"``); the angles are :func:`network_ideal`'s."""
     times = np.asarray(times, dtype=np.float64)
     a, phi = network_ideal(setup, times)
     net = setup.network
     T = len(times)
+    R = 2 * net.F + 1
     L = np.empty_like(a)
     iters = np.zeros(T, dtype=np.int64)
+    resid = np.zeros(T)
+    mult = np.zeros((T, R))
+    rungs = np.full(T, ECOS, dtype=np.int8)
+    fallback = []
     if solver == "newton":
-        step = max(1, NETWORK_CHUNK_VALUES // ((2 * net.F + 1) * net.M))
+        step = max(1, NETWORK_CHUNK_VALUES // (R * net.M))
         for lo in range(0, T, step):
             hi = min(T, lo + step)
             res = newton_network(a[lo:hi], constraint_matrix(net, phi[lo:hi]), net.multiplicity,
-                                 times=times[lo:hi])
+                                 max_iter=max_iter, times=times[lo:hi])
             L[lo:hi] = res.lengths
             iters[lo:hi] = res.iterations
+            resid[lo:hi] = res.residual
+            mult[lo:hi] = res.multipliers
+            rungs[lo:hi] = res.rungs
+            fallback += res.fallback
     elif solver == "ecos":
         from .network_reference import ecos_network_close  # cvxpy is imported only there
 
@@ -517,7 +533,7 @@ def close_network(setup: NetworkSetup, times, *, solver: str = "newton") -> tupl
             L[f] = ecos_network_close(a[f], Q[f], net.multiplicity)
     else:
         raise InputError(f"{solver!r} is not a valid solver, must be one of 'newton', 'ecos'")
-    return L, phi, iters
+    return NetworkClosing(L, iters, resid, mult, rungs, tuple(fallback))
 
 
 def rebuild_network(net: Network, L: np.ndarray, phi: np.ndarray):
@@ -570,7 +586,9 @@ class NetworkMorph:
 
     ``frames`` (T, n, 2) outer boundaries; ``certificates`` of the outer
     boundary; ``diagonals`` (D, 2) vertex indices (draw them between frame
-    vertices); ``iterations`` (T,); ``glue`` (T,) largest gluing rotation.
+    vertices); ``iterations`` (T,); ``glue`` (T,) largest gluing rotation;
+    ``rungs`` (T,) and ``fallback``: how the fallback ladder closed each frame
+    (:mod:`morphcore.ladder`), with a note in ``notes`` when ECOS closed some.
     """
 
     frames: np.ndarray
@@ -582,11 +600,13 @@ class NetworkMorph:
     glue: np.ndarray
     solver: str
     notes: list = field(default_factory=list)
+    rungs: np.ndarray | None = None
+    fallback: tuple = ()
 
 
 def morph_network(P0: ArrayLike | None, P1: ArrayLike | None, diagonals: Sequence[tuple[int, int]] | None,
                   times: ArrayLike, *, labels: Sequence[str] | None = None, solver: str = "newton",
-                  setup: NetworkSetup | None = None) -> NetworkMorph:
+                  setup: NetworkSetup | None = None, max_iter: int = MAX_NEWTON_ITER) -> NetworkMorph:
     """Regular homotopy of a polygon cut by diagonals (8.1), evaluated at ``times``.
 
     Parameters
@@ -601,6 +621,9 @@ def morph_network(P0: ArrayLike | None, P1: ArrayLike | None, diagonals: Sequenc
     solver : {"newton", "ecos"}
     setup : NetworkSetup, optional
         From :func:`prepare_network` (then P0, P1, diagonals are ignored).
+    max_iter : int
+        Newton iterations before a frame climbs to the next rung of the
+        fallback ladder (:mod:`morphcore.ladder`).
 
     Returns
     -------
@@ -618,10 +641,11 @@ def morph_network(P0: ArrayLike | None, P1: ArrayLike | None, diagonals: Sequenc
         setup = prepare_network(P0, P1, diagonals, labels)
     times = check_times(times)
     net = setup.network
-    L, phi, iters = close_network(setup, times, solver=solver)
-    unit, closure, glue = rebuild_network(net, L, phi)
+    res = close_network(setup, times, solver=solver, max_iter=max_iter)
+    unit, closure, glue = rebuild_network(net, res.lengths, network_ideal(setup, times)[1])
     diam = (1 - times) * setup.diam0 + times * setup.diam1
     centre = (1 - times)[:, None] * setup.centre0 + times[:, None] * setup.centre1
     frames = place(unit, diam, centre)
     cert = certify(frames, setup.tau, closure=closure * edge_lengths(frames).sum(axis=-1))
-    return NetworkMorph(frames, times, cert, iters, net.diagonals, setup, glue, solver)
+    return NetworkMorph(frames, times, cert, res.iterations, net.diagonals, setup, glue, solver,
+                        fallback_note(res.fallback), res.rungs, res.fallback)

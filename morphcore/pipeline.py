@@ -19,6 +19,7 @@ from .errors import LimitError
 from .flips import prepare_with_flips
 from .frames import solve_frames
 from .ideal import MorphSetup, check_feasible, check_times, prepare
+from .ladder import fallback_note
 from .tolerances import MAX_FRAME_VERTICES
 
 __all__ = ["Morph", "morph", "MAX_FRAME_VERTICES"]
@@ -39,6 +40,9 @@ class Morph:
     fallback : tuple of dict
         Frames the Newton solver could not close and the ECOS reference closed
         instead: ``{"t": ..., "newton": "<why Newton failed>"}`` each.
+    rungs : (T,) int array
+        The rung of the fallback ladder (:data:`morphcore.ladder.RUNGS`) that
+        closed each frame.
     crossings : CrossingReport or None
         What the crossing-free mode did (:mod:`morphcore.crossing_free`), when it ran.
     """
@@ -52,6 +56,7 @@ class Morph:
     notes: list = field(default_factory=list)
     fallback: tuple = ()
     crossings: object = None
+    rungs: np.ndarray | None = None
 
 
 def morph(P0: ArrayLike | None, P1: ArrayLike | None, times: ArrayLike, *, solver: str = "newton",
@@ -98,12 +103,7 @@ def morph(P0: ArrayLike | None, P1: ArrayLike | None, times: ArrayLike, *, solve
         )
     check_feasible(setup, times)
     block = solve_frames(setup, times, solver=solver, warm_start=warm_start)
-    notes = []
-    if block.fallback:
-        notes.append(f"the Newton solver did not converge for {len(block.fallback)} frame(s) "
-                     f"(first at t = {block.fallback[0]['t']:.6g}); those frames were closed by "
-                     f"the ECOS reference solver")
     return Morph(frames=block.frames, times=times, certificates=block.certificates,
-                 iterations=block.iterations, setup=setup, solver=solver, notes=notes,
-                 fallback=block.fallback)
+                 iterations=block.iterations, setup=setup, solver=solver, notes=fallback_note(block.fallback),
+                 fallback=block.fallback, rungs=block.rungs)
 

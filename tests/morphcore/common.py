@@ -8,6 +8,8 @@ import importlib
 import numpy as np
 from hypothesis import strategies as st
 
+from morphcore.errors import SolverError
+
 #: Frames and reference data agree to this, relative to the shape's diameter.
 REL_TOL = 1e-9
 
@@ -81,12 +83,19 @@ def convex_pairs(draw, n_min=5, n_max=80):
 
 
 def break_newton(monkeypatch, bad_times):
-    """Make every Newton stage fail for the frames at ``bad_times``.
+    """Make every Newton rung fail for the frames at ``bad_times``.
 
-    The chunked closing then hands those frames on unconverged and the frame
-    pipeline closes them with ECOS: the way to exercise the last rung of the
-    fallback ladder without a problem that really defeats both Newton stages.
+    The chunked closing then hands those frames on unconverged, Newton on the
+    dual fails too (everywhere: only those frames reach it), and the fallback
+    ladder closes them with ECOS: the way to exercise its last rung without a
+    problem that really defeats all three Newton rungs.
     """
+    dual_module = importlib.import_module("morphcore.dual_closing")
+
+    def dual_fails(*args, **kwargs):
+        raise SolverError("the dual closing solver did not converge (broken by the test)")
+
+    monkeypatch.setattr(dual_module, "dual_close", dual_fails)
     frames_module = importlib.import_module("morphcore.frames")
     real = frames_module.interpolated_chunks
 

@@ -185,7 +185,8 @@ def test_per_face_closure_and_shared_diagonal():
     P0 = circle(40)
     P1 = circle(40, 2.0, 1.0, 0.1, (3, 1))
     setup = prepare_network(P0, P1, [(0, 20), (5, 15)])
-    L, phi, _ = close_network(setup, T)
+    L = close_network(setup, T).lengths
+    phi = network_ideal(setup, T)[1]
     net = setup.network
     Q = constraint_matrix(net, phi)
     r = np.einsum("trm,tm->tr", Q, L)
@@ -204,8 +205,8 @@ def test_newton_agrees_with_ecos(case):
         P0, P1, diags = snake_pair()
         setup = prepare_network(P0, P1, diags)
     times = np.array([0.1, 0.5, 0.9])
-    Ln, _, _ = close_network(setup, times)
-    Le, _, _ = close_network(setup, times, solver="ecos")
+    Ln = close_network(setup, times).lengths
+    Le = close_network(setup, times, solver="ecos").lengths
     assert np.abs(Ln - Le).max() <= 1e-6 * np.abs(Ln).max()
 
 

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from morphcore.closing import newton_close
+from morphcore.ladder import ECOS
 from morphcore.errors import LimitError, NotRegularError, SolverError
 from morphcore.pipeline import morph
 from morphcore.tolerances import MAX_FRAME_VERTICES
@@ -174,6 +175,14 @@ def test_newton_raises_rather_than_returning_an_unconverged_frame(monkeypatch):
         raise SolverError("the dual closing solver did not converge (test)")
 
     monkeypatch.setattr("morphcore.dual_closing.dual_close", dual_fails)
+    closed_by_ecos = newton_close(a, phi, max_iter=1, times=np.array([0.25, 0.75]))  # the last rung
+    assert [rec["t"] for rec in closed_by_ecos.fallback] == [0.25, 0.75]
+    assert closed_by_ecos.rungs.tolist() == [ECOS, ECOS]
+
+    def ecos_fails(*args, **kwargs):
+        raise SolverError("ECOS did not find the closed polygon (test)")
+
+    monkeypatch.setattr("morphcore.reference.ecos_close", ecos_fails)
     with pytest.raises(SolverError, match=r"did not converge at t = 0\.25: relative KKT residual"):
         newton_close(a, phi, max_iter=1, times=np.array([0.25, 0.75]))
     res = newton_close(a, phi, times=np.array([0.25, 0.75]))
