@@ -266,7 +266,7 @@ def _raw_value(texts: list[str], raw: list) -> str:
 def _svg_text(dwg, raw: list = ()) -> str:
     """The document as text, each placeholder i replaced by ``";".join(raw[i])``.
 
-    Megabytes of frames would otherwise go through svgwrite's ``tostring``
+    Megabytes of frames would otherwise go through the drawing's ``tostring``
     (UTF-8 encoded and decoded back), ElementTree's escaping and string
     buffer, and a join of their own; they need no escaping, so they are
     spliced into the small serialised document, all in one join.
