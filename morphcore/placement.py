@@ -7,6 +7,15 @@ translated so that its centre of mass (5.4) is the interpolated centre.
 The diameter is exact (the largest vertex-vertex distance) and computed for a
 whole batch of frames at once, without a Python loop over frames:
 
+0. Support filter: with D_lo <= D the widest pair of the extreme vertices in
+   the directions 0, 45, ..., 315 degrees and h(u) the support value in
+   direction u, an end p of a diameter satisfies h(u) - p . u >= D cos(pi/2K)
+   for one of 2K evenly spaced directions u. Vertices failing that for every
+   u of K = 4 axes are dropped; the rest are filtered again with 8 ... 64
+   axes (their own support values suffice: both ends of the diameter are
+   among them). On curves a few dozen vertices per frame are left, and the
+   farthest pair among them is found by brute force; frames keeping more
+   (a circle keeps every vertex) go on to the hull below, on what they kept.
 1. Radial filter: with c the centre of the bounding box, R the largest
    |p - c| and D_lo <= D the widest pair among the extreme vertices in eight
    directions, an end p of the diameter has |p - c| >= D - R >= D_lo - R;
@@ -40,6 +49,10 @@ _MAX_ROUNDS = 400
 _STALL = 0.02
 #: Offsets at which each round looks for witnesses that a vertex is not on a chain.
 _OFFSETS = (1, 8, 64)
+#: Frames keeping at most this many vertices after the support filter finish by brute force.
+_BRUTE_MAX = 64
+#: Directions (axes over a half turn) of the support filter's later rounds, on the vertices kept.
+_FLAT_AXES = (8, 16, 32, 64)
 #: Frames are processed in blocks of at most this many vertices (bounded temporaries).
 _BLOCK_VALUES = 1 << 17
 
@@ -130,6 +143,118 @@ def _diameters(P: np.ndarray) -> np.ndarray:
         for lo in range(0, T, step):
             out[lo:lo + step] = _diameters(P[lo:lo + step])
         return out
+    return _filtered_diameters(P[:, :, 0], P[:, :, 1])
+
+
+def _filtered_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Diameters of finite frames given as x and y planes ``(T, n)`` (module notes, step 0).
+
+    With D_lo <= D the widest pair among the extreme vertices in the eight
+    directions 0, 45, ..., 315 degrees, and h_k the support value in
+    direction u_k, a vertex p at distance D from some q satisfies
+    h_k - p . u_k >= (q - p) . u_k >= D cos(pi / 8) for the u_k nearest to
+    q - p. Vertices failing that in every direction cannot end a diameter;
+    on curves, most vertices fail it. Frames keeping at most
+    :data:`_BRUTE_MAX` vertices are finished by brute force over their
+    pairs, the others by the hull (steps 1-3) on the vertices they keep.
+    """
+    T, n = x.shape
+    rows = np.arange(T)[:, None]
+    s = x + y
+    d = x - y
+    # Extreme vertex in the directions 0, 45, ..., 315 degrees (CCW order).
+    ext = np.stack([x.argmax(1), s.argmax(1), y.argmax(1), d.argmin(1),
+                    x.argmin(1), s.argmin(1), y.argmin(1), d.argmax(1)], axis=1)
+    Vx, Vy, Vs, Vd = (A[rows, ext] for A in (x, y, s, d))
+    # Bounding box centre and a power-of-two scale to size about one (for squares).
+    cx, cy = 0.5 * Vx[:, 0] + 0.5 * Vx[:, 4], 0.5 * Vy[:, 2] + 0.5 * Vy[:, 6]
+    half = np.maximum(0.5 * Vx[:, 0] - 0.5 * Vx[:, 4], 0.5 * Vy[:, 2] - 0.5 * Vy[:, 6])
+    scale = np.where(half > 0, np.ldexp(1.0, np.minimum(-np.frexp(half)[1], 1000)), 1.0)
+    ux = (Vx - cx[:, None]) * scale[:, None]
+    uy = (Vy - cy[:, None]) * scale[:, None]
+    wx = ux[:, :, None] - ux[:, None, :]
+    wy = uy[:, :, None] - uy[:, None, :]
+    d_lo = np.sqrt((wx * wx + wy * wy).max(axis=(1, 2))) / scale
+    # Rounding of the projections (relative to the coordinates' size) and of D_lo.
+    size = np.abs(cx) + np.abs(cy) + 2.0 * half
+    thr = d_lo * (np.cos(np.pi / 8) * (1.0 - DIAMETER_FILTER_MARGIN)) - 16.0 * np.finfo(float).eps * size
+    keep = np.zeros((T, n), dtype=bool)
+    tmp = np.empty((T, n))
+    for A, V, k, root2 in ((x, Vx, 0, False), (y, Vy, 2, False), (s, Vs, 1, True), (d, Vd, 7, True)):
+        hi, lo = V[:, k], V[:, (k + 4) % 8]
+        if k == 7:  # d's maximum is direction 315 degrees, its minimum 135
+            hi, lo = V[:, 7], V[:, 3]
+        mid, halfw = 0.5 * hi + 0.5 * lo, 0.5 * hi - 0.5 * lo
+        need = (np.sqrt(2.0) * thr if root2 else thr) - halfw  # |A - mid| >= need
+        np.subtract(A, mid[:, None], out=tmp)
+        np.abs(tmp, out=tmp)
+        keep |= tmp >= need[:, None]
+    keep[rows, ext] = True
+    f_id, v_id = np.nonzero(keep)
+    X, Y = x[f_id, v_id], y[f_id, v_id]
+    absm = 16.0 * np.finfo(float).eps * size
+    for K in _FLAT_AXES:  # finer directions on the vertices kept so far
+        counts = np.bincount(f_id, minlength=T)
+        if counts.max() <= _BRUTE_MAX:
+            break
+        starts = np.cumsum(counts) - counts
+        ang = np.pi * np.arange(K) / K
+        pr = np.stack([X, Y], axis=1) @ np.stack([np.cos(ang), np.sin(ang)])  # (S, K)
+        h = np.maximum.reduceat(pr, starts, axis=0)
+        g = np.minimum.reduceat(pr, starts, axis=0)
+        d_lo = np.maximum(d_lo, (h - g).max(axis=1))  # a width is at most the diameter
+        thr = d_lo * (np.cos(np.pi / (2 * K)) * (1.0 - DIAMETER_FILTER_MARGIN)) - absm
+        pr -= (0.5 * h + 0.5 * g)[f_id]
+        np.abs(pr, out=pr)
+        ok = (pr >= (thr[:, None] - (0.5 * h - 0.5 * g))[f_id]).any(axis=1)
+        f_id, X, Y = f_id[ok], X[ok], Y[ok]
+    counts = np.bincount(f_id, minlength=T)
+    out = np.empty(T)
+    small = counts <= _BRUTE_MAX
+    sel = small[f_id]
+    if small.any():
+        out[small] = _brute_diameters(f_id[sel], X[sel], Y[sel], counts, small, cx, cy, scale)
+    if not small.all():  # the hull of what each of those frames kept, all together
+        big = ~small
+        sel = big[f_id]
+        out[big] = _hull_diameters(_padded(f_id[sel], X[sel], Y[sel], counts, big))
+    return out
+
+
+def _padded(f_id, X, Y, counts, which):
+    """The kept vertices (flat, frame-sorted) of the frames ``which``, as ``(F, k, 2)``;
+    each frame padded with copies of its first kept vertex."""
+    frames = np.flatnonzero(which)
+    c = counts[frames]
+    k = int(c.max())
+    start = np.cumsum(c) - c
+    row = (np.cumsum(which) - 1)[f_id]
+    rank = np.arange(f_id.size) - start[row]
+    Q = np.repeat(np.stack([X[start], Y[start]], axis=-1)[:, None, :], k, axis=1)
+    Q[row, rank, 0] = X
+    Q[row, rank, 1] = Y
+    return Q
+
+
+def _brute_diameters(f_id, X, Y, counts, small, cx, cy, scale):
+    """Largest distance among each small frame's kept vertices (flat, frame-sorted), over all pairs."""
+    frames = np.flatnonzero(small)
+    # In coordinates centred on the box and scaled to about one (squares stay normal).
+    sc = scale[frames][:, None]
+    Q = _padded(f_id, (X - cx[f_id]) * scale[f_id], (Y - cy[f_id]) * scale[f_id], counts, small)
+    qx, qy = Q[:, :, 0], Q[:, :, 1]
+    dx = qx[:, :, None] - qx[:, None, :]
+    dy = qy[:, :, None] - qy[:, None, :]
+    dx *= dx
+    dy *= dy
+    dx += dy
+    return np.sqrt(dx.max(axis=(1, 2))) / sc[:, 0]
+
+
+def _hull_diameters(P: np.ndarray) -> np.ndarray:
+    """Diameters of finite frames ``(T, n, 2)`` by the batched hull (module notes, steps 1-3)."""
+    T, n, _ = P.shape
+    out = np.full(T, np.nan)
     # Work in coordinates centred on the bounding box and scaled by a power of two
     # to size about one: squares neither underflow nor overflow, and turn tests
     # see the frame's own scale.

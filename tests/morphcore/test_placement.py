@@ -1,4 +1,4 @@
-"""Exact diameters (batched hull + calipers) against brute force, and placement."""
+"""Exact diameters (support filter, then brute force or batched hull + calipers) against brute force, and placement."""
 
 from __future__ import annotations
 
@@ -63,8 +63,17 @@ def test_diameter_equals_brute_force(name):
 
 
 @pytest.mark.parametrize("name", sorted(SETS))
+def test_hull_path_equals_brute_force(name, monkeypatch):
+    # Every frame past the support filter goes to the batched hull, none to brute force.
+    monkeypatch.setattr(placement, "_BRUTE_MAX", 0)
+    P = SETS[name]
+    assert diameter(P) == pytest.approx(brute(P), rel=1e-12, abs=1e-300)
+
+
+@pytest.mark.parametrize("name", sorted(SETS))
 def test_qhull_fallback_equals_brute_force(name, monkeypatch):
     # One round only: every frame whose chains are not final after it goes to qhull.
+    monkeypatch.setattr(placement, "_BRUTE_MAX", 0)
     monkeypatch.setattr(placement, "_MAX_ROUNDS", 1)
     P = SETS[name]
     assert diameter(P) == pytest.approx(brute(P), rel=1e-12, abs=1e-300)
@@ -140,3 +149,24 @@ def test_place_scales_to_the_diameter_and_moves_the_centre():
     out = place(F, np.array([2.0, 5.0]), np.array([[0.0, 0.0], [1.0, -1.0]]))
     np.testing.assert_allclose(diameter(out), [2.0, 5.0], rtol=1e-14)
     np.testing.assert_allclose(centre_of_mass(out), [[0.0, 0.0], [1.0, -1.0]], atol=1e-14)
+
+
+def test_support_filter_keeps_few_vertices_of_a_curve_and_is_exact(monkeypatch):
+    # A dense star-like curve: the filter leaves each frame few enough vertices for brute force.
+    s = np.linspace(0, 2 * np.pi, 4000, endpoint=False)
+    frames = []
+    for k in range(6):
+        r = 1 + 0.25 * np.cos(5 * s + k) + 0.02 * np.sin(23 * s)
+        frames.append(np.c_[r * np.cos(s), (0.6 + 0.05 * k) * r * np.sin(s)])
+    P = np.stack(frames)
+    kept = []
+    brute_diameters = placement._brute_diameters
+
+    def spy(f_id, *args):
+        kept.append(np.bincount(f_id))
+        return brute_diameters(f_id, *args)
+
+    monkeypatch.setattr(placement, "_brute_diameters", spy)
+    d = diameter(P)
+    assert kept and np.concatenate(kept).max() <= placement._BRUTE_MAX
+    np.testing.assert_allclose(d, [brute(F) for F in P], rtol=1e-12)
