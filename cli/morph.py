@@ -154,6 +154,11 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         # A big job: frames computed and written block by block (cli/stream.py).
         from io_svg.sample import DEFAULT_SAMPLES
 
+        if crossings == "avoid" and not quiet:
+            click.echo(f"Note: a streamed job ({frames} frames of {sum(len(p.P0) for p in inputs.pairs)} "
+                       f"vertices, written block by block) is not searched or checked for self-crossings: "
+                       f"its frames are never all in memory (fewer --frames or --samples keep them)", err=True)
+
         stream_morph(inputs, anim, output, shapes_for=lambda rs: build_shapes(inputs, rs, times),
                      clock=clock, report=report, progress=bar,
                      report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
@@ -265,7 +270,7 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     With a ``regmorph_cli.progress.Progress`` the work is split into chunks (the same
     split with or without a visible bar) and the bar advances per chunk.
     ``crossings="avoid"`` runs the crossing-free mode on each pair
-    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph without flips);
+    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph only, not a baseline);
     ``plans``, earlier results of this run, makes every pair the homotopy
     chosen then, evaluated at ``times`` (a filmstrip).
     """
@@ -282,7 +287,7 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
         if plan is not None and (plan.shift or plan.diagonals):
             from morphcore.crossing_free import morph_as_planned
 
-            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver))
+            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver, allow_flips=allow_flips))
             continue
         try:
             m = run_chunked(lambda ts, P0=pair.P0, P1=pair.P1: morph_with(
@@ -292,13 +297,18 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)
         if method == "regmorph":  # baselines may fail: they show it
             check_certified(m.certificates, times, name)
-        if crossings == "avoid" and method == "regmorph" and not m.setup.flips:
+        if crossings == "avoid" and method == "regmorph":
             from morphcore.crossing_free import avoid_crossings
 
             try:
-                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver)
+                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver, allow_flips=allow_flips)
             except RegmorphError as exc:
                 raise exc.with_source(name)
+        elif crossings == "avoid":  # a baseline: its frames are what it is compared by
+            from morphcore.crossing_free import not_searched
+
+            m = not_searched(m, f"--method {method} is a baseline: the crossing-free mode (--crossings avoid) "
+                                f"searches regmorph's own morph only")
         results.append(m)
     return results
 

@@ -64,11 +64,30 @@ def settle_parts(inputs, results, *, repair: bool = True, crossings: bool = True
     if crossings:
         new = np.zeros(T, dtype=bool)
         for m in results:
-            count = self_intersections(m.frames)
-            ends = self_intersections(np.stack([m.setup.P0, m.setup.P1]))
-            new |= count > int(ends.max())  # more crossings than either input has
+            new |= _new_crossings(m, adjusted, T)
         crossing = [int(f) for f in np.flatnonzero(new)]
     return PartsCheck(len(failed) == 0, [int(f) for f in failed], [int(f) for f in adjusted], crossing, T)
+
+
+def _new_crossings(m, adjusted, T: int) -> np.ndarray:
+    """(T,) bool: frames of ``m`` with more self-crossings than either input has. The
+    crossing-free mode counted them already (``m.crossings``): only the frames the
+    nesting repair moved since are counted again."""
+    rep = getattr(m, "crossings", None)
+    ends = None
+    if rep is None:
+        redo = np.arange(T)
+        new = np.zeros(T, dtype=bool)
+    else:
+        redo = np.asarray(adjusted, dtype=np.int64)
+        new = np.zeros(T, dtype=bool)
+        new[list(rep.frames)] = True
+        ends = rep.end_crossings
+    if len(redo):
+        if ends is None:
+            ends = int(self_intersections(np.stack([m.setup.P0, m.setup.P1])).max())
+        new[redo] = self_intersections(m.frames[redo]) > ends  # more crossings than either input has
+    return new
 
 
 def parts_warnings(check: PartsCheck, times, name: str, reasons=()) -> list[str]:

@@ -34,7 +34,7 @@ from .errors import RegmorphError
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "candidate_diagonals", "auto_diagonals"]
 
 #: Candidate endpoints per polygon (evenly spread vertex indices).
-COARSE = 48
+COARSE = 96
 #: A diagonal is a candidate when its length is at most this fraction of the
 #: shorter boundary arc it cuts off, in both polygons.
 MAX_THINNESS = 0.5
@@ -88,6 +88,28 @@ def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     return np.hypot(*(P[j] - P[i]).T) / np.maximum(short, 1e-300)
 
 
+def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
+    """At most ``k`` vertex indices evenly spread along both curves: the vertices
+    nearest to k evenly spaced values of the mean normalised arc length of the two
+    polygons (adaptive sampling puts many vertices on curves and none on straight
+    runs, so evenly spread *indices* would crowd the curved parts)."""
+    n = len(P0)
+    if n <= k:
+        return np.arange(n)
+    s = 0.5 * (_arc_fraction(P0) + _arc_fraction(P1))
+    want = np.arange(k) / k
+    right = np.clip(np.searchsorted(s, want), 1, n - 1)
+    nearer = np.where(want - s[right - 1] <= s[right] - want, right - 1, right)
+    return np.unique(nearer)
+
+
+def _arc_fraction(P: np.ndarray) -> np.ndarray:
+    """Normalised arc length at each vertex (0 at vertex 0)."""
+    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+    s = np.cumsum(e) - e
+    return s / max(float(e.sum()), 1e-300)
+
+
 def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS
                         ) -> list[tuple[int, int, float]]:
     """Diagonals (i, j, thinness) inside both polygons, thinnest first.
@@ -97,7 +119,7 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     n = len(P0)
-    idx = np.unique(np.linspace(0, n, min(coarse, n), endpoint=False).astype(np.int64))
+    idx = spread_by_arc(P0, P1, coarse)
     m = len(idx)
     a, b = np.triu_indices(m, 2)
     keep = ~((a == 0) & (b == m - 1))

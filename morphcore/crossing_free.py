@@ -35,8 +35,8 @@ from .errors import RegmorphError
 from .intersections import self_intersections
 from .width import narrowest_width
 
-__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "WAIST_RATIO", "WIDTH_FRAMES", "CrossingReport", "new_crossings",
-           "candidate_shifts", "avoid_crossings", "morph_as_planned"]
+__all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "WAIST_RATIO", "ACCEPT_WIDTH", "WIDTH_FRAMES", "CrossingReport", "new_crossings",
+           "candidate_shifts", "avoid_crossings", "morph_as_planned", "not_searched"]
 
 #: ``avoid`` searches for a crossing-free morph; ``allow`` is the paper's plain morph.
 CROSSING_MODES = ("avoid", "allow")
@@ -48,6 +48,11 @@ MAX_SHIFTS = 6
 #: the ends' on any of WIDTH_FRAMES frames counts as collapsing a thin part and is
 #: searched like a crossing one (the Font Awesome arrows' waist: 0.036).
 WAIST_RATIO = 0.25
+#: Once the search runs (the plain morph crosses or narrows below WAIST_RATIO), a
+#: candidate ends it only when it is also at least this wide on the checked frames;
+#: else the search goes on and the best candidate (fewest crossing frames, then the
+#: widest up to this) is taken.
+ACCEPT_WIDTH = 0.5
 #: Interior frames, evenly spread, whose width is checked (a collapse is slow: it
 #: spans many frames).
 WIDTH_FRAMES = 7
@@ -66,7 +71,8 @@ class CrossingReport:
     ----------
     method : str
         ``"plain"`` (the morph did not cross), ``"shift"``, ``"diagonals"`` or
-        ``"shift+diagonals"`` (what removed the crossings, or reduced them most).
+        ``"shift+diagonals"`` (what removed the crossings, or reduced them most);
+        ``"not searched"`` for a morph the mode does not apply to (:func:`not_searched`).
     shift : int
         Target vertices were rolled by this many places (0: the usual start).
     diagonals : tuple of (i, j)
@@ -99,13 +105,15 @@ class CrossingReport:
     plain_width: float = 1.0
 
     def to_dict(self) -> dict:
-        return {"method": self.method, "shift": int(self.shift),
-                "diagonals": [[int(i), int(j)] for i, j in self.diagonals],
-                "end_crossings": int(self.end_crossings), "frames_with_new_crossings": list(self.frames),
-                "plain_frames_with_new_crossings": int(self.plain_frames),
-                "tried": [{"candidate": c, "frames_with_new_crossings": int(k)} for c, k in self.tried],
-                "reason": self.reason, "checked_width_ratio": float(self.width),
-                "plain_checked_width_ratio": float(self.plain_width)}
+        out = {"method": self.method, "shift": int(self.shift),
+               "diagonals": [[int(i), int(j)] for i, j in self.diagonals],
+               "end_crossings": int(self.end_crossings), "frames_with_new_crossings": list(self.frames),
+               "plain_frames_with_new_crossings": int(self.plain_frames),
+               "tried": [{"candidate": c, "frames_with_new_crossings": int(k)} for c, k in self.tried],
+               "reason": self.reason}
+        if self.method != "not searched":  # the width check ran
+            out.update(checked_width_ratio=float(self.width), plain_checked_width_ratio=float(self.plain_width))
+        return out
 
 
 def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
@@ -121,7 +129,7 @@ def _shift_costs(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
     from .ideal import prepare
     from .polygon import edge_angles
 
-    s = prepare(P0, P1)
+    s = prepare(P0, P1, check_turning=False)  # with flips the turning numbers differ
     return shift_costs(edge_angles(P0), edge_angles(P1), s.tau1, 0.5 * (s.L0 + s.L1))[0]
 
 
@@ -136,13 +144,13 @@ def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = 
     return [int(d) for d in picks[np.argsort(cost[picks], kind="stable")][:limit]]
 
 
-def _run(P0, P1, times, diagonals, solver):
+def _run(P0, P1, times, diagonals, solver, allow_flips=False):
     """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph."""
     from .ideal import prepare
     from .pipeline import Morph, morph
 
     if not diagonals:
-        return morph(P0, P1, times, solver=solver)
+        return morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
     from .network import morph_network
 
     nm = morph_network(P0, P1, diagonals, times, solver=solver)
@@ -162,7 +170,7 @@ def _probe(bad: np.ndarray) -> np.ndarray:
     return np.union1d(even, crossing)
 
 
-def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
+def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_flips: bool = False):
     """The crossing-free morph of one corresponding pair (module docstring).
 
     Parameters
@@ -173,6 +181,9 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     first : Morph, optional
         The plain morph of this pair at ``times``, when already computed.
     solver : {"newton", "ecos"}
+    allow_flips : bool
+        Turning numbers may differ (:func:`morphcore.pipeline.morph`'s flips): then
+        only start shifts are searched (the network morph carries no flips).
 
     Returns
     -------
@@ -192,13 +203,20 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     times = np.atleast_1d(np.asarray(times, dtype=np.float64))
-    plain = first if first is not None else morph(P0, P1, times, solver=solver)
+    plain = first if first is not None else morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
+    flips = bool(plain.setup.flips)
     P0, P1 = plain.setup.P0, plain.setup.P1  # repeated points removed
-    ends = int(max(self_intersections(P0)[0], self_intersections(P1)[0]))
-    bad = new_crossings(plain.frames, ends)
-    waist = _width_frames(times)
-    end_widths = narrowest_width(np.stack([P0, P1]), targets=WIDTH_TARGETS)
-    width0 = _min_width(plain.frames[waist], times[waist], end_widths)
+    # Detection first, in one pass over the ends and every frame: when nothing crosses
+    # (and no part thins) it is, with the width of WIDTH_FRAMES frames, all the mode costs.
+    counts = self_intersections(np.concatenate([P0[None], P1[None], plain.frames]))
+    ends = int(counts[:2].max())
+    bad = (counts[2:] > ends) | (counts[2:] < 0)
+    # With flips a loop is born or dies: the width across it must go to zero, so only
+    # crossings are searched for.
+    waist = _width_frames(times) if not flips else np.arange(0)
+    widths = narrowest_width(np.concatenate([P0[None], P1[None], plain.frames[waist]]), targets=WIDTH_TARGETS)
+    end_widths = widths[:2]
+    width0 = _ratio_min(widths[2:], times[waist], end_widths)
     if not bad.any() and width0 >= WAIST_RATIO:
         rep = CrossingReport("plain", 0, (), ends, (), 0, width=width0, plain_width=width0)
         return replace(plain, crossings=rep), rep
@@ -209,7 +227,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     at_waist = np.searchsorted(probe, waist)
 
     def key(crossing, width):
-        return (int(crossing), -min(width, WAIST_RATIO))
+        return (int(crossing), -min(width, ACCEPT_WIDTH))
 
     best = (key(bad[probe].sum(), width0), "plain", 0, (), plain, bad, width0)
     tried = [("plain", int(bad.sum()))]
@@ -217,7 +235,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     def consider(label, shift, diagonals):
         nonlocal best
         try:
-            m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver)
+            m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver, flips)
         except RegmorphError:
             tried.append((label, -1))
             return False
@@ -229,11 +247,11 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
         tried.append((label, int(b.sum())))
         if key(b.sum(), w) < best[0]:
             best = (key(b.sum(), w), label, shift, tuple(diagonals), m, b, w)
-        return best[0] == key(0, WAIST_RATIO)
+        return best[0] == key(0, ACCEPT_WIDTH)
 
     shifts = candidate_shifts(P0, P1)
     done = any(consider(f"shift {d}", d, ()) for d in shifts)
-    tiers = ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
+    tiers = () if flips else ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
     for tier, d in ((tier, d) for tier in tiers for d in [0, *shifts]):
         if done:
             break
@@ -242,7 +260,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
         done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
     _, label, shift, diags, m, b, width = best
     if label != "plain" and len(probe) < len(times):
-        m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver)
+        m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver, flips)
         b = new_crossings(m.frames, ends)
         if not m.certificates.all_regular or b.sum() > bad.sum():  # worse at the other times
             label, shift, diags, m, b, width = "plain", 0, (), plain, bad, width0
@@ -251,8 +269,10 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
                                                 "diagonals" if diags else "shift")
     reasons = []
     if b.any():
+        what = ("start shifts only: the network morph of the automatic diagonals carries no flips" if flips
+                else "automatic diagonals")
         reasons.append(f"none of {len(tried)} candidates (start shifts within {SHIFT_COST_FACTOR:g} x the "
-                       f"best angle work, automatic diagonals) morphs without crossing")
+                       f"best angle work, {what}) morphs without crossing")
         if ends:
             reasons.append(f"the ends themselves cross ({ends} meeting edge pairs)")
     if width < WAIST_RATIO:
@@ -271,6 +291,17 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton"):
     return replace(m, notes=notes, crossings=rep), rep
 
 
+def not_searched(m, reason: str):
+    """``m`` with a CrossingReport (method ``"not searched"``, ``reason``) of its frames
+    with new self-crossings: for morphs the mode does not apply to (a baseline), so that
+    the report and the warning say why the frames were not searched."""
+    counts = self_intersections(np.concatenate([m.setup.P0[None], m.setup.P1[None], m.frames]))
+    ends = int(counts[:2].max())
+    frames = tuple(int(f) for f in np.flatnonzero((counts[2:] > ends) | (counts[2:] < 0)))
+    rep = CrossingReport("not searched", 0, (), ends, frames, len(frames), reason=reason)
+    return replace(m, crossings=rep)
+
+
 def _width_frames(times: np.ndarray) -> np.ndarray:
     """Indices of the WIDTH_FRAMES interior frames whose narrowest width is checked."""
     T = len(times)
@@ -283,18 +314,26 @@ def _min_width(frames: np.ndarray, times: np.ndarray, end_widths: np.ndarray) ->
     """Smallest narrowest width of ``frames`` over the width interpolated between the ends."""
     if len(frames) == 0:
         return 1.0
+    return _ratio_min(narrowest_width(frames, targets=WIDTH_TARGETS), times, end_widths)
+
+
+def _ratio_min(widths: np.ndarray, times: np.ndarray, end_widths: np.ndarray) -> float:
+    """Smallest of ``widths`` (frames at ``times``) over the width interpolated between the ends."""
+    if len(widths) == 0:
+        return 1.0
     ref = (1 - times) * end_widths[0] + times * end_widths[1]
     with np.errstate(invalid="ignore", divide="ignore"):
-        r = np.where(ref > 0, narrowest_width(frames, targets=WIDTH_TARGETS) / ref, 1.0)
+        r = np.where(ref > 0, widths / ref, 1.0)
     return float(np.nan_to_num(r, nan=0.0).min())
 
 
-def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton"):
+def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton",
+                     allow_flips: bool = False):
     """The morph :func:`avoid_crossings` chose (its start shift and diagonals), at
     other ``times`` (e.g. a filmstrip's): the same homotopy, evaluated elsewhere."""
     from .ideal import prepare
 
-    setup = prepare(P0, P1)
+    setup = prepare(P0, P1, check_turning=not allow_flips)
     m = _run(setup.P0, np.roll(setup.P1, -report.shift, axis=0), np.atleast_1d(np.asarray(times, float)),
-             report.diagonals, solver)
+             report.diagonals, solver, allow_flips)
     return replace(m, crossings=report)

@@ -64,11 +64,15 @@ def narrowest_width(frames: np.ndarray, *, targets: int | None = None) -> np.nda
         f = slice(lo, lo + rows)
         arc = np.abs(s[f][:, probe, None] - s[f][:, None, tgt])
         p = per[f][:, None, None]
-        far = np.minimum(arc, p - arc) >= NECK_ARC * p
+        # shorter arc >= NECK_ARC * p  <=>  NECK_ARC * p <= arc <= (1 - NECK_ARC) * p
+        near = (arc < NECK_ARC * p) | (arc > (1 - NECK_ARC) * p)
         Pp, Pt = frames[f][:, probe], frames[f][:, tgt]
-        d2 = (Pp[:, :, None, 0] - Pt[:, None, :, 0]) ** 2 + (Pp[:, :, None, 1] - Pt[:, None, :, 1]) ** 2
-        d2 = np.where(far, d2, np.inf).reshape(d2.shape[0], -1).min(axis=1)
-        out[f] = np.sqrt(d2)
+        dx = Pp[:, :, None, 0] - Pt[:, None, :, 0]
+        dy = Pp[:, :, None, 1] - Pt[:, None, :, 1]
+        d2 = dx * dx
+        d2 += dy * dy
+        d2[near] = np.inf
+        out[f] = np.sqrt(d2.reshape(d2.shape[0], -1).min(axis=1))
     return out
 
 

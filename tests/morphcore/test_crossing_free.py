@@ -17,8 +17,13 @@ ICONS = DATA / "icons"
 GLYPHS = DATA / "corpus" / "glyphs"
 TIMES = np.linspace(0, 1, 60)
 #: The undo -> redo shaft is never narrower than this fraction of its width at the ends
-#: (measured 0.94 with the mode; 0.008 without: the shaft closes at t = 1/2).
+#: (measured with the mode 0.87 with the default adaptive sampling, 0.94 at 400 uniform
+#: samples; without it 0.02 and 0.008: the shaft closes at t = 1/2).
 UNDO_SHAFT_FRACTION = 0.8
+#: Corpus test: crossing frames fall at least this many times against --crossings allow,
+#: and at most this share of the pairs keeps any (the issue's "Done when").
+CORPUS_REDUCTION = 10
+CORPUS_PAIRS_LEFT = 0.02
 #: The Font Awesome arrows' shaft likewise (measured 1.0 with the mode, by a start shift; 0.036 without).
 ARROW_SHAFT_FRACTION = 0.8
 
@@ -65,10 +70,12 @@ def test_arrow_shaft_keeps_its_width():
     assert width_ratio(m.frames, TIMES).min() >= ARROW_SHAFT_FRACTION
 
 
-def test_undo_redo_shaft_keeps_its_width():
-    # 400 uniform samples, as when this was measured: with the adaptive default (221
-    # vertices) a start shift already avoids the crossings, and the shaft narrows to 0.46
-    P0, P1 = _pair(*NAMED["undo-redo"], samples=400)
+@pytest.mark.parametrize("samples", [None, 400])
+def test_undo_redo_shaft_keeps_its_width(samples):
+    """The default adaptive sampling (221 vertices, long edges on straight runs) and 400
+    uniform samples: the automatic diagonals hold the shaft open either way (a start
+    shift alone avoids the crossings but lets it narrow to 0.46, below ACCEPT_WIDTH)."""
+    P0, P1 = _pair(*NAMED["undo-redo"], samples=samples)
     m, rep = avoid_crossings(P0, P1, TIMES)
     assert rep.method == "diagonals"
     assert width_ratio(m.frames, TIMES).min() >= UNDO_SHAFT_FRACTION
@@ -90,11 +97,9 @@ def test_corpus_pairs_lose_their_crossings():
     frames = np.linspace(0, 1, 30)
     rows = []
     for a, b, kw in _corpus_pairs():
-        # 400 uniform samples, as when measured (163 -> 14 with the old sampler); with issue
-        # 13's sampler it is 163 -> 21 at 400 and 162 -> 27 adaptive (caret-up-fill -> save
-        # is left with 8 crossing frames): the bound below was 10x, it is 7x until issue 15
-        # looks at it
-        pair = prepare_inputs(a, b, samples=400, **kw).pairs[0]
+        # The default (adaptive) sampling, as a user gets it: measured 170 -> 4 crossing
+        # frames, 2 pairs left (at 400 uniform samples 170 -> 17); docs/crossings.md
+        pair = prepare_inputs(a, b, **kw).pairs[0]
         m, rep = avoid_crossings(pair.P0, pair.P1, frames)
         assert m.certificates.all_regular, (a.name, b.name)
         rows.append((a.name, b.name, rep))
@@ -103,5 +108,23 @@ def test_corpus_pairs_lose_their_crossings():
     after = sum(len(r.frames) for _, _, r in rows)
     still = [(a, b, len(r.frames), r.reason) for a, b, r in rows if r.frames]
     assert all(reason for *_, reason in still)  # the rest are listed with the reason
-    assert len(still) <= 0.02 * len(rows), still
-    assert before > 0 and after * 7 <= before, (before, after, still)
+    assert len(still) <= CORPUS_PAIRS_LEFT * len(rows), still
+    assert before > 0 and after * CORPUS_REDUCTION <= before, (before, after, still)
+
+
+def test_diagonal_ends_spread_by_arc_length_not_index():
+    """Adaptive sampling crowds vertices on curves: a 10 x 1 bar with 200 vertices on one
+    round end and a single edge along each long side. The candidate ends of the automatic
+    diagonals are spread along the curve, so both long sides get some (by index, all 48
+    would sit on the round end)."""
+    from morphcore.auto_diagonals import _arc_fraction, spread_by_arc
+
+    a = np.linspace(-np.pi / 2, np.pi / 2, 200)
+    cap = np.c_[10 + 0.5 * np.cos(a), 0.5 * np.sin(a)]  # the round end, counter-clockwise
+    P = np.vstack([[[0.0, -0.5]], cap, [[0.0, 0.5]]])
+    idx = spread_by_arc(P, P, 48)
+    s = _arc_fraction(P)[idx]
+    gaps = np.diff(np.r_[s, s[0] + 1])
+    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+    assert gaps.max() <= 1 / 48 + e.max() / e.sum() + 1e-12
+    assert len(idx) < 48 and {0, len(P) - 1} <= set(idx.tolist())  # the long sides' ends are taken
