@@ -5,9 +5,10 @@ morph then interpolates each diagonal's length like an edge's, so the part it
 spans keeps its width (Figure 11, the snake). Here the diagonals are chosen
 automatically, on a coarse polygon:
 
-1. Candidate endpoints are ``COARSE`` vertices spread evenly over the index
-   range (the correspondence is by arc length, so index i is the same place
-   on both curves).
+1. Candidate endpoints are ``COARSE`` vertices spread evenly along both
+   curves (:func:`spread_by_arc`: index i is the same place on both, and
+   adaptive sampling puts many vertices on curves and few on straight runs,
+   so evenly spread *indices* would leave a straight shaft without any).
 2. A candidate diagonal (i, j) must lie inside *both* polygons: it crosses no
    edge and its midpoint is inside (non-zero winding).
 3. Its *thinness* in a polygon is its length over the shorter of the two
@@ -31,7 +32,8 @@ import numpy as np
 
 from .errors import RegmorphError
 
-__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "candidate_diagonals", "auto_diagonals"]
+__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
+           "auto_diagonals"]
 
 #: Candidate endpoints per polygon (evenly spread vertex indices).
 COARSE = 96
