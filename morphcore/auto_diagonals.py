@@ -35,7 +35,8 @@ from .errors import RegmorphError
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
            "auto_diagonals"]
 
-#: Candidate endpoints per polygon (evenly spread vertex indices).
+#: Candidate endpoints per polygon (spread along the curves: 48 left the spiral of
+#: Simple Icons dreamstime -> marvelapp with 22 crossing frames of 30, 96 with 2).
 COARSE = 96
 #: A diagonal is a candidate when its length is at most this fraction of the
 #: shorter boundary arc it cuts off, in both polygons.
