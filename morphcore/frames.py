@@ -29,7 +29,7 @@ from .closing import ClosedChunk, climb_chunk, interpolated_chunks
 from .errors import InputError
 from .ideal import MorphSetup, expected_turning_numbers
 from .ladder import ECOS
-from .placement import place, rebuild
+from .placement import placed_frames
 from .tolerances import MAX_NEWTON_ITER, STREAM_VALUES
 
 __all__ = ["STREAM_VALUES", "FrameBlock", "solve_frames", "iter_morph", "SOLVERS"]
@@ -113,24 +113,24 @@ def solve_frames(setup: MorphSetup, times, *, solver: str = "newton", warm_start
     chunks = (interpolated_chunks(setup.L0, setup.L1, setup.phi0, setup.phi1, times, warm_start=warm_start,
                                   max_iter=max_iter)
               if solver == "newton" else _ecos_chunks(setup, times))
-    buf = ebuf = None
+    buf = None
     for ch in chunks:
         idx = ch.index
         m = idx.size
         if buf is None:
-            buf, ebuf = np.empty((m, n, 2)), np.empty((m, n, 2))
+            buf = np.empty((m, n, 2))
         fallback += climb_chunk(ch, times[idx])
-        E = ebuf[:m]  # edge vectors L_j (cos phi_j, sin phi_j)
-        np.multiply(ch.lengths, ch.cos, out=E[:, :, 0])
-        np.multiply(ch.lengths, ch.sin, out=E[:, :, 1])
-        F, gap = rebuild(E, out=buf[:m])  # (5.3); unit perimeter: the gap is relative
-        # (5.5) and (5.4): interpolated diameter and centre of mass.
+        # (5.3) rebuilt from the edges L_j (cos phi_j, sin phi_j), then (5.5) and (5.4):
+        # the interpolated diameter and centre of mass.
         t = times[idx]
         diam = (1 - t) * setup.diam0 + t * setup.diam1
         centre = (1 - t)[:, None] * setup.centre0 + t[:, None] * setup.centre1
-        place(F, diam, centre, inplace=True)
+        F, x, y, gap = placed_frames(ch.lengths, ch.lengths * ch.cos, ch.lengths * ch.sin, diam, centre,
+                                     out=buf[:m])
         frames[idx] = F
-        cert = certify(F, expected[idx], closure_ratio=gap)  # unit perimeter: the gap is relative
+        # Certified on the rebuilt vertices (placing only scales and moves them);
+        # unit perimeter: the gap is relative.
+        cert = certify(None, expected[idx], closure_ratio=gap, planes=(x, y))
         closure[idx] = cert.closure
         min_edge[idx] = cert.min_edge
         max_turn[idx] = cert.max_turn

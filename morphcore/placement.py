@@ -41,7 +41,7 @@ import numpy as np
 from .errors import InputError
 from .tolerances import DIAMETER_FILTER_MARGIN
 
-__all__ = ["rebuild", "diameter", "centre_of_mass", "place"]
+__all__ = ["rebuild", "diameter", "centre_of_mass", "place", "placed_frames"]
 
 #: Rounds of the vectorised monotone chain before the frames left go to qhull.
 _MAX_ROUNDS = 400
@@ -461,6 +461,63 @@ def _qhull_diameter(F: np.ndarray) -> float:
         proj = c @ vt[0]
         H = F[[int(np.argmin(proj)), int(np.argmax(proj))]]
     return float(_calipers(H[:, 0].copy(), H[:, 1].copy(), np.zeros(len(H), dtype=np.int64), 1)[0])
+
+
+def placed_frames(lengths: np.ndarray, ex: np.ndarray, ey: np.ndarray, target_diameter: np.ndarray,
+                  target_centre: np.ndarray, out: np.ndarray | None = None):
+    """Rebuild (5.3) and place (5.4), (5.5) closed unit frames, fused.
+
+    ``lengths``, ``ex``, ``ey`` are ``(m, n)``: the closed unit edge lengths
+    L_j and the edge vectors L_j (cos phi_j, sin phi_j) as x and y planes;
+    ``target_diameter`` ``(m,)`` and ``target_centre``
+    ``(m, 2)``. The same frames as :func:`rebuild` then :func:`place` up to
+    rounding, in fewer passes: the vertices are summed in separate x and y
+    planes (contiguous), the diameter is taken on them, and the centre of
+    mass weighs vertex j by the lengths L_{j-1} + L_j of (5.4) themselves.
+
+    Returns ``(frames (m, n, 2), x, y, closure (m,))``: the placed frames (in
+    ``out`` when given), the rebuilt unit frames as x and y planes (placing
+    only scales and moves them, so the certificate can read them:
+    :func:`morphcore.certificate.certify`) and |sum_j E_j|, the gap the edges
+    leave (relative: the perimeter is one).
+    """
+    m, n = lengths.shape
+    x = np.empty((m, n))
+    y = np.empty((m, n))
+    x[:, 0] = 0.0
+    y[:, 0] = 0.0
+    np.cumsum(ex[:, :-1], axis=1, out=x[:, 1:])
+    np.cumsum(ey[:, :-1], axis=1, out=y[:, 1:])
+    gap = np.hypot(x[:, -1] + ex[:, -1], y[:, -1] + ey[:, -1])
+    finite = np.isfinite(gap)  # a non-finite edge leaves a non-finite sum
+    if finite.all():
+        d = _planes_diameters(x, y)
+    else:
+        d = diameter(np.stack([x, y], axis=-1))
+    # (5.4): vertex j weighs (L_{j-1} + L_j) / 2; the common 1/2 cancels.
+    w = np.empty_like(lengths)
+    np.add(lengths[:, 1:], lengths[:, :-1], out=w[:, 1:])
+    np.add(lengths[:, 0], lengths[:, -1], out=w[:, 0])
+    total = w.sum(axis=1)
+    cx = np.einsum("tn,tn->t", w, x) / total
+    cy = np.einsum("tn,tn->t", w, y) / total
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.asarray(target_diameter, dtype=np.float64) / d
+    F = np.empty((m, n, 2)) if out is None else out
+    target_centre = np.asarray(target_centre, dtype=np.float64)
+    for plane, c, k in ((x, cx, 0), (y, cy, 1)):
+        np.multiply(plane, s[:, None], out=F[:, :, k])
+        F[:, :, k] += (target_centre[:, k] - s * c)[:, None]
+    return F, x, y, gap
+
+
+def _planes_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """:func:`diameter` of finite frames given as x and y planes, in blocks of bounded size."""
+    T, n = x.shape
+    if T * n <= _BLOCK_VALUES or T == 1:
+        return _filtered_diameters(x, y)
+    step = max(1, _BLOCK_VALUES // n)
+    return np.concatenate([_filtered_diameters(x[lo:lo + step], y[lo:lo + step]) for lo in range(0, T, step)])
 
 
 def place(

@@ -5,8 +5,9 @@
 - warm starts change the iterations, not the solutions (to 1e-11 relative:
   each frame stops at a KKT residual <= 1e-12, so two starts agree to a few
   times that);
-- the chunked frame pipeline (morphcore.frames) equals closing + rebuild +
-  place + certify on whole arrays, and its streamed blocks equal the one-shot
+- the chunked frame pipeline (morphcore.frames) equals closing + the fused
+  rebuild and placement + certify on whole arrays (and rebuild, place and
+  certify step by step up to rounding), and its streamed blocks equal the one-shot
   morph;
 - the streaming SVG writer writes exactly the bytes animated_svg returns.
 """
@@ -22,7 +23,7 @@ from morphcore.closing import close_interpolated, interpolated_chunks, newton_cl
 from morphcore.frames import STREAM_VALUES, iter_morph, solve_frames
 from morphcore.ideal import prepare
 from morphcore.pipeline import morph
-from morphcore.placement import place
+from morphcore.placement import place, placed_frames
 from morphcore.polygon import edge_lengths
 
 from .common import wound_curve
@@ -103,15 +104,23 @@ def test_chunked_frames_equal_whole_array_pipeline(n, winding, seed):
     gap = unit[:, -1] + E[:, -1]
     diam = (1 - times) * setup.diam0 + times * setup.diam1
     centre = (1 - times)[:, None] * setup.centre0 + times[:, None] * setup.centre1
+    # The chunks equal the fused rebuild + placement on the whole arrays, bit for bit ...
+    fused, x, y, fused_gap = placed_frames(res.lengths, E[:, :, 0], E[:, :, 1], diam, centre)
+    np.testing.assert_array_equal(frames, fused)
+    fused_cert = certify(None, setup.tau, closure_ratio=fused_gap, planes=(x, y))
+    for field in ("closure", "min_edge", "max_turn", "turning_number"):
+        np.testing.assert_array_equal(getattr(cert, field), getattr(fused_cert, field))
+    np.testing.assert_array_equal(iters, res.iterations)
+    # ... and, up to rounding, the definitions step by step: rebuild, place (centre of mass from
+    # the vertices), certify the placed vertices (the fused path sums x and y apart, weighs the
+    # centre by the solved lengths and certifies the rebuilt vertices before placing them).
     ref = place(unit, diam, centre)
     ref_cert = certify(ref, setup.tau, closure=np.hypot(gap[:, 0], gap[:, 1]) * edge_lengths(ref).sum(-1))
-    np.testing.assert_array_equal(frames, ref)
-    np.testing.assert_array_equal(iters, res.iterations)
-    for field in ("min_edge", "max_turn", "turning_number"):
-        np.testing.assert_array_equal(getattr(cert, field), getattr(ref_cert, field))
-    # The pipeline passes the unit frame's gap as the closure ratio (no second pass over the
-    # edges for the perimeter); the reference multiplies by the perimeter and divides again.
-    np.testing.assert_allclose(cert.closure, ref_cert.closure, rtol=1e-13, atol=0)
+    np.testing.assert_allclose(frames, ref, rtol=0, atol=1e-13 * diam.max())
+    np.testing.assert_array_equal(cert.turning_number, ref_cert.turning_number)
+    np.testing.assert_allclose(cert.min_edge, ref_cert.min_edge, rtol=1e-9)
+    np.testing.assert_allclose(cert.max_turn, ref_cert.max_turn, rtol=1e-9)
+    np.testing.assert_allclose(cert.closure, ref_cert.closure, rtol=1e-9, atol=1e-15)
     assert cert.all_regular
 
 

@@ -36,7 +36,7 @@ from morphcore.network import (
     prepare_network,
     rebuild_network,
 )
-from morphcore.placement import place, rebuild
+from morphcore.placement import place, placed_frames, rebuild
 from morphcore.polygon import edge_lengths
 
 from .figures import limacon
@@ -76,13 +76,15 @@ def test_solve_frames_with_flips_certifies_like_morph():
 
 
 def _whole_array_frames(setup, times):
-    """The plain path: close every frame at once, rebuild, place and certify whole arrays."""
+    """The plain path: close every frame at once, rebuild and place (fused) and certify whole arrays."""
     res = close_interpolated(setup.L0, setup.L1, setup.phi0, setup.phi1, times, edges=True)
-    unit, gap = rebuild(res.edges)
     diam = (1 - times) * setup.diam0 + times * setup.diam1
     centre = (1 - times)[:, None] * setup.centre0 + times[:, None] * setup.centre1
-    frames = place(unit, diam, centre)
-    cert = certify(frames, expected_turning_numbers(setup, times), closure=gap * edge_lengths(frames).sum(-1))
+    frames, x, y, gap = placed_frames(res.lengths, res.edges[:, :, 0], res.edges[:, :, 1], diam, centre)
+    # The step-by-step definitions agree up to rounding.
+    unit, unit_gap = rebuild(res.edges)
+    np.testing.assert_allclose(frames, place(unit, diam, centre), rtol=0, atol=1e-13 * diam.max())
+    cert = certify(None, expected_turning_numbers(setup, times), closure_ratio=gap, planes=(x, y))
     return frames, cert, res.iterations
 
 
