@@ -1,13 +1,20 @@
 """Section 7 of ``make bench``: the crossing-free mode's cost per frame next to the plain morph's.
 
-For n = 512 and 2000 samples and T = 60 frames, on a pair whose plain morph
-does not cross itself (star -> pentagon: the mode costs one detection pass)
+For the default (adaptive) sampling and n = 512 and 2000 uniform samples, T =
+60 frames, on a pair whose plain morph does not cross itself (star ->
+pentagon: the mode costs one detection pass and the width of a few frames)
 and on one whose plain morph does (Adwaita undo -> redo: the mode searches
 start shifts and automatic diagonals). Medians of a few runs.
+
+Then the mode's share of typical icon morphs (:func:`icon_share_table`): pairs
+of icons of one family from tests/data/icons, default sampling, T = 60: the
+plain morph of every part of a job next to the mode's work on them.
 """
 
 from __future__ import annotations
 
+import random
+import time
 from pathlib import Path
 
 import numpy as np
@@ -20,26 +27,89 @@ PAIRS = {
     "undo -> redo": (ROOT / "tests/data/icons/adwaita/actions-edit-undo-symbolic.svg",
                      ROOT / "tests/data/icons/adwaita/actions-edit-redo-symbolic.svg"),
 }
+#: Icon pairs per family of tests/data/icons for the share table, drawn with this seed.
+ICON_PAIRS, ICON_SEED = 12, 15
 
 
-def crossings_table(sizes=(512, 2000), T: int = 60, repeats: int = 3) -> Table:
+def crossings_table(sizes=(None, 512, 2000), T: int = 60, repeats: int = 3) -> Table:
     from io_svg.inputs import prepare_inputs
     from morphcore.crossing_free import avoid_crossings
     from morphcore.intersections import self_intersections
     from morphcore.pipeline import morph
 
-    tab = Table(["pair", "n", "T", "plain / frame", "detect / frame", "avoid / frame", "avoid / plain",
+    tab = Table(["pair", "samples", "n", "T", "plain / frame", "detect / frame", "avoid / frame", "avoid / plain",
                  "method", "crossing frames plain -> avoid"])
     times = np.linspace(0.0, 1.0, T)
     for label, (a, b) in PAIRS.items():
-        for n in sizes:
-            pair = prepare_inputs(a, b, samples=n).pairs[0]
+        for samples in sizes:
+            pair = prepare_inputs(a, b, samples=samples).pairs[0]
             P0, P1 = pair.P0, pair.P1
             plain = median_time(lambda: morph(P0, P1, times), repeats)
             m = morph(P0, P1, times)
             detect = median_time(lambda: self_intersections(m.frames), repeats)
             avoid = median_time(lambda: avoid_crossings(P0, P1, times), 1 if label != "star -> pentagon" else repeats)
             _, rep = avoid_crossings(P0, P1, times)
-            tab.row(label, len(P0), T, fmt_time(plain / T), fmt_time(detect / T), fmt_time(avoid / T),
-                    f"{avoid / plain:.2f}x", rep.method, f"{rep.plain_frames} -> {len(rep.frames)}")
+            tab.row(label, "default" if samples is None else samples, len(P0), T, fmt_time(plain / T),
+                    fmt_time(detect / T), fmt_time(avoid / T), f"{avoid / plain:.2f}x", rep.method,
+                    f"{rep.plain_frames} -> {len(rep.frames)}")
+    return tab
+
+
+def _icon_jobs(T):
+    from io_svg.inputs import prepare_inputs
+    from morphcore.errors import RegmorphError
+
+    rng = random.Random(ICON_SEED)
+    jobs = []
+    for family in sorted(p for p in (ROOT / "tests/data/icons").iterdir() if p.is_dir()):
+        files = sorted(family.glob("*.svg"))
+        got = 0
+        for _ in range(20 * ICON_PAIRS):
+            if got == ICON_PAIRS:
+                break
+            a, b = rng.sample(files, 2)
+            try:
+                inputs = prepare_inputs(a, b)
+            except RegmorphError:
+                continue
+            jobs.append([(p.P0, p.P1) for p in inputs.pairs])
+            got += 1
+    return jobs
+
+
+def icon_share_table(T: int = 60, repeats: int = 3) -> Table:
+    """The mode's work on typical icon jobs next to their plain morphs (best of ``repeats``)."""
+    from morphcore.crossing_free import avoid_crossings
+    from morphcore.errors import RegmorphError
+    from morphcore.pipeline import morph
+
+    times = np.linspace(0.0, 1.0, T)
+    jobs, plains = [], []
+    for job in _icon_jobs(T):
+        try:
+            plains.append([morph(P0, P1, times) for P0, P1 in job])
+        except RegmorphError:
+            continue
+        jobs.append(job)
+    parts = [(P0, P1, m) for job, ms in zip(jobs, plains) for (P0, P1), m in zip(job, ms)]
+
+    def best(fn):
+        out = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+        return min(out)
+
+    reps = [avoid_crossings(P0, P1, times, first=m)[1] for P0, P1, m in parts]
+    quiet = [k for k, r in enumerate(reps) if not r.tried]  # nothing crossed or thinned: the check only
+    t_plain = best(lambda: [morph(P0, P1, times) for P0, P1, _ in parts])
+    t_all = best(lambda: [avoid_crossings(P0, P1, times, first=m) for P0, P1, m in parts])
+    t_check = best(lambda: [avoid_crossings(parts[k][0], parts[k][1], times, first=parts[k][2]) for k in quiet])
+    t_plain_quiet = best(lambda: [morph(parts[k][0], parts[k][1], times) for k in quiet])
+    J = len(jobs)
+    tab = Table(["jobs", "parts", "parts searched", "mean n", "plain morph / job", "mode / job",
+                 "mode / plain", "check / plain (parts not searched)"])
+    tab.row(J, len(parts), len(parts) - len(quiet), f"{np.mean([len(p[0]) for p in parts]):.0f}",
+            fmt_time(t_plain / J), fmt_time(t_all / J), f"{t_all / t_plain:.2f}x", f"{t_check / t_plain_quiet:.2f}x")
     return tab

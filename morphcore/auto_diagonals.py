@@ -53,34 +53,32 @@ RELAXED = (1.0, 0.08)
 
 
 def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-    """(k,) bool: segment P_i P_j crosses no edge of P (except at its ends) and
-    its midpoint is inside P."""
+    """(k,) bool: segment P_i P_j meets no edge of P but the four at its ends, and
+    its midpoint is inside P (non-zero winding). Edges a segment may meet come from
+    GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers."""
+    import shapely  # GEOS, as morphcore.intersections uses it
+
     n = len(P)
-    A, B = P, np.roll(P, -1, axis=0)
-    a, b = P[i][:, None, :], P[j][:, None, :]  # (k, 1, 2)
-    c, d = A[None], B[None]  # (1, n, 2)
-
-    def orient(p, q, r):
-        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
-
-    scale = float(np.ptp(P, axis=0).max()) ** 2 * 1e-12
-    o1, o2 = orient(a, b, c), orient(a, b, d)
-    o3, o4 = orient(c, d, a), orient(c, d, b)
-    hit = (o1 * o2 <= scale * scale) & (o3 * o4 <= scale * scale)
-    e = np.arange(n)[None, :]
-    touching = (e == i[:, None]) | (e == (i[:, None] - 1) % n) | (e == j[:, None]) | (e == (j[:, None] - 1) % n)
-    crosses = (hit & ~touching).any(axis=1)
-    mid = 0.5 * (P[i] + P[j])
-    return ~crosses & (np.abs(_winding(P, mid)) > 0)
+    edges = shapely.linestrings(np.stack([P, np.roll(P, -1, axis=0)], axis=1))
+    chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
+    c, e = shapely.STRtree(edges).query(chords, predicate="intersects")
+    ends = (e == i[c]) | (e == (i[c] - 1) % n) | (e == j[c]) | (e == (j[c] - 1) % n)
+    ok = np.ones(len(i), dtype=bool)
+    ok[c[~ends]] = False
+    ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing
+    return ok
 
 
 def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Winding numbers of polygon P around points q (k, 2)."""
-    d = P[None, :, :] - q[:, None, :]
-    ang = np.arctan2(d[..., 1], d[..., 0])
-    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
-    turn = (turn + np.pi) % (2 * np.pi) - np.pi
-    return np.rint(turn.sum(axis=1) / (2 * np.pi)).astype(np.int64)
+    """Winding numbers of polygon P around points q (k, 2): the signed crossings of
+    each point's rightward ray by the edges (upward edges with the point on their
+    left count +1, downward ones with it on their right -1)."""
+    A, B = P[None], np.roll(P, -1, axis=0)[None]
+    qx, qy = q[:, :1], q[:, 1:]
+    side = (B[..., 0] - A[..., 0]) * (qy - A[..., 1]) - (qx - A[..., 0]) * (B[..., 1] - A[..., 1])
+    up = (A[..., 1] <= qy) & (B[..., 1] > qy) & (side > 0)
+    down = (A[..., 1] > qy) & (B[..., 1] <= qy) & (side < 0)
+    return up.sum(axis=1) - down.sum(axis=1)
 
 
 def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
