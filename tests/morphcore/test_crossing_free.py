@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from io_svg.inputs import prepare_inputs
-from morphcore.crossing_free import avoid_crossings, new_crossings
+from morphcore.crossing_free import ACCEPT_WIDTH, avoid_crossings, new_crossings
 from morphcore.intersections import self_intersections
 from morphcore.pipeline import morph
 from morphcore.width import width_ratio
@@ -24,7 +24,8 @@ UNDO_SHAFT_FRACTION = 0.8
 #: and at most this share of the pairs keeps any (the issue's "Done when").
 CORPUS_REDUCTION = 10
 CORPUS_PAIRS_LEFT = 0.02
-#: The Font Awesome arrows' shaft likewise (measured 1.0 with the mode, by a start shift; 0.036 without).
+#: The Font Awesome arrows' shaft likewise at 400 samples (measured 1.0 with the mode, by a start
+#: shift; 0.034 without); with the default sampling the mode's own ACCEPT_WIDTH (measured 0.66).
 ARROW_SHAFT_FRACTION = 0.8
 
 NAMED = {
@@ -60,14 +61,17 @@ def test_named_cases_have_no_crossing_frame(name):
         assert rep.plain_frames == 0
 
 
-def test_arrow_shaft_keeps_its_width():
-    """No crossing, but a waist: the mode searches on the width too."""
-    P0, P1 = _pair(*NAMED["arrows"], samples=400)  # as measured (adaptive: 0.66)
+@pytest.mark.parametrize("samples", [None, 400])
+def test_arrow_shaft_keeps_its_width(samples):
+    """No crossing, but a waist: the mode searches on the width too. At 400 uniform samples
+    a start shift turns the arrow over (1.0); the adaptive polygon's 120 vertices give
+    coarser shifts, the best bends the arrow and keeps 0.66 (docs/crossings.md)."""
+    P0, P1 = _pair(*NAMED["arrows"], samples=samples)
     plain = morph(P0, P1, TIMES)
     assert width_ratio(plain.frames, TIMES).min() < 0.1
     m, rep = avoid_crossings(P0, P1, TIMES, first=plain)
     assert rep.method != "plain" and rep.frames == () and m.certificates.all_regular
-    assert width_ratio(m.frames, TIMES).min() >= ARROW_SHAFT_FRACTION
+    assert width_ratio(m.frames, TIMES).min() >= (ARROW_SHAFT_FRACTION if samples else ACCEPT_WIDTH)
 
 
 @pytest.mark.parametrize("samples", [None, 400])
