@@ -20,7 +20,7 @@ Prints, measured side by side in one run on this machine:
    one regmorph batch -j2, and whether every output is byte-identical;
 11. the limits table (bench/limits.py, issue 17): every command at the
     largest input each limit allows, with its time and peak memory.
-12. tree matching of compound shapes with 1,000 and 3,000 parts (bench/pairing.py).
+12. tree matching of compound shapes with 300 and 1,000 parts (the subpath limit; bench/pairing.py).
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -375,13 +375,15 @@ def main(argv=None):
 
         print("11. Limits: every command at the largest input each limit allows, in a subprocess "
               "(wall time, peak resident set; budget 30 s and 2 GB each)")
-        print(limits_table())
+        tab = limits_table()
+        print(tab)
+        print(tab.note, end="\n\n")
     if want("pairing"):
         from pairing import pairing_table
 
         print("12. Tree matching of compound shapes (io_svg.pairing.match_parts), a path of k small squares "
               "against itself; before the sort-and-sweep, k = 1000 took 66.5 s")
-        print(pairing_table((1000, 3000), repeats=1 if quick else 3))
+        print(pairing_table((300, 1000), repeats=1 if quick else 3))  # 1000: the subpath limit
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 

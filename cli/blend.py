@@ -75,6 +75,10 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
             shapes.append(read_shape(src, select=select, subpath=subpath))
     names = [s.source for s in shapes]
     m = len(shapes)
+    from .common import check_part_limit
+
+    parts = sum(len(s.subpaths) for s in shapes)
+    check_part_limit(parts, names[0], f"blend has {parts} subpaths in its {m} inputs")
     if grid is not None:
         W = grid_weights(*grid)
     elif weights is not None:

@@ -199,6 +199,16 @@ def check_vertex_limit(frames: int, vertices: int, limit: int, source: str, what
         )
 
 
+def check_part_limit(parts: int, source: str, what: str) -> None:
+    """Refuse more than io_svg.outline.MAX_SUBPATHS subpath morphs in one run (LimitError):
+    ``parts`` counts each subpath once per method (compare) or per input (blend)."""
+    from io_svg import outline
+
+    if parts > outline.MAX_SUBPATHS:
+        raise LimitError(f"{what}: {parts} subpath morphs, above the limit of {outline.MAX_SUBPATHS}; "
+                         f"--select a part of the drawing", source=source)
+
+
 def check_certified(certificates, times, source: str) -> None:
     """A regmorph frame that fails its certificate is a bug: say so, naming t (RegmorphError)."""
     import json

@@ -14,7 +14,7 @@ import numpy as np
 
 from morphcore.comparison import COMPARED as METHODS
 
-from .common import LimitedInt, check_vertex_limit, quiet_option, read_input, require_stdout
+from .common import LimitedInt, check_part_limit, check_vertex_limit, quiet_option, read_input, require_stdout
 from .methods import allow_flips_option, input_options
 
 __all__ = ["compare", "format_table"]
@@ -111,9 +111,11 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
     src, tgt = read_input(source), read_input(target)
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
                             select=select, subpath=subpath, unpaired=unpaired)
+    # Every method keeps all its frames: count them all before any is computed.
+    check_part_limit(len(names) * len(inputs.pairs), inputs.source_name,
+                     f"compare runs {len(names)} methods on {len(inputs.pairs)} subpath pairs")
     from morphcore.tolerances import MAX_FRAME_VERTICES
 
-    # Every method keeps all its frames: count them all before any is computed.
     check_vertex_limit(frames * len(names), sum(len(p.P0) for p in inputs.pairs), MAX_FRAME_VERTICES,
                        inputs.source_name, f" ({len(names)} methods x {frames} frames)")
     if not as_json and not quiet:

@@ -236,9 +236,12 @@ def _settled(inputs, results, method):
     return results
 
 
-#: Most frames x vertices of one job, streamed or not: the animation would hold
-#: about 20 bytes per vertex, so this keeps an output near 2 GB at most.
-MAX_JOB_VERTICES = 100_000_000
+#: Most frames x vertices of one job, streamed or not. A streamed job computes
+#: every frame twice (bounds first, then the writing) at about 200 000 frame
+#: vertices a second on the project's shared 2-core machine under load
+#: (bench/limits.py: 10 000 000 took 52 s), so the largest job allowed stays
+#: within 30 s; its animation is about 90 MB.
+MAX_JOB_VERTICES = 5_000_000
 
 
 def check_job_limit(inputs, frames):

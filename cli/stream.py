@@ -1,7 +1,8 @@
 """``regmorph morph`` for big jobs: frames computed and written block by block.
 
 When frames x vertices is above :data:`morphcore.frames.STREAM_VALUES` (about
-4 million vertices, 64 MiB of coordinates) the frames are never all in memory:
+4 million vertices, 64 MiB of coordinates) or the in-memory limit
+(:data:`morphcore.tolerances.MAX_FRAME_VERTICES`) the frames are never all in memory:
 
 1. a first pass morphs every pair in blocks of consecutive frames
    (:func:`morphcore.frames.iter_morph`), keeping only the bounds for the
@@ -36,10 +37,12 @@ __all__ = ["streamable", "stream_morph"]
 def streamable(inputs, anim, *, solver: str, method: str, allow_flips: bool, filmstrip) -> bool:
     """Whether this job is big enough to stream and of a kind the streaming path writes."""
     from morphcore.frames import STREAM_VALUES
+    from morphcore.tolerances import MAX_FRAME_VERTICES
 
+    # Streamed above the block size, and above what may be held in memory.
     total = len(anim.times) * sum(len(p.P0) for p in inputs.pairs)
-    return (total > STREAM_VALUES and solver == "newton" and method == "regmorph" and not allow_flips
-            and not filmstrip and anim.kind in ("svg", "frames") and anim.loop != "pingpong")
+    return (total > min(STREAM_VALUES, MAX_FRAME_VERTICES) and solver == "newton" and method == "regmorph"
+            and not allow_flips and not filmstrip and anim.kind in ("svg", "frames") and anim.loop != "pingpong")
 
 
 def _blocks(setups, times):

@@ -28,7 +28,7 @@ from .pathdata import MAX_SEGMENTS, RawSubpath, parse_path_data
 from .transform import apply_complex
 from .units import NUMBER, length
 
-__all__ = ["CLOSE_TOL", "SNAP_TOL", "SPIKE_TOL", "REVERSAL_TOL", "ZERO_AREA_TOL", "Outline",
+__all__ = ["CLOSE_TOL", "SNAP_TOL", "SPIKE_TOL", "REVERSAL_TOL", "ZERO_AREA_TOL", "MAX_SUBPATHS", "Outline", "subpath_room",
            "raw_subpaths", "outlines", "close", "has_area", "remove_spikes", "find_cusp", "locate", "check_size"]
 
 #: A subpath without Z whose end is this close to its start (relative to its size) is closed.
@@ -43,6 +43,13 @@ SPIKE_TOL = 1e-3
 REVERSAL_TOL = 1e-6
 #: A subpath whose points lie on a line to this relative precision encloses no area.
 ZERO_AREA_TOL = 1e-9
+#: Most subpaths (closed outlines) in what one file gives to morph (after --select).
+#: Every subpath is sampled, paired and morphed on its own, at a few milliseconds of
+#: per-part work each, so this bounds the time of every command (bench/limits.py:
+#: morph and check at the limit, and compare and blend, which count a subpath once
+#: per method or input, cli/common.check_part_limit). Real icons have far fewer
+#: (the largest in /work/icons outside sprite sheets and fonts: under 150).
+MAX_SUBPATHS = 1000
 
 
 @dataclass
@@ -269,16 +276,26 @@ def _extent(segs) -> float:
     return float(np.ptp(pts, axis=0).max()) if len(pts) else 0.0
 
 
-def outlines(item, budget: list[int]) -> list[Outline]:
+def subpath_room() -> list[int]:
+    """A fresh subpath budget for :func:`outlines` (one int, :data:`MAX_SUBPATHS`)."""
+    return [MAX_SUBPATHS]
+
+
+def outlines(item, budget: list[int], room: int | None = None) -> list[Outline]:
     """Every non-empty subpath of a shape element, in document coordinates.
 
     A subpath with Z (or ending where it starts) is closed; one ending a
     rounding-sized gap from its start is snapped shut. Open subpaths stay
-    open (:func:`close` closes them).
+    open (:func:`close` closes them). More than ``room`` subpaths with
+    segments is a LimitError (:data:`MAX_SUBPATHS`), raised before any is built.
     """
+    raws = raw_subpaths(item, budget)
+    if sum(1 for raw in raws if raw.segments) > (MAX_SUBPATHS if room is None else room):
+        raise LimitError(f"the drawing has more than the limit of {MAX_SUBPATHS} subpaths (closed outlines); "
+                         f"--select a part of it or simplify it")
     result = []
     first = 1
-    for k, raw in enumerate(raw_subpaths(item, budget)):
+    for k, raw in enumerate(raws):
         segs, origin = _segments(raw, item.ctm, item.label, first)
         first += len(raw.segments)
         if not segs:

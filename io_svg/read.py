@@ -24,7 +24,7 @@ from morphcore.errors import InputError, RegmorphError
 
 from .drawing import SHAPE_TAGS, SVG_NS, Document, Item, Walk, walk
 from .layers import Layer, layers_of
-from .outline import CLOSE_TOL, SNAP_TOL, Outline, raw_subpaths
+from .outline import CLOSE_TOL, SNAP_TOL, Outline, raw_subpaths, subpath_room
 from .pathdata import MAX_SEGMENTS
 from .selection import parts_of, select_items
 from .transform import apply_complex
@@ -287,13 +287,13 @@ def read_shapes(source, *, name: str | None = None) -> list[Shape]:
     a file holds (and for conformance tests that draw every shape).
     """
     root, name, found = read_document(source, name=name)
-    budget = [MAX_SEGMENTS]
+    budget, room = [MAX_SEGMENTS], subpath_room()
     out = []
     try:
         for it in found.shapes:
             if not it.visible:
                 continue
-            parts, _ = parts_of([it], budget, [])
+            parts, _ = parts_of([it], budget, [], room=room)
             if not parts:
                 continue
             layers = layers_of(parts)

@@ -16,7 +16,7 @@ import numpy as np
 from morphcore.errors import InputError, LimitError
 
 from .drawing import Item, Walk
-from .outline import Outline, check_size, close, has_area, outlines, remove_spikes
+from .outline import Outline, check_size, close, has_area, outlines, remove_spikes, subpath_room
 
 __all__ = ["Part", "select_items", "parts_of"]
 
@@ -77,8 +77,8 @@ def _plural(n: int, word: str) -> str:
     return f"{word}{'s' if n != 1 else ''}"
 
 
-def parts_of(items: list[Item], budget: list[int], notes: list[str], *,
-             lenient: bool = True) -> tuple[list[Part], list[tuple[Item, str]]]:
+def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient: bool = True,
+             room: list[int] | None = None) -> tuple[list[Part], list[tuple[Item, str]]]:
     """Closed outlines of ``items`` and the items left out, with why.
 
     Open subpaths of a filled element are closed as a renderer fills them;
@@ -87,13 +87,16 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *,
     spikes are removed and real cusps refused (:func:`io_svg.outline.remove_spikes`).
     ``notes`` receives one line per repair. With ``lenient=False`` (a
     single element the user picked) an open stroked element is an error.
+    ``room`` (one int, decremented in place, default io_svg.outline.MAX_SUBPATHS) is
+    how many more subpaths the items may have (a LimitError past it).
     """
+    room = subpath_room() if room is None else room
     raw: list[tuple[Item, list[Outline]]] = []
     skipped: list[tuple[Item, str]] = []
     unreadable: list[InputError] = []
     for it in items:
         try:
-            outs = outlines(it, budget)
+            outs = outlines(it, budget, room[0])
         except LimitError:
             raise
         except InputError as exc:
@@ -108,6 +111,7 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *,
         if not outs:
             skipped.append((it, "empty"))
             continue
+        room[0] -= len(outs)
         open_ = [o for o in outs if not o.closed]
         if open_ and (not it.paint.fills or it.tag == "line"):
             if not lenient:

@@ -101,9 +101,12 @@ DIAMETER_FILTER_MARGIN = 1e-9
 
 # -- work sizes --------------------------------------------------------------------
 
-#: Largest frames x vertices of one morph held in memory (about 120 bytes per
-#: vertex and frame at the peak, measured): bounds a morph near 600 MB.
-MAX_FRAME_VERTICES = 5_000_000
+#: Largest frames x vertices of one morph held in memory (compare: of all its
+#: methods). A frame vertex costs about 200 bytes at the peak and, with the
+#: frames' checks, 5-10 us on the project's shared 2-core machine (bench/limits.py:
+#: 5 000 000 took 52 s and 1.1 GB), so this keeps the largest such job within
+#: 30 s and near 600 MB; bigger plain morphs are streamed (cli/stream.py).
+MAX_FRAME_VERTICES = 2_500_000
 #: float64 working values (frames x n) per closing chunk: about 1 MiB per array,
 #: so the solver's working arrays stay in cache.
 CLOSING_CHUNK_VALUES = 1 << 15

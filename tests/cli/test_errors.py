@@ -158,10 +158,10 @@ CASES = [
      lambda tmp: str(tmp / "many-elements.svg"), r"more than the limit of 200000 XML elements"),
     ("limit-frames-times-samples",
      lambda tmp: [str(OK), str(CIRCLE), "--frames", "100000", "--samples", "100000"], lambda tmp: str(OK),
-     r"above the limit of 100000000 for one job; use fewer --frames or --samples"),
+     r"above the limit of 5000000 for one job; use fewer --frames or --samples"),
     ("limit-frames-in-memory",  # ping-pong is not streamed: every frame is held in memory
-     lambda tmp: [str(OK), str(CIRCLE), "--frames", "20000", "--samples", "400", "--loop", "pingpong"],
-     lambda tmp: str(OK), r"above the limit of 5000000; use fewer --frames or --samples"),
+     lambda tmp: [str(OK), str(CIRCLE), "--frames", "8000", "--samples", "400", "--loop", "pingpong"],
+     lambda tmp: str(OK), r"above the limit of 2500000; use fewer --frames or --samples"),
 ]
 if HAS_DIAGONALS:
     CASES.append(

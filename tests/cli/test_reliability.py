@@ -130,7 +130,7 @@ def test_filmstrip_frames_count_against_the_vertex_limit(tmp_path):
                         "--frames", "2", "--filmstrip", tmp_path / "fs.svg", "--filmstrip-frames", "100"])
     assert proc.returncode == 1
     assert error_lines(proc)[-1].startswith(f"Error: {OK}: 100 frames of 200")
-    assert "above the limit of 5000000 for the filmstrip" in error_lines(proc)[-1]
+    assert "above the limit of 2500000 for the filmstrip" in error_lines(proc)[-1]
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
@@ -150,7 +150,7 @@ def test_blend_grid_has_a_limit(tmp_path, grid, code, pattern):
 def test_blend_grid_cells_count_against_the_vertex_limit(tmp_path):
     result = run(["blend", OK, CIRCLE, OK, CIRCLE, "--grid", "50x50", "--samples", "4000",
                   "-o", tmp_path / "g.svg"])
-    one_error(result, 1, r"2500 frames of \d+ vertices is \d+ vertices, above the limit of 5000000 "
+    one_error(result, 1, r"2500 frames of \d+ vertices is \d+ vertices, above the limit of 2500000 "
                          r"\(blends x vertices\)")
 
 
@@ -538,3 +538,101 @@ def test_raster_jobs_have_a_pixel_limit(tmp_path, output, what):
     assert re.search(rf"{what} of 100 frames of 4000 x \d+ pixels is \d+ pixels, above the limit of "
                      r"250000000; use fewer --frames or a smaller --width$", line), line
     assert list(tmp_path.iterdir()) == []
+
+
+# ----------------------------------------------------------------------------- the limits table (bench/limits.py)
+
+
+def _squares(path: Path, count: int, extra: str = "") -> Path:
+    """One path of ``count`` small squares (``count`` subpaths), and ``extra`` elements."""
+    d = "".join(f"M{3 * (i % 40)} {3 * (i // 40)}h2v2h-2z" for i in range(count))
+    path.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path id="many" d="{d}"/>{extra}</svg>')
+    return path
+
+
+def test_more_subpaths_than_the_limit_are_refused_before_any_is_built(tmp_path, monkeypatch):
+    from io_svg import outline
+    from io_svg.outline import MAX_SUBPATHS
+
+    built = []
+    real = outline._segments
+    monkeypatch.setattr(outline, "_segments", lambda *a: built.append(1) or real(*a))
+    many = _squares(tmp_path / "many.svg", MAX_SUBPATHS + 1)
+    for argv in (["turning", many], ["check", many, OK], ["morph", OK, many, "-o", tmp_path / "o.svg"],
+                 ["blend", many, OK, "-o", tmp_path / "b.svg"]):
+        line = one_error(run(argv), 1, "subpaths")
+        assert line == (f"Error: {many}: the drawing has more than the limit of {MAX_SUBPATHS} subpaths "
+                        f"(closed outlines); --select a part of it or simplify it")
+        if argv[0] == "turning":
+            assert built == []  # refused from the parsed path data, before any outline is built
+    assert list(tmp_path.iterdir()) == [many]
+
+
+#: A small subpath limit for the tests below (the real one is tested above).
+SMALL_SUBPATHS = 20
+
+
+def test_the_subpath_limit_counts_what_is_selected(tmp_path, monkeypatch):
+    from io_svg import outline
+
+    monkeypatch.setattr(outline, "MAX_SUBPATHS", SMALL_SUBPATHS)
+    MAX_SUBPATHS = SMALL_SUBPATHS
+    # over the limit together, but --select picks one square
+    both = _squares(tmp_path / "both.svg", MAX_SUBPATHS, '<rect id="one" width="5" height="5" x="200"/>')
+    one_error(run(["turning", both]), 1, f"more than the limit of {MAX_SUBPATHS} subpaths")
+    result = run(["turning", both, "--select", "one"])
+    assert result.exit_code == 0 and result.stdout == f"{both}: turning number 1, clockwise, regular\n"
+    result = run(["turning", both, "--select", "many", "--json"])
+    assert result.exit_code == 0
+    import json
+
+    data = json.loads(result.stdout)
+    assert len((data[0] if isinstance(data, list) else data)["subpaths"]) == MAX_SUBPATHS
+
+
+def test_compare_and_blend_count_each_subpath_per_method_and_input(tmp_path, monkeypatch):
+    from io_svg import outline
+
+    monkeypatch.setattr(outline, "MAX_SUBPATHS", SMALL_SUBPATHS)
+    MAX_SUBPATHS = SMALL_SUBPATHS
+    k = MAX_SUBPATHS // 5 + 1  # five methods
+    sq = _squares(tmp_path / "sq.svg", k)
+    one_error(run(["compare", sq, sq, "--frames", "3"]), 1,
+              rf"^Error: {re.escape(str(sq))}: compare runs 5 methods on {k} subpath pairs: {5 * k} subpath "
+              rf"morphs, above the limit of {MAX_SUBPATHS}; --select a part of the drawing$")
+    # two methods of the same pairs are within it
+    result = run(["compare", sq, sq, "--frames", "3", "--methods", "linear,regmorph", "--json"])
+    assert result.exit_code == 0, result.output
+    k = MAX_SUBPATHS // 4 + 1
+    sq = _squares(tmp_path / "sq4.svg", k)
+    one_error(run(["blend", sq, sq, sq, sq, "-o", tmp_path / "b.svg"]), 1,
+              rf"blend has {4 * k} subpaths in its 4 inputs: {4 * k} subpath morphs, above the limit of "
+              rf"{MAX_SUBPATHS}")
+    assert not (tmp_path / "b.svg").exists()
+
+
+def test_compare_counts_the_frames_of_every_method_against_the_memory_limit():
+    from morphcore.tolerances import MAX_FRAME_VERTICES
+
+    one_error(run(["compare", STAR, PENTAGON, "--frames", "2000", "--samples", "300"]), 1,
+              rf"10000 frames of \d+ vertices is \d+ vertices, above the limit of {MAX_FRAME_VERTICES} "
+              r"\(5 methods x 2000 frames\); use fewer --frames or --samples$")
+
+
+def test_a_plain_job_above_the_memory_limit_is_streamed_not_refused(tmp_path, monkeypatch):
+    """Between the in-memory limit and the block size a plain morph streams (the job limit still holds)."""
+    import morphcore.tolerances as tolerances
+    import morphcore.frames as frames_module
+
+    from regmorph_cli import morph as morph_module
+
+    monkeypatch.setattr(tolerances, "MAX_FRAME_VERTICES", 2000)
+    calls = []
+    real = frames_module.iter_morph
+    monkeypatch.setattr(frames_module, "iter_morph", lambda *a, **k: calls.append(1) or real(*a, **k))
+    out = tmp_path / "o.svg"
+    result = run(["morph", STAR, PENTAGON, "--frames", "60", "-o", out, "-q"])  # 60 x 93 > 2000
+    assert result.exit_code == 0 and calls and out.exists()
+    monkeypatch.setattr(morph_module, "MAX_JOB_VERTICES", 2000)
+    one_error(run(["morph", STAR, PENTAGON, "--frames", "60", "-o", out, "-q"]), 1,
+              r"above the limit of 2000 for one job; use fewer --frames or --samples$")
