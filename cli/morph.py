@@ -305,25 +305,20 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
 
 def crossing_reasons(inputs, results) -> list[str]:
     """Why frames still cross themselves, per pair the crossing-free mode could not fix."""
-    out = []
-    for pair, m in zip(inputs.pairs, results):
-        rep = m.crossings
-        if rep is None or not rep.frames:
-            continue
-        where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
-        out.append(f"{where}{rep.reason}")
-    return out
+    return _crossing_lines(inputs, results, lambda rep: bool(rep.frames))
 
 
 def thin_warnings(inputs, results) -> list[str]:
     """Pairs that do not cross but whose thin part still closes up (crossing-free mode)."""
     from morphcore.crossing_free import WAIST_RATIO
 
-    out = []
-    for pair, m in zip(inputs.pairs, results):
-        rep = m.crossings
-        if rep is not None and not rep.frames and rep.width < WAIST_RATIO:
-            where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
-            out.append(f"{where}{rep.reason}")
-    return out
+    return _crossing_lines(inputs, results, lambda rep: not rep.frames and rep.width < WAIST_RATIO)
+
+
+def _crossing_lines(inputs, results, keep) -> list[str]:
+    """The crossing-free mode's ``reason`` for every pair whose report ``keep`` selects,
+    named by the pair's label when there are several."""
+    where = len(inputs.pairs) > 1
+    return [f"{pair.label}: {m.crossings.reason}" if where else m.crossings.reason
+            for pair, m in zip(inputs.pairs, results) if m.crossings is not None and keep(m.crossings)]
 

@@ -31,12 +31,6 @@ DIAGONAL_COLOUR = "#d62728"
 STRIP_POINTS_PER_PIECE = 8
 
 
-def _read(src, select, subpath):
-    from io_svg.inputs import read_input_shape
-
-    return read_input_shape(src, select=select, subpath=subpath)
-
-
 def _diagonal_names(options: tuple, shape0, shape1) -> tuple[list[tuple[str, str]], str | None]:
     """Diagonals from --diagonal and both files' data-diagonals, each once, in order.
 
@@ -83,7 +77,9 @@ def extended_morph(src, tgt, times, *, output, samples=None, solver="newton", co
             raise click.UsageError("--bspline cannot be combined with --diagonal or --show-diagonals")
         _refuse_options("--bspline", method, allow_flips)
         return run_bspline(src, tgt, times, degree=bspline, **opts)
-    shape0 = _read(src, select, subpath)
+    from io_svg.inputs import read_input_shape
+
+    shape0 = read_input_shape(src, select=select, subpath=subpath)
     from_file = bool(shape0.diagonals) and correspondence == "anchors"
     if not (diagonals or show_diagonals or from_file):
         if shape0.diagonals and not quiet:
@@ -91,7 +87,7 @@ def extended_morph(src, tgt, times, *, output, samples=None, solver="newton", co
                        f"--correspondence anchors", err=True)
         return None
     _refuse_options("--diagonal" if diagonals else "data-diagonals", method, allow_flips)
-    shape1 = _read(tgt, select, subpath)
+    shape1 = read_input_shape(tgt, select=select, subpath=subpath)
     names, origin = _diagonal_names(diagonals, shape0, shape1)
     if not names:
         raise InputError("--show-diagonals needs diagonals: add --diagonal NAME:NAME or a data-diagonals "
@@ -199,14 +195,14 @@ def _control_pair(path0, path1, align, label):
     """Control polygons (nodes) of two paths, orientation matched and start aligned."""
     from io_svg.nodes import path_nodes
     from morphcore.align import start_shift
-    from morphcore.polygon import external_angles
+    from morphcore.polygon import turning_numbers
 
     C0, C1 = path_nodes(path0), path_nodes(path1)
     notes = []
     if len(C0) != len(C1):
         raise InputError(f"--bspline morphs control polygons point by point, so both need the same number of "
                          f"nodes; the source {label} has {len(C0)} and the target {label} has {len(C1)}")
-    if external_angles(C0).sum() * external_angles(C1).sum() < 0:
+    if turning_numbers(C0) * turning_numbers(C1) < 0:
         C1 = C1[::-1].copy()
         notes.append(f"the target {label} is drawn in the opposite direction; reversed its control polygon")
     return C0, np.roll(C1, -start_shift(C0, C1, align), axis=0), notes
@@ -214,6 +210,7 @@ def _control_pair(path0, path1, align, label):
 
 def run_bspline(src, tgt, times, *, degree, output, samples, solver, correspondence, align, select, subpath):
     """Morph closed uniform B-splines through their control polygons (Lemma 8.1): ``(Rendering, notes)``."""
+    from io_svg.inputs import read_input_shape
     from io_svg.pairing import pair_subpaths
     from io_svg.write import ShapeFrames
     from io_svg.write_ext import spline_d
@@ -222,8 +219,8 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
 
     from .report import timings
 
-    shape0 = _read(src, select, subpath)
-    shape1 = _read(tgt, select, subpath)
+    shape0 = read_input_shape(src, select=select, subpath=subpath)
+    shape1 = read_input_shape(tgt, select=select, subpath=subpath)
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     if samples is not None or correspondence != "arclength":

@@ -50,14 +50,10 @@ def describe_subpath(path, samples: int | None = None) -> dict:
 
 
 def _describe_file(f: str, select, samples) -> dict:
-    from io_svg.read import read_shape
+    from io_svg.inputs import read_input_shape
     from morphcore.errors import RegmorphError
 
-    src = read_input(f)
-    if isinstance(src, tuple):
-        shape = read_shape(src[1], select=select, name=src[0])
-    else:
-        shape = read_shape(src, select=select)
+    shape = read_input_shape(read_input(f), select=select)
     subs = []
     for k, path in enumerate(shape.subpaths):
         try:

@@ -41,6 +41,7 @@ import numpy as np
 from svgpathtools import Arc, CubicBezier, Line, QuadraticBezier
 
 from morphcore.errors import InputError, NotRegularError
+from morphcore.polygon import turns_to_turning_number
 
 __all__ = [
     "CUSP_MARGIN",
@@ -319,6 +320,5 @@ def curve_turning(path) -> CurveTurning:
             f"there in the opposite direction (turn within {CUSP_MARGIN:g} rad of pi); remove the spike"
         )
     sweeps = segment_sweeps(S)
-    total = sweeps.sum() + turns.sum()
-    tau = int(np.rint(total / (2 * np.pi)))
+    tau = int(turns_to_turning_number(np.concatenate([sweeps, turns])))
     return CurveTurning(tau, sweeps, turns)

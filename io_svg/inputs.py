@@ -130,10 +130,6 @@ class MorphInputs:
 
 def read_input_shape(src, *, select=None, subpath=None, name: str | None = None) -> Shape:
     """The shape of one input: a path, bytes, ``(name, bytes)``, or a Shape already read."""
-    return _read(src, name, select, subpath)
-
-
-def _read(src, name: str | None, select, subpath) -> Shape:
     if isinstance(src, Shape):  # read once by the caller (e.g. to look for data-diagonals)
         return src
     if isinstance(src, tuple):  # (display name, bytes)
@@ -219,8 +215,10 @@ def prepare_inputs(
         raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
-    shape0 = _read(source, source_name, source_select if source_select is not None else select, subpath)
-    shape1 = _read(target, target_name, target_select if target_select is not None else select, subpath)
+    shape0 = read_input_shape(source, name=source_name, subpath=subpath,
+                              select=source_select if source_select is not None else select)
+    shape1 = read_input_shape(target, name=target_name, subpath=subpath,
+                              select=target_select if target_select is not None else select)
     if correspondence == "anchors":
         for shape in (shape0, shape1):  # name the file that repeats an anchor
             names = [a.name for a in shape.anchors]

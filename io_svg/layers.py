@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from morphcore.polygon import winding_numbers
+
 from .outline import Outline
 from .styles import Paint
 
@@ -61,15 +63,6 @@ def _area(P: np.ndarray) -> float:
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
-def _windings(Q: np.ndarray, P: np.ndarray) -> np.ndarray:
-    """Winding numbers of polygon ``P`` around each point of ``Q`` (m, 2)."""
-    d = P[None, :, :] - Q[:, None, :]
-    a = np.arctan2(d[..., 1], d[..., 0])
-    da = np.diff(np.concatenate([a, a[:, :1]], axis=1), axis=1)
-    da = (da + np.pi) % (2 * np.pi) - np.pi  # each step's turn in [-pi, pi)
-    return np.rint(da.sum(axis=1) / (2 * np.pi)).astype(int)
-
-
 def _total_windings(pts: np.ndarray, polys: list[np.ndarray]) -> np.ndarray:
     """Winding numbers of all ``polys`` together around each point: only the
     polygons whose box holds a point are asked (a sort-and-sweep over boxes),
@@ -90,7 +83,7 @@ def _total_windings(pts: np.ndarray, polys: list[np.ndarray]) -> np.ndarray:
     for grp in np.split(np.arange(len(poly_of)), cuts):
         if len(grp):
             q = point_of[grp]
-            np.add.at(w, q, _windings(pts[q], polys[poly_of[grp[0]]]))
+            np.add.at(w, q, winding_numbers(polys[poly_of[grp[0]]], pts[q]))
     return w
 
 

@@ -32,7 +32,9 @@ from svgpathtools import Path
 
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
 from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphError
-from morphcore.polygon import edge_angles, external_angles
+from morphcore.polygon import edge_angles, turning_numbers
+from morphcore.tolerances import (ARC_TABLE_POINTS, CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE,
+                                  MAX_SAMPLED_VERTICES, MAX_SAMPLES, MERGE_TOL, MIN_PIECE, REFINE_ROUNDS)
 
 from .chord_bounds import chord_deviation, hausdorff_bound
 from .curve_turning import CurveTurning, curve_turning, direction_hodograph, end_directions, segment_arrays
@@ -61,27 +63,6 @@ DEFAULT_TOLERANCE = 1 / (4 * 400)
 #: Uniform values of u the adaptive sampling starts from besides the knots and corners
 #: (none: refinement adds what the curves need, and nothing on straight runs).
 BASE_SAMPLES = 0
-#: Largest angle between an edge and the tangents it replaces: polygon turns away from
-#: corners stay below pi/4, far from wrapping.
-MAX_CHORD_ANGLE = math.pi / 8
-#: The polygon's turn at a corner theta keeps at least this share of |theta| (same sign)
-#: and of pi - |theta| (no cusp): its edges are refined until it does.
-CORNER_SHARE = 0.5
-#: Refinement rounds (each halves the failing edges) and vertices per polygon at most.
-MAX_ROUNDS = 80
-#: Pieces shorter than this (in the common parameter) are not split further.
-MIN_PIECE = 1e-9
-MAX_VERTICES = 1_000_000
-#: Most uniform samples accepted (memory stays small, morphs stay fast).
-MAX_SAMPLES = 200_000
-#: A joint is a corner when the tangent direction jumps by more than this (radians).
-CORNER_TOL = 1e-3
-#: Sample parameters closer than this (fraction of the perimeter) are merged.
-MERGE_TOL = 1e-6
-#: Fine-table resolution: points per segment for the arc-length table.
-TABLE_POINTS = 64
-#: A global parameter this close to a joint is the joint (rounding in the arc-length table).
-SNAP_TOL = 1e-11
 ALIGN_MODES = ("angle", "position", "none")
 _KIND_CUBIC = 0
 
@@ -103,7 +84,7 @@ class Curve:
         self.kind, self.ctrl, self.arc, self.arc_delta = S.kind, S.ctrl, S.arc, S.arc_delta
         self._turning: CurveTurning | None = None
         self._G: np.ndarray | None = None
-        K = int(max(8, min(TABLE_POINTS, 2_000_000 // m)))
+        K = int(max(8, min(ARC_TABLE_POINTS, 2_000_000 // m)))
         t = np.linspace(0.0, 1.0, K + 1)
         seg = np.repeat(np.arange(m), K)
         tt = np.tile(t[:-1], m)
@@ -168,13 +149,13 @@ class Curve:
 
     def global_params(self, s: np.ndarray) -> np.ndarray:
         """Global parameters g = segment + t of normalised arc lengths ``s``, unwrapped:
-        s in [k, k + 1) gives g in [k m, (k + 1) m). Within :data:`SNAP_TOL` of a joint, g
+        s in [k, k + 1) gives g in [k m, (k + 1) m). Within :data:`JOINT_SNAP_TOL` of a joint, g
         is the joint exactly (corners are hit despite rounding)."""
         s = np.asarray(s, dtype=np.float64)
         laps = np.floor(s)
         g = np.interp((s - laps) * self.length, self.F, self.G)
         gr = np.rint(g)
-        g = np.where(np.abs(g - gr) < SNAP_TOL, gr, g)
+        g = np.where(np.abs(g - gr) < JOINT_SNAP_TOL, gr, g)
         return g + laps * self.m
 
     def at(self, g: np.ndarray) -> np.ndarray:
@@ -218,10 +199,6 @@ class Curve:
 def uniform_polygon(curve: Curve, n: int, offset: float = 0.0) -> np.ndarray:
     """``n`` points at uniform arc length starting at normalised arc length ``offset``."""
     return curve.points(offset + np.arange(n) / n)
-
-
-def _turning(P: np.ndarray) -> int:
-    return int(np.rint(external_angles(P).sum() / (2 * np.pi)))
 
 
 @dataclass
@@ -333,10 +310,10 @@ def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
     polygon keeps its turning number and corner signs and stays within its tolerance.
 
     Each edge's bound shrinks when it is split (io_svg.chord_bounds), so the loop ends;
-    it is bounded by :data:`MAX_ROUNDS` rounds and :data:`MAX_VERTICES` vertices.
+    it is bounded by :data:`REFINE_ROUNDS` rounds and :data:`MAX_SAMPLED_VERTICES` vertices.
     """
     u = np.asarray(u, dtype=np.float64)
-    for _ in range(MAX_ROUNDS):
+    for _ in range(REFINE_ROUNDS):
         bad = np.zeros(len(u), dtype=bool)
         for tr in tracks:
             bad |= _bad_pieces(tr, u)
@@ -345,12 +322,12 @@ def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
         bad &= np.diff(np.append(u, 1.0)) > MIN_PIECE
         if not bad.any():
             return u
-        if len(u) + int(bad.sum()) > MAX_VERTICES:
-            raise LimitError(f"sampling within the tolerance needs more than {MAX_VERTICES} vertices; "
+        if len(u) + int(bad.sum()) > MAX_SAMPLED_VERTICES:
+            raise LimitError(f"sampling within the tolerance needs more than {MAX_SAMPLED_VERTICES} vertices; "
                              f"give a coarser tolerance or --samples")
         nxt = np.append(u[1:], 1.0)
         u = np.sort(np.concatenate([u, (u[bad] + nxt[bad]) / 2]))
-    raise InputError(f"the curve could not be sampled in {MAX_ROUNDS} rounds of refinement "
+    raise InputError(f"the curve could not be sampled in {REFINE_ROUNDS} rounds of refinement "
                      f"(a corner or a bend too sharp to resolve); smooth it")
 
 
@@ -380,7 +357,7 @@ def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
 def _check_kept(tracks: list[Track], polygons) -> None:
     """The polygons' turning numbers are the curves' (refine guarantees it; this says so)."""
     for tr, P in zip(tracks, polygons):
-        tau = _turning(P)
+        tau = int(turning_numbers(P))
         if tau != tr.curve.turning.turning_number:  # pragma: no cover - a bug, never bad input
             raise RegmorphError(f"sampling changed a turning number from {tr.curve.turning.turning_number} "
                                 f"to {tau}; please report this with the file")
@@ -422,13 +399,13 @@ def sample_pair(
     path1: Path,
     *,
     samples: int | None = None,
+    tolerance: float | None = None,
+    sizes: tuple[float, float] | None = None,
     correspondence: str = "arclength",
     align: str = "angle",
     anchors0: list | None = None,
     anchors1: list | None = None,
     label: str = "target",
-    tolerance: float | None = None,
-    sizes: tuple[float, float] | None = None,
 ) -> Sampled:
     """Corresponding polygons for a source and a target closed path.
 

@@ -207,8 +207,8 @@ def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: Bl
     setup : BlendSetup, optional
         From :func:`prepare_blend`, to reuse across calls.
     max_iter : int
-        Newton iterations before a blend climbs to the next rung of the
-        fallback ladder (:mod:`morphcore.ladder`).
+        Newton iterations a blend gets before Newton on the dual, then ECOS,
+        close it instead (:mod:`morphcore.ladder`; ``rungs`` says which did).
 
     Returns
     -------

@@ -21,6 +21,7 @@ __all__ = [
     "turning_number",
     "turning_numbers",
     "turns_to_turning_number",
+    "winding_numbers",
     "check_regular",
     "edge_angles",
     "remove_common_duplicates",
@@ -111,6 +112,22 @@ def turning_numbers(P: np.ndarray) -> np.ndarray:
 def turns_to_turning_number(theta: np.ndarray) -> np.ndarray:
     """sum_j theta_j / 2 pi, rounded, over the last axis of external angles ``theta``."""
     return np.rint(theta.sum(axis=-1) / (2 * np.pi)).astype(np.int64)
+
+
+def winding_numbers(P: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Winding numbers of polygon ``P`` (n, 2) around each point of ``q`` (k, 2).
+
+    The turning-number formula applied to the turns of the direction from
+    each point to the polygon's vertices, each turn taken in [-pi, pi).
+
+    >>> sq = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+    >>> winding_numbers(sq, np.array([[1, 1], [3, 1]], float)).tolist()
+    [1, 0]
+    """
+    d = P[None, :, :] - q[:, None, :]
+    ang = np.arctan2(d[..., 1], d[..., 0])
+    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
+    return turns_to_turning_number((turn + np.pi) % (2 * np.pi) - np.pi)
 
 
 def check_regular(P: np.ndarray, name: str = "polygon") -> None:

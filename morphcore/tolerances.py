@@ -1,4 +1,4 @@
-"""Every threshold of morphcore, once, with the reason for its value.
+"""Every threshold of morphcore and of io_svg's sampling, once, with the reason for its value.
 
 The README's "Thresholds" list is checked against this table by
 ``tests/morphcore/test_tolerances.py``. Lengths are relative (to a perimeter
@@ -7,6 +7,8 @@ units. Work sizes (chunk and block sizes) are counted in float64 values.
 """
 
 from __future__ import annotations
+
+import math
 
 __all__ = [
     "MIN_EDGE_RATIO",
@@ -27,6 +29,16 @@ __all__ = [
     "L_TOL_RATIO",
     "L_TOL_FLOOR",
     "DIAMETER_FILTER_MARGIN",
+    "CORNER_TOL",
+    "MAX_CHORD_ANGLE",
+    "CORNER_SHARE",
+    "MERGE_TOL",
+    "JOINT_SNAP_TOL",
+    "MIN_PIECE",
+    "ARC_TABLE_POINTS",
+    "REFINE_ROUNDS",
+    "MAX_SAMPLED_VERTICES",
+    "MAX_SAMPLES",
     "MAX_FRAME_VERTICES",
     "CLOSING_CHUNK_VALUES",
     "NETWORK_CHUNK_VALUES",
@@ -98,6 +110,32 @@ L_TOL_FLOOR = 1e-12
 #: The diameter's radial filter keeps vertices within this fraction of the
 #: lower bound of the diameter: rounding never drops an end of the diameter.
 DIAMETER_FILTER_MARGIN = 1e-9
+
+# -- sampling curves into polygons (io_svg.sample) ---------------------------------
+
+#: A joint is a corner when the tangent direction jumps by more than this (radians).
+CORNER_TOL = 1e-3
+#: Largest angle between an edge and the tangents it replaces: polygon turns away from
+#: corners stay below pi/4, far from wrapping.
+MAX_CHORD_ANGLE = math.pi / 8
+#: The polygon's turn at a corner theta keeps at least this share of |theta| (same sign)
+#: and of pi - |theta| (no cusp): its edges are refined until it does.
+CORNER_SHARE = 0.5
+#: Sample parameters closer than this (fraction of the perimeter) are merged.
+MERGE_TOL = 1e-6
+#: A global parameter this close to a joint is the joint (rounding in the arc-length table).
+JOINT_SNAP_TOL = 1e-11
+#: Pieces shorter than this (in the common parameter) are not split further.
+MIN_PIECE = 1e-9
+#: Fine-table resolution: points per segment for the arc-length table.
+ARC_TABLE_POINTS = 64
+#: Refinement rounds at most (each halves the failing edges): far more than any
+#: tolerance down to float64 rounding needs.
+REFINE_ROUNDS = 80
+#: Vertices one sampled polygon may reach (memory and morph time stay bounded).
+MAX_SAMPLED_VERTICES = 1_000_000
+#: Most uniform samples accepted (``--samples``; memory stays small, morphs stay fast).
+MAX_SAMPLES = 200_000
 
 # -- work sizes --------------------------------------------------------------------
 
