@@ -75,6 +75,10 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
             shapes.append(read_shape(src, select=select, subpath=subpath))
     names = [s.source for s in shapes]
     m = len(shapes)
+    from .common import check_part_limit
+
+    parts = sum(len(s.subpaths) for s in shapes)
+    check_part_limit(parts, names[0], f"blend has {parts} subpaths in its {m} inputs")
     if grid is not None:
         W = grid_weights(*grid)
     elif weights is not None:
@@ -107,6 +111,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
                                 f"({json.dumps(b.certificates.frame(bad))}); this is a bug, please report it",
                                 source=label)
         results.append(b)
+        notes += [f"{label}: {note}" for note in b.notes]  # blends the fallback ladder closed with ECOS
     st = shapes[0].style
     style = {"fill": st.fill, "fill-rule": st.fill_rule}
     if st.stroke and st.stroke != "none":

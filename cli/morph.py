@@ -154,6 +154,11 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     if len(inputs.layers) <= 1 and streamable(inputs, anim, solver=solver, method=method, allow_flips=allow_flips,
                   filmstrip=animation["filmstrip"]):
         # A big job: frames computed and written block by block (cli/stream.py).
+        if crossings == "avoid" and not quiet:
+            click.echo(f"Note: a streamed job ({frames} frames of {sum(len(p.P0) for p in inputs.pairs)} "
+                       f"vertices, written block by block) is not searched or checked for self-crossings: "
+                       f"its frames are never all in memory (fewer --frames or --samples keep them)", err=True)
+
         stream_morph(inputs, anim, output, shapes_for=lambda rs: build_shapes(inputs, rs, times),
                      clock=clock, report=report, progress=bar,
                      report_args=dict(solver=solver, options=anim.as_report(), sources=(src, tgt),
@@ -235,9 +240,12 @@ def _settled(inputs, results, method):
     return results
 
 
-#: Most frames x vertices of one job, streamed or not: the animation would hold
-#: about 20 bytes per vertex, so this keeps an output near 2 GB at most.
-MAX_JOB_VERTICES = 100_000_000
+#: Most frames x vertices of one job, streamed or not. A streamed job computes
+#: every frame twice (bounds first, then the writing) at about 200 000 frame
+#: vertices a second on the project's shared 2-core machine under load
+#: (bench/limits.py: 10 000 000 took 52 s), so the largest job allowed stays
+#: within 30 s; its animation is about 90 MB.
+MAX_JOB_VERTICES = 5_000_000
 
 
 def check_job_limit(inputs, frames):
@@ -264,7 +272,7 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
     With a ``regmorph_cli.progress.Progress`` the work is split into chunks (the same
     split with or without a visible bar) and the bar advances per chunk.
     ``crossings="avoid"`` runs the crossing-free mode on each pair
-    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph without flips);
+    (:func:`morphcore.crossing_free.avoid_crossings`; regmorph only, not a baseline);
     ``plans``, earlier results of this run, makes every pair the homotopy
     chosen then, evaluated at ``times`` (a filmstrip).
     """
@@ -281,7 +289,7 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
         if plan is not None and (plan.shift or plan.diagonals):
             from morphcore.crossing_free import morph_as_planned
 
-            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver))
+            results.append(morph_as_planned(pair.P0, pair.P1, times, plan, solver=solver, allow_flips=allow_flips))
             continue
         try:
             m = run_chunked(lambda ts, P0=pair.P0, P1=pair.P1: morph_with(
@@ -291,38 +299,38 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
             raise exc.with_source(f"{name} ({pair.label})" if len(inputs.pairs) > 1 else name)
         if method == "regmorph":  # baselines may fail: they show it
             check_certified(m.certificates, times, name)
-        if crossings == "avoid" and method == "regmorph" and not m.setup.flips:
+        if crossings == "avoid" and method == "regmorph":
             from morphcore.crossing_free import avoid_crossings
 
             try:
-                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver)
+                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver, allow_flips=allow_flips)
             except RegmorphError as exc:
                 raise exc.with_source(name)
+        elif crossings == "avoid":  # a baseline: its frames are what it is compared by
+            from morphcore.crossing_free import not_searched
+
+            m = not_searched(m, f"--method {method} is a baseline: the crossing-free mode (--crossings avoid) "
+                                f"searches regmorph's own morph only")
         results.append(m)
     return results
 
 
 def crossing_reasons(inputs, results) -> list[str]:
     """Why frames still cross themselves, per pair the crossing-free mode could not fix."""
-    out = []
-    for pair, m in zip(inputs.pairs, results):
-        rep = m.crossings
-        if rep is None or not rep.frames:
-            continue
-        where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
-        out.append(f"{where}{rep.reason}")
-    return out
+    return _crossing_lines(inputs, results, lambda rep: bool(rep.frames))
 
 
 def thin_warnings(inputs, results) -> list[str]:
     """Pairs that do not cross but whose thin part still closes up (crossing-free mode)."""
     from morphcore.crossing_free import WAIST_RATIO
 
-    out = []
-    for pair, m in zip(inputs.pairs, results):
-        rep = m.crossings
-        if rep is not None and not rep.frames and rep.width < WAIST_RATIO:
-            where = f"{pair.label}: " if len(inputs.pairs) > 1 else ""
-            out.append(f"{where}{rep.reason}")
-    return out
+    return _crossing_lines(inputs, results, lambda rep: not rep.frames and rep.width < WAIST_RATIO)
+
+
+def _crossing_lines(inputs, results, keep) -> list[str]:
+    """The crossing-free mode's ``reason`` for every pair whose report ``keep`` selects,
+    named by the pair's label when there are several."""
+    where = len(inputs.pairs) > 1
+    return [f"{pair.label}: {m.crossings.reason}" if where else m.crossings.reason
+            for pair, m in zip(inputs.pairs, results) if m.crossings is not None and keep(m.crossings)]
 

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import svgwrite
+from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 __all__ = [
     "DEFAULT_PRECISION",
@@ -295,9 +296,10 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
     hi = -lo
     for shape in shapes:
         for F in shape.subpaths:
-            F = np.asarray(F).reshape(-1, 2)
-            lo = np.minimum(lo, F.min(axis=0))
-            hi = np.maximum(hi, F.max(axis=0))
+            F = np.asarray(F)
+            x, y = F[..., 0], F[..., 1]  # planes apart: a reduction over an axis of two is slow
+            lo = np.minimum(lo, [x.min(), y.min()])
+            hi = np.maximum(hi, [x.max(), y.max()])
     size = hi - lo
     pad = margin * max(size.max(), 1e-12)
     width = max(float(size[0] + 2 * pad), 1e-12)
@@ -354,7 +356,7 @@ def _drawing(box, decimals):
     if hasattr(box, "preserve_aspect_ratio"):  # the source's frame (io_svg.fit.OutputBox), as written
         g = "{:.10g}".format
         extra = {"preserveAspectRatio": box.preserve_aspect_ratio} if box.preserve_aspect_ratio else {}
-        dwg = svgwrite.Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
+        dwg = Drawing(size=None, viewBox=f"{g(x)} {g(y)} {g(w)} {g(h)}", profile="full", debug=False,
                                **extra)
         if box.width is not None:
             dwg["width"] = box.width
@@ -363,26 +365,11 @@ def _drawing(box, decimals):
         return dwg
     f = f"{{:.{decimals}f}}".format
     k = DISPLAY_SIZE / max(w, h)
-    dwg = svgwrite.Drawing(
+    dwg = Drawing(
         size=(f"{w * k:.0f}", f"{h * k:.0f}"), viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}",
         profile="full", debug=False,
     )
     return dwg
-
-
-#: What svgwrite writes that these documents do not use (no links, no events, no defs).
-_UNUSED = (' baseProfile="full"', ' xmlns:ev="http://www.w3.org/2001/xml-events"',
-           ' xmlns:xlink="http://www.w3.org/1999/xlink"', '<defs />')
-
-
-def _document(dwg) -> str:
-    """The drawing's text without what it does not use, and a final newline."""
-    text = dwg.tostring()
-    head = text.index(">") + len("<defs />") + 1  # the root's start tag and svgwrite's empty defs
-    top = text[:head]
-    for unused in _UNUSED:
-        top = top.replace(unused, "")
-    return top + text[head:] + "\n"
 
 
 def _times_list(times: np.ndarray) -> str:
@@ -417,12 +404,13 @@ def animated_svg(
     # Linear animation with evenly spaced values: SMIL spaces them so without keyTimes.
     timing = {} if not key_splines and key_times == _times_list(np.linspace(0.0, 1.0, len(times))) \
         else {"keyTimes": key_times}
+    raw: list = []  # every frame's d: put in after serialising (see _svg_text)
     for shape in shapes:
         ds = shape.ds(dec)
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
-        anim = dict(attributeName="d", values=";".join(ds), **timing,
+        anim = dict(attributeName="d", values=_raw_value(ds, raw), **timing,
                     dur=f"{duration:g}s", repeatCount=repeat, fill="freeze")
         if key_splines:
             anim.update(calcMode="spline", keySplines=key_splines)
@@ -435,7 +423,62 @@ def animated_svg(
             path.add(dwg.animate(attributeName=name, values=";".join(vals), **timing,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
-    return _document(dwg)
+    return _svg_text(dwg, raw)
+
+
+#: What the drawing writes that these documents do not use (no links, no events, no defs).
+_UNUSED = (' baseProfile="full"', ' xmlns:ev="http://www.w3.org/2001/xml-events"',
+           ' xmlns:xlink="http://www.w3.org/1999/xlink"', '<defs />')
+
+
+def _trimmed(text: str) -> str:
+    """``text`` without what it does not use, in the root's start tag and the empty defs after it."""
+    head = text.index(">") + len("<defs />") + 1
+    top = text[:head]
+    for unused in _UNUSED:
+        top = top.replace(unused, "")
+    return top + text[head:]
+
+
+#: Placeholder of the i-th raw attribute value in the serialised document.
+_RAW = "regmorph-raw-{}-value"
+_RAW_SPLIT = re.compile(r"regmorph-raw-(\d+)-value")
+
+
+def _raw_value(texts: list[str], raw: list) -> str:
+    """The value ``";".join(texts)``, or a placeholder for it (``texts`` kept in ``raw``)
+    when it needs no XML escaping."""
+    if any(c in t for t in texts for c in '&<>"\n\r\t'):
+        return ";".join(texts)
+    raw.append(texts)
+    return _RAW.format(len(raw) - 1)
+
+
+def _svg_text(dwg, raw: list = ()) -> str:
+    """The document as text, each placeholder i replaced by ``";".join(raw[i])``.
+
+    Megabytes of frames would otherwise go through the drawing's ``tostring``
+    (UTF-8 encoded and decoded back), ElementTree's escaping and string
+    buffer, and a join of their own; they need no escaping, so they are
+    spliced into the small serialised document, all in one join.
+    """
+    from xml.etree import ElementTree
+
+    text = _trimmed(ElementTree.tostring(dwg.get_xml(), encoding="unicode"))
+    if not raw:
+        return text + "\n"
+    parts = _RAW_SPLIT.split(text)
+    out = []
+    for k, part in enumerate(parts):
+        if k % 2 == 0:
+            out.append(part)
+            continue
+        texts = raw[int(part)]
+        sep = [";"] * (2 * len(texts) - 1)
+        sep[::2] = texts
+        out.extend(sep)
+    out.append("\n")
+    return "".join(out)
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
@@ -455,7 +498,7 @@ def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,
         if shape.id:
             path["id"] = shape.id
         dwg.add(path)
-    return _document(dwg)
+    return _trimmed(dwg.tostring()) + "\n"
 
 
 def _style_attrs(style: dict) -> dict:

@@ -5,9 +5,10 @@ morph then interpolates each diagonal's length like an edge's, so the part it
 spans keeps its width (Figure 11, the snake). Here the diagonals are chosen
 automatically, on a coarse polygon:
 
-1. Candidate endpoints are ``COARSE`` vertices spread evenly over the index
-   range (the correspondence is by arc length, so index i is the same place
-   on both curves).
+1. Candidate endpoints are ``COARSE`` vertices spread evenly along both
+   curves (:func:`spread_by_arc`: index i is the same place on both, and
+   adaptive sampling puts many vertices on curves and few on straight runs,
+   so evenly spread *indices* would leave a straight shaft without any).
 2. A candidate diagonal (i, j) must lie inside *both* polygons: it crosses no
    edge and its midpoint is inside (non-zero winding).
 3. Its *thinness* in a polygon is its length over the shorter of the two
@@ -31,10 +32,12 @@ import numpy as np
 
 from .errors import RegmorphError
 
-__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "candidate_diagonals", "auto_diagonals"]
+__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
+           "auto_diagonals"]
 
-#: Candidate endpoints per polygon (evenly spread vertex indices).
-COARSE = 48
+#: Candidate endpoints per polygon (spread along the curves: 48 left the spiral of
+#: Simple Icons dreamstime -> marvelapp with 22 crossing frames of 30, 96 with 2).
+COARSE = 96
 #: A diagonal is a candidate when its length is at most this fraction of the
 #: shorter boundary arc it cuts off, in both polygons.
 MAX_THINNESS = 0.5
@@ -50,34 +53,32 @@ RELAXED = (1.0, 0.08)
 
 
 def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-    """(k,) bool: segment P_i P_j crosses no edge of P (except at its ends) and
-    its midpoint is inside P."""
+    """(k,) bool: segment P_i P_j meets no edge of P but the four at its ends, and
+    its midpoint is inside P (non-zero winding). Edges a segment may meet come from
+    GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers."""
+    import shapely  # GEOS, as morphcore.intersections uses it
+
     n = len(P)
-    A, B = P, np.roll(P, -1, axis=0)
-    a, b = P[i][:, None, :], P[j][:, None, :]  # (k, 1, 2)
-    c, d = A[None], B[None]  # (1, n, 2)
-
-    def orient(p, q, r):
-        return (q[..., 0] - p[..., 0]) * (r[..., 1] - p[..., 1]) - (q[..., 1] - p[..., 1]) * (r[..., 0] - p[..., 0])
-
-    scale = float(np.ptp(P, axis=0).max()) ** 2 * 1e-12
-    o1, o2 = orient(a, b, c), orient(a, b, d)
-    o3, o4 = orient(c, d, a), orient(c, d, b)
-    hit = (o1 * o2 <= scale * scale) & (o3 * o4 <= scale * scale)
-    e = np.arange(n)[None, :]
-    touching = (e == i[:, None]) | (e == (i[:, None] - 1) % n) | (e == j[:, None]) | (e == (j[:, None] - 1) % n)
-    crosses = (hit & ~touching).any(axis=1)
-    mid = 0.5 * (P[i] + P[j])
-    return ~crosses & (np.abs(_winding(P, mid)) > 0)
+    edges = shapely.linestrings(np.stack([P, np.roll(P, -1, axis=0)], axis=1))
+    chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
+    c, e = shapely.STRtree(edges).query(chords, predicate="intersects")
+    ends = (e == i[c]) | (e == (i[c] - 1) % n) | (e == j[c]) | (e == (j[c] - 1) % n)
+    ok = np.ones(len(i), dtype=bool)
+    ok[c[~ends]] = False
+    ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing
+    return ok
 
 
 def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Winding numbers of polygon P around points q (k, 2)."""
-    d = P[None, :, :] - q[:, None, :]
-    ang = np.arctan2(d[..., 1], d[..., 0])
-    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
-    turn = (turn + np.pi) % (2 * np.pi) - np.pi
-    return np.rint(turn.sum(axis=1) / (2 * np.pi)).astype(np.int64)
+    """Winding numbers of polygon P around points q (k, 2): the signed crossings of
+    each point's rightward ray by the edges (upward edges with the point on their
+    left count +1, downward ones with it on their right -1)."""
+    A, B = P[None], np.roll(P, -1, axis=0)[None]
+    qx, qy = q[:, :1], q[:, 1:]
+    side = (B[..., 0] - A[..., 0]) * (qy - A[..., 1]) - (qx - A[..., 0]) * (B[..., 1] - A[..., 1])
+    up = (A[..., 1] <= qy) & (B[..., 1] > qy) & (side > 0)
+    down = (A[..., 1] > qy) & (B[..., 1] <= qy) & (side < 0)
+    return up.sum(axis=1) - down.sum(axis=1)
 
 
 def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -86,6 +87,28 @@ def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     arc = s[j] - s[i]
     short = np.minimum(arc, s[-1] - arc)
     return np.hypot(*(P[j] - P[i]).T) / np.maximum(short, 1e-300)
+
+
+def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
+    """At most ``k`` vertex indices evenly spread along both curves: the vertices
+    nearest to k evenly spaced values of the mean normalised arc length of the two
+    polygons (adaptive sampling puts many vertices on curves and none on straight
+    runs, so evenly spread *indices* would crowd the curved parts)."""
+    n = len(P0)
+    if n <= k:
+        return np.arange(n)
+    s = 0.5 * (_arc_fraction(P0) + _arc_fraction(P1))
+    want = np.arange(k) / k
+    right = np.clip(np.searchsorted(s, want), 1, n - 1)
+    nearer = np.where(want - s[right - 1] <= s[right] - want, right - 1, right)
+    return np.unique(nearer)
+
+
+def _arc_fraction(P: np.ndarray) -> np.ndarray:
+    """Normalised arc length at each vertex (0 at vertex 0)."""
+    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+    s = np.cumsum(e) - e
+    return s / max(float(e.sum()), 1e-300)
 
 
 def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS
@@ -97,7 +120,7 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     n = len(P0)
-    idx = np.unique(np.linspace(0, n, min(coarse, n), endpoint=False).astype(np.int64))
+    idx = spread_by_arc(P0, P1, coarse)
     m = len(idx)
     a, b = np.triu_indices(m, 2)
     keep = ~((a == 0) & (b == m - 1))
