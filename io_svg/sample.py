@@ -289,43 +289,83 @@ class Track:
         return self.off + np.interp(u, self.ku, self.kr)
 
 
-def _bad_pieces(track: Track, u: np.ndarray) -> np.ndarray:
-    """Which edges [u_i, u_i+1] of the track's polygon miss a guarantee (see chord_bounds)."""
-    c = track.curve
-    g = c.global_params(track.s(u))
-    g_next = np.append(g[1:], g[0] + c.m)
-    z = c.at(g)
-    chord = np.roll(z, -1) - z
-    D = chord_deviation(c.segments, c.hodograph, g, g_next, chord)
-    bad = D > MAX_CHORD_ANGLE
-    if math.isfinite(track.eps):
-        bad |= hausdorff_bound(c.segments, g, g_next, z, chord, D) > track.eps
-    # At a corner theta the polygon turns by theta + d_in + d_out exactly, d_in the angle
-    # from the incoming chord to the arriving tangent and d_out from the leaving tangent to
-    # the outgoing chord (both below pi/2: D < pi/2). It must keep the corner's sign and
-    # stay away from +-pi: at least CORNER_SHARE of |theta| and of pi - |theta| are kept.
-    gm = np.mod(g, c.m)
-    joint = np.flatnonzero(gm == np.rint(gm))
-    j = np.rint(gm[joint]).astype(np.int64) % c.m
-    theta = c.turning.turns[j]
-    corner = np.abs(theta) > CORNER_TOL
-    v, j, theta = joint[corner], j[corner], theta[corner]
-    if v.size:
-        start, end = c.tangents()
-        with np.errstate(invalid="ignore", divide="ignore"):
-            d_in = np.angle(end[j - 1] / chord[v - 1])
-            d_out = np.angle(chord[v] / start[j])
-        turn = theta + d_in + d_out
-        keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
-        lost = ~(np.sign(turn) == np.sign(theta)) | ~(np.abs(turn) >= keep) | ~(np.abs(turn) <= np.pi - keep)
-        lost |= ~np.isfinite(D[v]) | ~np.isfinite(D[v - 1])
-        # refine the side that strays more (both when they stray alike)
-        side_in = np.abs(d_in) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
-        side_out = np.abs(d_out) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
-        bad[v[lost & side_out]] = True
-        bad[v[lost & side_in] - 1] = True
-        bad[v[lost & ~side_in & ~side_out]] = True  # not finite: split the outgoing side
-    return bad
+class _Polygon:
+    """A track's polygon at the parameters ``u`` of :func:`refine`, kept from round to round.
+
+    Which edges miss a bound (:mod:`io_svg.chord_bounds`: chord angle, Hausdorff
+    distance) depends on that edge's two ends only, so a split computes it for
+    the two new edges alone, and only the new vertices are evaluated; the
+    corner checks (which look at both edges of a corner) are redone every round.
+    """
+
+    def __init__(self, track: Track, u: np.ndarray) -> None:
+        self.track = track
+        c = track.curve
+        self.start, self.end = c.tangents()
+        self.g = c.global_params(track.s(u))
+        self.z = c.at(self.g)
+        self.D, self.edge_bad = self._edges(np.arange(len(u)))
+
+    def _edges(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """D and the bound failures of edges ``idx`` (edge i runs from vertex i to i + 1)."""
+        c, g, z = self.track.curve, self.g, self.z
+        n = len(g)
+        nxt = idx + 1
+        last = nxt == n
+        nxt[last] = 0
+        ga, gb = g[idx], np.where(last, g[0] + c.m, g[nxt])
+        za = z[idx]
+        chord = z[nxt] - za
+        D = chord_deviation(c.segments, c.hodograph, ga, gb, chord)
+        bad = D > MAX_CHORD_ANGLE
+        if math.isfinite(self.track.eps):
+            bad |= hausdorff_bound(c.segments, ga, gb, za, chord, D) > self.track.eps
+        return D, bad
+
+    def split(self, at: np.ndarray, u_mid: np.ndarray) -> None:
+        """Split edges ``at`` (sorted indices) at parameters ``u_mid``."""
+        c = self.track.curve
+        g_mid = c.global_params(self.track.s(u_mid))
+        self.g = np.insert(self.g, at + 1, g_mid)
+        self.z = np.insert(self.z, at + 1, c.at(g_mid))
+        first = at + np.arange(len(at))  # where each split edge's first half now starts
+        changed = np.sort(np.concatenate([first, first + 1]))
+        self.D = np.insert(self.D, at + 1, 0.0)
+        self.edge_bad = np.insert(self.edge_bad, at + 1, False)
+        self.D[changed], self.edge_bad[changed] = self._edges(changed)
+
+    def bad(self) -> np.ndarray:
+        """Which edges of the polygon miss a guarantee (see chord_bounds)."""
+        c, g, z, D = self.track.curve, self.g, self.z, self.D
+        bad = self.edge_bad.copy()
+        # At a corner theta the polygon turns by theta + d_in + d_out exactly, d_in the angle
+        # from the incoming chord to the arriving tangent and d_out from the leaving tangent to
+        # the outgoing chord (both below pi/2: D < pi/2). It must keep the corner's sign and
+        # stay away from +-pi: at least CORNER_SHARE of |theta| and of pi - |theta| are kept.
+        gm = np.mod(g, c.m)
+        joint = np.flatnonzero(gm == np.rint(gm))
+        j = np.rint(gm[joint]).astype(np.int64) % c.m
+        theta = c.turning.turns[j]
+        corner = np.abs(theta) > CORNER_TOL
+        v, j, theta = joint[corner], j[corner], theta[corner]
+        if v.size:
+            n = len(g)
+            chord_out = z[(v + 1) % n] - z[v]
+            chord_in = z[v] - z[v - 1]
+            with np.errstate(invalid="ignore", divide="ignore"):
+                d_in = np.angle(self.end[j - 1] / chord_in)
+                d_out = np.angle(chord_out / self.start[j])
+            turn = theta + d_in + d_out
+            keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
+            lost = ~(np.sign(turn) == np.sign(theta)) | ~(np.abs(turn) >= keep) | ~(np.abs(turn) <= np.pi - keep)
+            lost |= ~np.isfinite(D[v]) | ~np.isfinite(D[v - 1])
+            # refine the side that strays more (both when they stray alike)
+            side_in = np.abs(d_in) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
+            side_out = np.abs(d_out) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
+            bad[v[lost & side_out]] = True
+            bad[v[lost & side_in] - 1] = True
+            bad[v[lost & ~side_in & ~side_out]] = True  # not finite: split the outgoing side
+        return bad
 
 
 def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
@@ -333,13 +373,15 @@ def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
     polygon keeps its turning number and corner signs and stays within its tolerance.
 
     Each edge's bound shrinks when it is split (io_svg.chord_bounds), so the loop ends;
-    it is bounded by :data:`MAX_ROUNDS` rounds and :data:`MAX_VERTICES` vertices.
+    it is bounded by :data:`MAX_ROUNDS` rounds and :data:`MAX_VERTICES` vertices. Only
+    the edges a round splits are bounded again in the next (:class:`_Polygon`).
     """
     u = np.asarray(u, dtype=np.float64)
+    polygons = [_Polygon(tr, u) for tr in tracks]
     for _ in range(MAX_ROUNDS):
         bad = np.zeros(len(u), dtype=bool)
-        for tr in tracks:
-            bad |= _bad_pieces(tr, u)
+        for poly in polygons:
+            bad |= poly.bad()
         # A piece this short is a corner that the merge of near-coincident parameters
         # (MERGE_TOL) left beside a vertex rather than on it: splitting cannot help.
         bad &= np.diff(np.append(u, 1.0)) > MIN_PIECE
@@ -348,8 +390,12 @@ def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
         if len(u) + int(bad.sum()) > MAX_VERTICES:
             raise LimitError(f"sampling within the tolerance needs more than {MAX_VERTICES} vertices; "
                              f"give a coarser tolerance or --samples")
+        at = np.flatnonzero(bad)
         nxt = np.append(u[1:], 1.0)
-        u = np.sort(np.concatenate([u, (u[bad] + nxt[bad]) / 2]))
+        mid = (u[at] + nxt[at]) / 2  # strictly inside its edge (edges are longer than MIN_PIECE)
+        u = np.insert(u, at + 1, mid)
+        for poly in polygons:
+            poly.split(at, mid)
     raise InputError(f"the curve could not be sampled in {MAX_ROUNDS} rounds of refinement "
                      f"(a corner or a bend too sharp to resolve); smooth it")
 

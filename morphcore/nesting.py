@@ -35,12 +35,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "segments_cross",
-           "nesting_faults", "nesting_ok_frames", "part_fits", "free_point"]
+__all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "grid_in_polygon", "segments_cross",
+           "nesting_faults", "nesting_ok_frames", "part_fits", "scaled_fit", "free_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
 _ORIENT_TOL = 1e-12
+#: Up to this many segment pairs, every pair's boxes are compared at once (one
+#: vectorised test, fastest for the few hundred edges of an icon's parts);
+#: beyond it, the candidates come from the sort-and-sweep :func:`box_pairs`.
+#: Both give the same pairs, so the same answers.
+BRUTE_PAIRS = 60_000
+
+
+def _next(P: np.ndarray) -> np.ndarray:
+    """Each vertex's successor, cyclically (``np.roll(P, -1, axis=0)``, cheaper)."""
+    return np.concatenate([P[1:], P[:1]])
 
 
 def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, int]:
@@ -109,17 +119,44 @@ def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     x, y = points[:, 0:1], points[:, 1:2]
     ax, ay = poly[:, 0], poly[:, 1]
-    bx, by = np.roll(ax, -1), np.roll(ay, -1)
+    nxt = _next(poly)
+    bx, by = nxt[:, 0], nxt[:, 1]
     straddle = (ay > y) != (by > y)
     with np.errstate(divide="ignore", invalid="ignore"):
         xint = ax + (y - ay) * (bx - ax) / (by - ay)
     return np.count_nonzero(straddle & (x < xint), axis=1) % 2 == 1
 
 
+def grid_in_polygon(xs: np.ndarray, ys: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """(len(ys), len(xs)) bool: :func:`points_in_polygon` of the grid ``(xs[j], ys[i])``.
+
+    The same crossings, found once per row: an edge's crossing of a row is
+    computed once (not once per point), and each point counts the few
+    crossings of its row to its right: ``O(rows n + crossings columns)``
+    instead of ``O(points n)``.
+
+    >>> sq = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], float)
+    >>> grid_in_polygon(np.array([-1.0, 1, 3, 5]), np.array([2.0, 6]), sq).astype(int).tolist()
+    [[0, 1, 1, 0], [0, 0, 0, 0]]
+    """
+    xs = np.asarray(xs, dtype=np.float64)
+    ys = np.asarray(ys, dtype=np.float64)
+    ax, ay = poly[:, 0], poly[:, 1]
+    nxt = _next(poly)
+    bx, by = nxt[:, 0], nxt[:, 1]
+    row, k = np.nonzero((ay > ys[:, None]) != (by > ys[:, None]))  # edges straddling each row
+    y = ys[row]
+    xint = ax[k] + (y - ay[k]) * (bx[k] - ax[k]) / (by[k] - ay[k])
+    right = xs[None, :] < xint[:, None]  # (crossing, column): the crossing is right of the point
+    cells = (row[:, None] * len(xs) + np.arange(len(xs))).reshape(-1)
+    count = np.bincount(cells, weights=right.reshape(-1), minlength=len(ys) * len(xs))
+    return (count.astype(np.int64) % 2 == 1).reshape(len(ys), len(xs))
+
+
 def _segments(polys):
     """Ends and owner of the edges of every polygon."""
     A = np.concatenate(polys)
-    B = np.concatenate([np.roll(P, -1, axis=0) for P in polys])
+    B = np.concatenate([_next(P) for P in polys])
     owner = np.repeat(np.arange(len(polys)), [len(P) for P in polys])
     return A, B, owner
 
@@ -128,22 +165,40 @@ def _orient(a, b, p):
     return (b[:, 0] - a[:, 0]) * (p[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (p[:, 0] - a[:, 0])
 
 
-def _hits(A, B, owner, related) -> tuple[np.ndarray, np.ndarray]:
-    """Owners of the segments ``A_k B_k`` that meet, for related owners (arrays)."""
-    lo, hi = np.minimum(A, B), np.maximum(A, B)
-    pairs, _ = box_pairs(lo, hi)
-    if len(pairs) == 0:
-        return np.empty(0, np.int64), np.empty(0, np.int64)
-    s, t = pairs[:, 0], pairs[:, 1]
-    oi, oj = owner[s], owner[t]
-    keep = (oi != oj) & related(oi, oj)
-    s, t, oi, oj = s[keep], t[keep], oi[keep], oj[keep]
-    size = float(np.ptp(np.concatenate([lo, hi]), axis=0).max()) or 1.0
-    tol = _ORIENT_TOL * size * size
+def _overlapping(lo0, hi0, lo1, hi1) -> np.ndarray:
+    """(n0, n1) bool: whether closed box i of the first set meets box j of the second."""
+    return ((lo0[:, None, 0] <= hi1[None, :, 0]) & (lo1[None, :, 0] <= hi0[:, None, 0])
+            & (lo0[:, None, 1] <= hi1[None, :, 1]) & (lo1[None, :, 1] <= hi0[:, None, 1]))
+
+
+def _meet(A, B, s, t, tol) -> np.ndarray:
+    """Whether segments ``A_s B_s`` and ``A_t B_t`` meet (touching counts), per pair."""
     o = [_orient(A[s], B[s], A[t]), _orient(A[s], B[s], B[t]), _orient(A[t], B[t], A[s]),
          _orient(A[t], B[t], B[s])]
     sg = [np.where(np.abs(v) <= tol, 0.0, np.sign(v)) for v in o]
-    hit = (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
+    return (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
+
+
+def _tolerance(lo, hi) -> float:
+    size = float(np.ptp(np.concatenate([lo, hi]), axis=0).max()) or 1.0
+    return _ORIENT_TOL * size * size
+
+
+def _hits(A, B, owner, related) -> tuple[np.ndarray, np.ndarray]:
+    """Owners of the segments ``A_k B_k`` that meet, for related owners (arrays)."""
+    lo, hi = np.minimum(A, B), np.maximum(A, B)
+    m = len(A)
+    if m * (m - 1) // 2 <= BRUTE_PAIRS:
+        s, t = np.nonzero(np.triu(_overlapping(lo, hi, lo, hi), 1))
+    else:
+        pairs, _ = box_pairs(lo, hi)
+        s, t = pairs[:, 0], pairs[:, 1]
+    if len(s) == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    oi, oj = owner[s], owner[t]
+    keep = (oi != oj) & related(oi, oj)
+    s, t, oi, oj = s[keep], t[keep], oi[keep], oj[keep]
+    hit = _meet(A, B, s, t, _tolerance(lo, hi))
     return oi[hit], oj[hit]
 
 
@@ -164,23 +219,72 @@ def part_fits(P: np.ndarray, parent: np.ndarray, siblings: list[np.ndarray]) -> 
     """Whether polygon ``P`` lies inside ``parent`` without meeting it, and meets
     none of ``siblings`` nor lies inside one or holds one. Only the edges near
     ``P``'s box are tested."""
+    return _fits(P, parent, siblings, [_edges(Q) for Q in [parent, *siblings]])
+
+
+def scaled_fit(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list[np.ndarray]):
+    """``fits(sigma)``: :func:`part_fits` of ``a + sigma (P - a)``, for many ``sigma`` in [0, 1].
+
+    Every such polygon lies in the box of ``P`` and ``a``: the others' edges and
+    siblings away from that box are dropped once, not at every ``sigma`` (the
+    answers are :func:`part_fits`'s own: the same edges are tested, in the same order).
+
+    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    >>> fits = scaled_fit(sq / 2 + 6, np.array([7.0, 7.0]), sq, [])   # pokes out of sq
+    >>> fits(1.0), fits(0.5)
+    (False, True)
+    """
+    D = P - a
+    lo0, hi0 = np.minimum(P.min(axis=0), a), np.maximum(P.max(axis=0), a)
+    pad = 1e-9 * (float((hi0 - lo0).max()) or 1.0)  # rounding of a + sigma (P - a) stays inside
+    lo0, hi0 = lo0 - pad, hi0 + pad
+    keep = [k for k, S in enumerate(siblings) if _boxes_overlap(lo0, hi0, S)]
+    sibs = [siblings[k] for k in keep]
+    edges = [_edges(Q, lo0, hi0) for Q in [parent, *sibs]]
+
+    def fits(sigma: float) -> bool:
+        return _fits(a + sigma * D, parent, sibs, edges)
+
+    return fits
+
+
+def _edges(Q: np.ndarray, lo=None, hi=None):
+    """Q's edges (starts, ends, box corners), those whose box meets [lo, hi] if given."""
+    R = _next(Q)
+    elo, ehi = np.minimum(Q, R), np.maximum(Q, R)
+    if lo is None:
+        return Q, R, elo, ehi
+    e = np.all(elo <= hi, axis=1) & np.all(ehi >= lo, axis=1)
+    return Q[e], R[e], elo[e], ehi[e]
+
+
+def _fits(P, parent, siblings, edges) -> bool:
+    """part_fits with ``edges[0]`` the parent's (candidate) edges, ``edges[1 + k]`` sibling k's."""
     lo, hi = P.min(axis=0), P.max(axis=0)
-    near = [S for S in siblings if _boxes_overlap(lo, hi, S)]
+    near = [k for k, S in enumerate(siblings) if _boxes_overlap(lo, hi, S)]
     A = [P]
-    Bs = [np.roll(P, -1, axis=0)]
-    for Q in [parent] + near:
-        R = np.roll(Q, -1, axis=0)
-        e = np.all(np.minimum(Q, R) <= hi, axis=1) & np.all(np.maximum(Q, R) >= lo, axis=1)
+    Bs = [_next(P)]
+    for k in [0] + [k + 1 for k in near]:
+        Q, R, elo, ehi = edges[k]
+        e = np.all(elo <= hi, axis=1) & np.all(ehi >= lo, axis=1)
         A.append(Q[e])
         Bs.append(R[e])
-    owner = np.concatenate([np.full(len(x), k) for k, x in enumerate(A)])
-    if len(owner) > len(P):
+    n, m = len(P), sum(len(x) for x in A[1:])
+    if m and n * m <= BRUTE_PAIRS:  # P's edges against the others' near edges, all pairs at once
+        A, B = np.concatenate(A), np.concatenate(Bs)
+        elo, ehi = np.minimum(A, B), np.maximum(A, B)
+        s, t = np.nonzero(_overlapping(elo[:n], ehi[:n], elo[n:], ehi[n:]))
+        if len(s) and _meet(A, B, s, t + n, _tolerance(elo, ehi)).any():
+            return False
+    elif m:
+        owner = np.concatenate([np.full(len(x), k) for k, x in enumerate(A)])
         oi, _ = _hits(np.concatenate(A), np.concatenate(Bs), owner, lambda i, j: (i == 0) | (j == 0))
         if len(oi):
             return False
     if not points_in_polygon(P[:1], parent)[0]:
         return False
-    return not any(points_in_polygon(P[:1], S)[0] or points_in_polygon(S[:1], P)[0] for S in near)
+    return not any(points_in_polygon(P[:1], siblings[k])[0] or points_in_polygon(siblings[k][:1], P)[0]
+                   for k in near)
 
 
 @dataclass(frozen=True)
@@ -364,10 +468,11 @@ def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) ->
     """
     lo, hi = region.min(axis=0), region.max(axis=0)
     g = (np.arange(FREE_GRID) + 0.5) / FREE_GRID
-    grid = np.stack(np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])), -1).reshape(-1, 2)
-    free = points_in_polygon(grid, region)
+    xs, ys = lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])
+    grid = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
+    free = grid_in_polygon(xs, ys, region).reshape(-1)
     for h in holes:
-        free &= ~points_in_polygon(grid, h)
+        free &= ~grid_in_polygon(xs, ys, h).reshape(-1)
     if not free.any():
         return None
     pts = grid[free]

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import free_point, nesting_faults, part_fits
+from .nesting import free_point, nesting_faults, part_fits, scaled_fit
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
@@ -71,9 +71,16 @@ def _subtree(c, kids):
     return out
 
 
-def _settle_frame(polys, parents, order, kids) -> bool:
-    """Shrink the parts of one frame (in place) until the nesting holds; True if any moved."""
+def _settle_frame(polys, parents, order, kids, faulty) -> bool:
+    """Shrink the parts of one frame (in place) until the nesting holds; True if any moved.
+
+    ``faulty``: the parts named in the frame's faults. Any other part is fine as
+    it is unless a sibling settled before it was shrunk (a homothety of its
+    parent moves it with its parent and siblings, which keeps their relations),
+    so only those parts are tested.
+    """
     moved = False
+    shrunk: set[int] = set()
     settled: dict[int, list[int]] = {}
     for c in order:
         p = int(parents[c])
@@ -84,25 +91,27 @@ def _settle_frame(polys, parents, order, kids) -> bool:
         def fine(P, sibs=sibs, p=p):
             return part_fits(P, polys[p], [polys[s] for s in sibs])
 
-        if fine(polys[c]):
+        if (c not in faulty and shrunk.isdisjoint(sibs)) or fine(polys[c]):
             sibs.append(c)
             continue
         a = free_point(polys[p], [polys[s] for s in sibs], polys[c].mean(axis=0))
         if a is None:
             sibs.append(c)
             continue
+        fits = scaled_fit(polys[c], a, polys[p], [polys[s] for s in sibs])
         lo, hi = 0.0, 1.0
         for _ in range(_STEPS):
             mid = 0.5 * (lo + hi)
-            if fine(a + mid * (polys[c] - a)):
+            if fits(mid):
                 lo = mid
             else:
                 hi = mid
         sigma = MARGIN * lo  # off the touching position, so that rounding in the output cannot cross
-        if sigma >= MIN_SIGMA and fine(a + sigma * (polys[c] - a)):
+        if sigma >= MIN_SIGMA and fits(sigma):
             for x in _subtree(c, kids):
                 polys[x] = a + sigma * (polys[x] - a)
             moved = True
+            shrunk.add(c)
         sibs.append(c)
     return moved
 
@@ -142,9 +151,11 @@ def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:
     order, kids = _order(parents)
     for f in range(T):
         polys = [F[f] for F in frames]
-        if not nesting_faults(polys, parents):
+        faults = nesting_faults(polys, parents)
+        if not faults:
             continue
-        adjusted[f] = _settle_frame(polys, parents, order, kids)
+        faulty = {int(x) for fault in faults for x in fault[:2]}
+        adjusted[f] = _settle_frame(polys, parents, order, kids, faulty)
         for F, P in zip(frames, polys):
             F[f] = P
         left = nesting_faults(polys, parents)
