@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -96,7 +97,7 @@ def path_ds(subpaths, decimals: int) -> list[str]:
     polygon whose neighbours would round onto each other written with more
     decimals), formatted for all frames at once (:mod:`io_svg.numbers`).
     """
-    from .numbers import fixed_rows
+    from .numbers import coincident_neighbours, fixed_rows
 
     arrays = [np.asarray(F, dtype=np.float64) for F in subpaths]
     T = arrays[0].shape[0] if arrays else 0
@@ -109,12 +110,12 @@ def path_ds(subpaths, decimals: int) -> list[str]:
         if F.shape[1] < 2:
             slow[:] = True
             break
-        R = np.round(F, decimals)
-        slow |= (R == np.roll(R, -1, axis=1)).all(axis=2).any(axis=1)
+        slow |= coincident_neighbours(F, decimals)
     out = [None] * T
     fast = np.flatnonzero(~slow)
     if fast.size:
-        values = np.concatenate([F[fast].reshape(fast.size, -1) for F in arrays], axis=1)
+        rows = [F.reshape(T, -1) if fast.size == T else F[fast].reshape(fast.size, -1) for F in arrays]
+        values = rows[0] if len(rows) == 1 else np.concatenate(rows, axis=1)  # no copy for one polygon
         prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
         suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
         texts = fixed_rows(values, decimals, prefix, suffix)
@@ -169,9 +170,10 @@ def view_box(shapes: list[ShapeFrames], margin: float = 0.02) -> tuple[float, fl
     hi = -lo
     for shape in shapes:
         for F in shape.subpaths:
-            F = np.asarray(F).reshape(-1, 2)
-            lo = np.minimum(lo, F.min(axis=0))
-            hi = np.maximum(hi, F.max(axis=0))
+            F = np.asarray(F)
+            x, y = F[..., 0], F[..., 1]  # planes apart: a reduction over an axis of two is slow
+            lo = np.minimum(lo, [x.min(), y.min()])
+            hi = np.maximum(hi, [x.max(), y.max()])
     size = hi - lo
     pad = margin * max(size.max(), 1e-12)
     width = max(float(size[0] + 2 * pad), 1e-12)
@@ -225,12 +227,13 @@ def animated_svg(
     dec = decimals_for(max(box[2], box[3]), precision)
     dwg = _drawing(box, dec)
     key_times = _times_list(np.asarray(times))
+    raw: list = []  # every frame's d: put in after serialising (see _svg_text)
     for shape in shapes:
         ds = shape.ds(dec)
         path = dwg.path(d=ds[0], **_style_attrs(shape.style))
         if shape.id:
             path["id"] = shape.id
-        anim = dict(attributeName="d", values=";".join(ds), keyTimes=key_times,
+        anim = dict(attributeName="d", values=_raw_value(ds, raw), keyTimes=key_times,
                     dur=f"{duration:g}s", repeatCount=repeat, fill="freeze")
         if key_splines:
             anim.update(calcMode="spline", keySplines=key_splines)
@@ -243,7 +246,48 @@ def animated_svg(
             path.add(dwg.animate(attributeName=name, values=";".join(vals), keyTimes=key_times,
                                  dur=f"{duration:g}s", repeatCount=repeat, fill="freeze"))
         dwg.add(path)
-    return dwg.tostring() + "\n"
+    return _svg_text(dwg, raw)
+
+
+#: Placeholder of the i-th raw attribute value in the serialised document.
+_RAW = "regmorph-raw-{}-value"
+_RAW_SPLIT = re.compile(r"regmorph-raw-(\d+)-value")
+
+
+def _raw_value(texts: list[str], raw: list) -> str:
+    """The value ``";".join(texts)``, or a placeholder for it (``texts`` kept in ``raw``)
+    when it needs no XML escaping."""
+    if any(c in t for t in texts for c in '&<>"\n\r\t'):
+        return ";".join(texts)
+    raw.append(texts)
+    return _RAW.format(len(raw) - 1)
+
+
+def _svg_text(dwg, raw: list = ()) -> str:
+    """The document as text, each placeholder i replaced by ``";".join(raw[i])``.
+
+    Megabytes of frames would otherwise go through the drawing's ``tostring``
+    (UTF-8 encoded and decoded back), ElementTree's escaping and string
+    buffer, and a join of their own; they need no escaping, so they are
+    spliced into the small serialised document, all in one join.
+    """
+    from xml.etree import ElementTree
+
+    text = ElementTree.tostring(dwg.get_xml(), encoding="unicode")
+    if not raw:
+        return text + "\n"
+    parts = _RAW_SPLIT.split(text)
+    out = []
+    for k, part in enumerate(parts):
+        if k % 2 == 0:
+            out.append(part)
+            continue
+        texts = raw[int(part)]
+        sep = [";"] * (2 * len(texts) - 1)
+        sep[::2] = texts
+        out.extend(sep)
+    out.append("\n")
+    return "".join(out)
 
 
 def static_svg(shapes: list[ShapeFrames], frame: int, *, box=None,

@@ -22,7 +22,7 @@ PAIRS = 16
 def _from_scratch(tracks, u):
     """The plain loop: every round, every edge of every polygon is bounded anew."""
     u = np.asarray(u, dtype=np.float64)
-    for _ in range(sample.MAX_ROUNDS):
+    for _ in range(sample.REFINE_ROUNDS):
         bad = np.zeros(len(u), dtype=bool)
         for tr in tracks:
             bad |= sample._Polygon(tr, u).bad()
