@@ -2,8 +2,10 @@
 
 - :func:`batch_table`: N pairs of one-contour icons (tests/data/corpus and
   tests/data/icons, drawn with a fixed seed) morphed as N ``regmorph morph`` processes under
-  ``make -j2`` and as one ``regmorph batch -j2``; wall times, their ratio, and
-  a byte-for-byte comparison of every output (a pair that fails fails in both).
+  ``make -j2`` and as one ``regmorph batch -j2``; wall times and their ratio,
+  CPU times (user + system of all the processes: what the other users of a
+  shared machine do not change) and theirs, the jobs' own times, and a
+  byte-for-byte comparison of every output (a pair that fails fails in both).
 - :func:`import_table`: ``python -X importtime`` of one ``regmorph morph`` on
   two icons: the modules that cost most, by their own time and with what
   they import.
@@ -73,7 +75,8 @@ def batch_table(count: int, workers: int = 2) -> Table:
     """make -j{workers} of ``count`` morph processes against one batch, and byte identity."""
     pairs = icon_pairs(count)
     env = cli_env()
-    tab = Table(["run", "pairs", "wall", "per pair", "written", "ratio"])
+    tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
+                 "ratio (CPU)"])
     with tempfile.TemporaryDirectory(prefix="regmorph-batch-bench-") as tmp:
         tmp = Path(tmp)
         (tmp / "make").mkdir()
@@ -89,30 +92,53 @@ def batch_table(count: int, workers: int = 2) -> Table:
         # Warm the bytecode cache and the file cache once, outside the timings.
         subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
                         str(tmp / "warm.svg"), *JOB_OPTIONS], env=env, capture_output=True, check=False)
-        t0 = time.perf_counter()
+        c0, t0 = _children_cpu(), time.perf_counter()
         subprocess.run(["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], cwd=tmp / "make", env=env,
                        capture_output=True, check=False)
-        t_make = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        t_make, c_make = time.perf_counter() - t0, _children_cpu() - c0
+        c0, t0 = _children_cpu(), time.perf_counter()
         res = subprocess.run([REGMORPH, "batch", str(tmp / "jobs.txt"), "-j", str(workers)], env=env,
                              capture_output=True, text=True, check=False)
-        t_batch = time.perf_counter() - t0
+        t_batch, c_batch = time.perf_counter() - t0, _children_cpu() - c0
         made = {p.name for p in (tmp / "make").glob("*.svg")}
         batched = {p.name for p in (tmp / "batch").glob("*.svg")}
         same = sum((tmp / "make" / n).read_bytes() == (tmp / "batch" / n).read_bytes()
                    for n in made & batched)
         tab.row(f"{count} x regmorph morph, make -j{workers}", count, fmt_time(t_make),
-                fmt_time(t_make / count), len(made), "1")
+                fmt_time(t_make / count), fmt_time(c_make), fmt_time(c_make / count), len(made), "1", "1")
         tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
-                len(batched), f"{t_make / t_batch:.1f}x faster")
+                fmt_time(c_batch), fmt_time(c_batch / count), len(batched), f"{t_make / t_batch:.1f}x faster",
+                f"{c_make / c_batch:.1f}x less")
         summary = res.stderr.strip().splitlines()[-1:] if res.stderr else []
     verdict = "met" if t_make / t_batch >= 20 else "not met"
     note = (f"byte-identical outputs: {same} of {len(made | batched)} written "
             f"({len(made ^ batched)} written by one run only; {count - len(made | batched)} pairs fail "
             f"in both, e.g. open paths or different turning numbers); batch says: "
-            f"{summary[0] if summary else '-'}; target ratio >= 20x: {verdict}")
+            f"{summary[0] if summary else '-'}; target ratio >= 20x: {verdict}\n"
+            f"per job in the batch (its 'seconds'): {job_times(res.stdout)}")
     tab.note = note
     return tab
+
+
+def _children_cpu() -> float:
+    """User + system seconds of every finished child process (and theirs) so far."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def job_times(stdout: str) -> str:
+    """Median, 90th percentile, largest and total of the jobs' own times (JSON lines)."""
+    import json
+
+    import numpy as np
+
+    secs = np.array([json.loads(line)["seconds"] for line in stdout.splitlines() if line.strip()])
+    if not len(secs):
+        return "-"
+    return (f"median {fmt_time(float(np.median(secs)))}, 90 % {fmt_time(float(np.percentile(secs, 90)))}, "
+            f"largest {fmt_time(float(secs.max()))}, sum {fmt_time(float(secs.sum()))} over {len(secs)} jobs")
 
 
 def import_table(top: int = 12) -> Table:
@@ -136,8 +162,9 @@ def import_table(top: int = 12) -> Table:
     tab = Table(["module", "self", "with its imports", "imported by"])
     for self_us, cum_us, name, depth in sorted(rows, reverse=True)[:top]:
         tab.row(name, fmt_time(self_us * 1e-6), fmt_time(cum_us * 1e-6), "top level" if depth == 0 else f"depth {depth}")
-    heavy = [m for m in ("scipy.optimize", "scipy.integrate", "cvxpy", "PIL", "cairosvg")
-             if any(r[2] == m for r in rows)]
+    unused = ("scipy.optimize", "scipy.integrate", "cvxpy", "PIL", "cairosvg", "svgwrite", "shapely",
+              "importlib.metadata", "tinycss2", "urllib.request")
+    heavy = [m for m in unused if any(r[2] == m for r in rows)]
     tab.note = (f"{len(rows)} modules, {fmt_time(total * 1e-6)} of import time in all; "
-                f"imported but unused by a plain morph: {', '.join(heavy) if heavy else 'none of scipy.optimize, scipy.integrate, cvxpy, PIL, cairosvg'}")
+                f"imported but unused by a plain morph: {', '.join(heavy) if heavy else 'none of ' + ', '.join(unused)}")
     return tab
