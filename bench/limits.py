@@ -21,6 +21,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = ROOT / "samples" / "bootstrap-star-fill.svg"
+OK = ROOT / "tests" / "data" / "bad" / "ok-square.svg"
+#: Width (and height) of the raster row's frames: the largest a frame may be (io_svg.raster.MAX_PIXELS).
+GIF_SIDE = 4000
 TARGET = ROOT / "samples" / "bootstrap-pentagon-fill.svg"
 REGMORPH = [sys.executable, "-c", "from regmorph_cli.main import main; main()"]
 #: The budget of every row.
@@ -69,6 +72,7 @@ def measured_limits() -> list[tuple[str, str]]:
     """(limit, its value as the README writes it) of every limit the table runs a command at."""
     from io_svg.outline import MAX_SUBPATHS
     from io_svg.pathdata import MAX_SEGMENTS
+    from io_svg.raster import MAX_RASTER_PIXELS
     from io_svg.sample import MAX_SAMPLES
     from io_svg.xmlsafe import MAX_FILE_BYTES
 
@@ -80,7 +84,7 @@ def measured_limits() -> list[tuple[str, str]]:
             ("subpaths", _spaced(MAX_SUBPATHS)), ("samples", _spaced(MAX_SAMPLES)),
             ("frame vertices in memory", _spaced(MAX_FRAME_VERTICES)),
             ("frame vertices of a job", _spaced(MAX_JOB_VERTICES)), ("frames", _spaced(MAX_FRAMES)),
-            ("grid", f"{MAX_GRID_SIDE} × {MAX_GRID_SIDE}")]
+            ("grid", f"{MAX_GRID_SIDE} × {MAX_GRID_SIDE}"), ("raster pixels", _spaced(MAX_RASTER_PIXELS))]
 
 
 class Case:
@@ -96,6 +100,7 @@ def cases(tmp: Path) -> list[Case]:
     """Every row of the table."""
     from io_svg.outline import MAX_SUBPATHS
     from io_svg.pathdata import MAX_SEGMENTS
+    from io_svg.raster import MAX_RASTER_PIXELS
     from io_svg.sample import MAX_SAMPLES
     from io_svg.xmlsafe import MAX_FILE_BYTES
 
@@ -123,6 +128,7 @@ def cases(tmp: Path) -> list[Case]:
     gon = _winding(tmp / "winding.svg", MAX_SEGMENTS - 1, 20_000)
     gon_over = _winding(tmp / "winding-over.svg", MAX_SEGMENTS + 1, 20_000)
     circle = ROOT / "tests" / "data" / "bad" / "ok-circle.svg"
+    gif_frames = MAX_RASTER_PIXELS // GIF_SIDE ** 2  # a square viewBox: GIF_SIDE x GIF_SIDE pixels
     big, big_over = _padded(tmp / "big.svg", MAX_FILE_BYTES), _padded(tmp / "big-over.svg", MAX_FILE_BYTES + 1)
     morph = ["morph", SOURCE, TARGET, "-q", "-o", out]
     return [
@@ -166,6 +172,10 @@ def cases(tmp: Path) -> list[Case]:
              f"against a circle (turning-number difference 19999)",
              ["check", gon, circle, "--allow-flips", "-q"], ["check", gon_over, circle, "--allow-flips", "-q"],
              f"limit of {MAX_SEGMENTS} path segments"),
+        Case(f"raster pixels {MAX_RASTER_PIXELS} ({gif_frames} frames of {GIF_SIDE} x {GIF_SIDE}): morph -o a.gif",
+             ["morph", OK, circle, "--frames", gif_frames, "--width", GIF_SIDE, "-q", "-o", tmp / "a.gif"],
+             ["morph", OK, circle, "--frames", gif_frames + 1, "--width", GIF_SIDE, "-q", "-o", tmp / "a.gif"],
+             f"above the limit of {MAX_RASTER_PIXELS}"),
         Case(f"file size {MAX_FILE_BYTES // 2 ** 20} MB: turning", ["turning", big], ["turning", big_over],
              "larger than the limit of"),
         Case("file size, standard input (/dev/zero): morph", None, ["morph", "-", TARGET, "-q", "-o", out],

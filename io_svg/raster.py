@@ -32,9 +32,10 @@ DEFAULT_WIDTH = 480
 MAX_PIXELS = 16_000_000
 #: Longest side cairo can draw (pixels).
 MAX_SIDE = 32_767
-#: Most pixels one run may render (frames x pixels per frame): rendering runs at
-#: about 10 million pixels a second here, so this keeps a raster job near 30 s.
-MAX_RASTER_PIXELS = 250_000_000
+#: Most pixels one run may render (frames x pixels per frame): rendering, quantising
+#: and encoding run at about 8 million pixels per CPU second on the project's machine
+#: (bench/limits.py: 240 million took 29 s), so this keeps a raster job near 15 s.
+MAX_RASTER_PIXELS = 125_000_000
 
 
 def require_raster(source: str | None = None):

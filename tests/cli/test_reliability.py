@@ -536,7 +536,7 @@ def test_raster_jobs_have_a_pixel_limit(tmp_path, output, what):
     result = run(["morph", OK, CIRCLE, "--frames", "100", "--width", "4000", "-o", out])
     line = one_error(result, 1, "pixels")
     assert re.search(rf"{what} of 100 frames of 4000 x \d+ pixels is \d+ pixels, above the limit of "
-                     r"250000000; use fewer --frames or a smaller --width$", line), line
+                     r"125000000; use fewer --frames or a smaller --width$", line), line
     assert list(tmp_path.iterdir()) == []
 
 
@@ -636,3 +636,79 @@ def test_a_plain_job_above_the_memory_limit_is_streamed_not_refused(tmp_path, mo
     monkeypatch.setattr(morph_module, "MAX_JOB_VERTICES", 2000)
     one_error(run(["morph", STAR, PENTAGON, "--frames", "60", "-o", out, "-q"]), 1,
               r"above the limit of 2000 for one job; use fewer --frames or --samples$")
+
+
+# ----------------------------------------------------------------------------- items 1, 3, 6 from the command line
+
+
+def _polygon(path: Path, n: int, tau: int, wobble: int = 0) -> Path:
+    """A regular n-vertex polygon going ``tau`` times round (``wobble``: lobes on its radius)."""
+    import math
+
+    pts = []
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        r = 100 + (10 * math.cos(wobble * a) if wobble else 0)
+        pts.append((r * math.cos(tau * a), r * math.sin(tau * a)))
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M'
+                    + " L".join(f"{x:.9g} {y:.9g}" for x, y in pts) + 'Z"/></svg>')
+    return path
+
+
+@pytest.mark.heavy
+@pytest.mark.parametrize("argv, code, last", [
+    (["check", "{loops}", "{circle}", "-q"], 1, None),
+    (["check", "{loops}", "{circle}", "--allow-flips", "-q"], 0, None),
+    (["morph", "{loops}", "{circle}", "--allow-flips", "--frames", "5", "-q", "-o", "{out}"], 0, None),
+])
+def test_a_turning_number_200_polygon_against_a_circle_is_bounded(tmp_path, argv, code, last):
+    """Item 1: 10 000 vertices of turning number 200 against a circle (24 GB before)."""
+    loops = _polygon(tmp_path / "loops.svg", 10_000, 200)
+    circle = _polygon(tmp_path / "circle.svg", 10_000, 1)
+    out = tmp_path / "out.svg"
+    proc = run_limited([a.format(loops=loops, circle=circle, out=out) for a in argv], timeout=120)
+    assert proc.returncode == code, proc.stderr.decode()[-2000:]
+    assert b"Traceback" not in proc.stderr
+    lines = proc.stdout.decode().splitlines()
+    if argv[0] == "morph":
+        assert out.exists()
+    elif code == 1:
+        assert lines[0].startswith("not feasible: turning numbers 200 and 1 differ, so every morph must pass "
+                                   "through 199 cusps")
+    else:
+        assert lines[-1] == "morph would succeed"
+        assert sum(line.startswith("  flip at vertex ") for line in lines) == 199
+
+
+@pytest.mark.heavy
+def test_three_thousand_tiny_squares_are_refused_at_once(tmp_path):
+    """Item 3: 3 000 subpaths (two minutes of pairing before) are over the subpath limit: one line."""
+    from io_svg.outline import MAX_SUBPATHS
+
+    sq = _squares(tmp_path / "sq.svg", 3000)
+    proc = run_limited(["morph", sq, sq, "-q", "-o", tmp_path / "out.svg"], timeout=60)
+    assert proc.returncode == 1 and error_lines(proc) == [
+        f"Error: {sq}: the drawing has more than the limit of {MAX_SUBPATHS} subpaths (closed outlines); "
+        f"--select a part of it or simplify it"]
+    assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.heavy
+def test_compare_on_a_10000_vertex_pair_is_bounded(tmp_path):
+    """Item 6: compare on 10 000 vertices (129 s before): its default 60 frames x 5 methods are over the
+    in-memory limit (one line), 20 frames are compared under the memory ulimit."""
+    from morphcore.tolerances import MAX_FRAME_VERTICES
+
+    a = _polygon(tmp_path / "a.svg", 10_000, 1, wobble=7)
+    b = _polygon(tmp_path / "b.svg", 10_000, 1)
+    proc = run_limited(["compare", a, b, "--samples", "10000", "-q"], timeout=120)
+    assert proc.returncode == 1
+    assert re.fullmatch(rf"Error: {re.escape(str(a))}: 300 frames of \d+ vertices is \d+ vertices, above the "
+                        rf"limit of {MAX_FRAME_VERTICES} \(5 methods x 60 frames\); use fewer --frames or "
+                        r"--samples", error_lines(proc)[-1]), error_lines(proc)
+    proc = run_limited(["compare", a, b, "--samples", "10000", "--frames", "20", "-q"], timeout=120)
+    assert proc.returncode == 0, proc.stderr.decode()[-2000:]
+    rows = proc.stdout.decode().splitlines()[1:]
+    assert [r.split()[0] for r in rows] == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform",
+                                            "linear"]
+    assert rows[0].split()[1:4] == ["0", "/", "20"]  # regmorph: no irregular frame
