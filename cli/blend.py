@@ -17,6 +17,7 @@ import numpy as np
 from morphcore.errors import RegmorphError
 
 from .common import SAMPLES, UsageProblem, quiet_option, read_input
+from .methods import strokes_option
 
 __all__ = ["blend", "parse_weights", "parse_grid", "run_blend", "MAX_GRID_SIDE"]
 
@@ -57,7 +58,7 @@ def parse_grid(text: str | None):
 
 
 def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence="arclength",
-              align="angle", select=None, subpath=None):
+              align="angle", select=None, subpath=None, strokes="auto"):
     """Read, sample and blend; returns (svg text, report dict, notes)."""
     from io_svg.multisample import sample_shapes
     from io_svg.read import read_shape
@@ -70,9 +71,13 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
     for src in sources:
         if isinstance(src, tuple):
             name, data = src
-            shapes.append(read_shape(data, select=select, subpath=subpath, name=name))
+            shapes.append(read_shape(data, select=select, subpath=subpath, name=name, strokes=strokes))
         else:
-            shapes.append(read_shape(src, select=select, subpath=subpath))
+            shapes.append(read_shape(src, select=select, subpath=subpath, strokes=strokes))
+    if strokes == "auto" and any(layer.strokes == "outline" for s in shapes for layer in s.layers):
+        from io_svg.read import outline_strokes
+
+        shapes = [outline_strokes(s, None) for s in shapes]  # one file has an open stroke: outline them all
     names = [s.source for s in shapes]
     m = len(shapes)
     if grid is not None:
@@ -154,8 +159,9 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
               help="Blend only subpath K (0-based) of each shape.")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (weights, certificates); - for stdout.")
+@strokes_option
 @quiet_option
-def blend(inputs, output, weights, grid, samples, correspondence, align, select, subpath, report, quiet):
+def blend(inputs, output, weights, grid, samples, correspondence, align, select, subpath, strokes, report, quiet):
     """Blend two or more closed shapes; every blended shape is regular.
 
     \b
@@ -181,7 +187,7 @@ def blend(inputs, output, weights, grid, samples, correspondence, align, select,
 
     check_collisions(inputs, [("-o", output), ("--report", report)])
     sources = [read_input(p) for p in inputs]
-    svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples,
+    svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples, strokes=strokes,
                                  correspondence=correspondence, align=align, select=select, subpath=subpath)
     if not quiet:
         for note in notes:

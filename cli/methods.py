@@ -14,7 +14,7 @@ from morphcore.baselines import METHODS
 
 from .common import SAMPLES
 
-__all__ = ["method_option", "allow_flips_option", "input_options", "morph_with",
+__all__ = ["method_option", "allow_flips_option", "input_options", "strokes_option", "morph_with",
            "extra_notes"]
 
 
@@ -35,6 +35,16 @@ def allow_flips_option(f):
              "the fewest possible flips, each at the vertex that costs least work.")(f)
 
 
+def strokes_option(f):
+    """``--strokes auto|outline|centerline``: how stroked paths are read (io_svg.read.STROKE_MODES)."""
+    return click.option(
+        "--strokes", type=click.Choice(["auto", "outline", "centerline"]), default="auto", show_default=True,
+        help="Stroked paths: outline (morph the region the stroke paints, caps, joins and dashes "
+             "included), centerline (morph the path and draw it with the stroke; open stroked paths "
+             "are skipped), or auto (per layer pair: centerline when every stroked subpath of both "
+             "is closed and the parts pair one to one, else outline).")(f)
+
+
 def input_options(f):
     """The input options ``morph`` has, for commands that must see what ``morph`` sees."""
     opts = [
@@ -51,6 +61,7 @@ def input_options(f):
                      help="Use only subpath K (0-based) of each shape."),
         click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
                      show_default=True, help="Subpaths without a partner (as for morph)."),
+        strokes_option,
     ]
     for opt in reversed(opts):
         f = opt(f)

@@ -11,7 +11,7 @@ from morphcore.errors import RegmorphError
 
 from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
                      quiet_option, read_input)
-from .methods import allow_flips_option, extra_notes, method_option
+from .methods import allow_flips_option, extra_notes, method_option, strokes_option
 from .outputs import animation_options, build_shapes, check_filmstrip_path, resolve_animation
 from .report import build_report
 
@@ -55,6 +55,7 @@ MAX_FRAMES = 100_000
               show_default=True,
               help="Parts without a partner: shrink away / grow inside the part they belong to, "
                    "or refuse (stop with a message saying how the two shapes differ).")
+@strokes_option
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
 @quiet_option
@@ -74,7 +75,7 @@ MAX_FRAMES = 100_000
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, source_select, target_select, fit, subpath, unpaired, report, quiet, diagonal, show_diagonals,
+          select, source_select, target_select, fit, subpath, unpaired, strokes, report, quiet, diagonal, show_diagonals,
           bspline, crossings, method, allow_flips, clean, **animation):
     """Morph the drawing of SOURCE into that of TARGET; every frame is regular.
 
@@ -122,7 +123,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     # the ordinary morph below samples the same Shape.
     sel0 = source_select if source_select is not None else select
     sel1 = target_select if target_select is not None else select
-    shape0 = read_input_shape(src, select=sel0, subpath=subpath)
+    shape0 = read_input_shape(src, select=sel0, subpath=subpath, strokes=strokes)
     extended = extended_morph(shape0, tgt, anim.times, output=output, samples=samples, solver=solver,
                               correspondence=correspondence, align=align, select=sel1, subpath=subpath,
                               quiet=quiet, diagonals=diagonal, show_diagonals=show_diagonals, bspline=bspline,
@@ -136,7 +137,8 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         write_rendering(output, rendering, anim, **write)
         return _after_frames(output, len(frame_files), clean, quiet)
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
-                            target_select=sel1, subpath=subpath, unpaired=unpaired, fit=fit)
+                            target_select=sel1, subpath=subpath, unpaired=unpaired, fit=fit,
+                            strokes=strokes)
     clock["read_sample"] = time.perf_counter()
     if not quiet:
         for note in inputs.notes:

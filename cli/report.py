@@ -140,6 +140,7 @@ def _layer(layer) -> dict:
         "paint_source": layer.paint0.attributes(),
         "paint_target": layer.paint1.attributes(),
         "pairs": list(layer.pairs),
+        "strokes": getattr(layer, "strokes", "none"),
     }
 def _crossings(m, times) -> dict:
     """Self-crossings and narrowest widths of a pair's frames (docs/crossings.md)."""

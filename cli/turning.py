@@ -20,6 +20,7 @@ import json
 import click
 
 from .common import SAMPLES, quiet_option, read_input, require_stdout
+from .methods import strokes_option
 
 __all__ = ["turning", "describe_subpath", "orientation"]
 
@@ -49,15 +50,15 @@ def describe_subpath(path, samples: int | None = None) -> dict:
             "problem": None, "vertices": int(len(P))}
 
 
-def _describe_file(f: str, select, samples) -> dict:
+def _describe_file(f: str, select, samples, strokes: str = "auto") -> dict:
     from io_svg.read import read_shape
     from morphcore.errors import RegmorphError
 
     src = read_input(f)
     if isinstance(src, tuple):
-        shape = read_shape(src[1], select=select, name=src[0])
+        shape = read_shape(src[1], select=select, name=src[0], strokes=strokes)
     else:
-        shape = read_shape(src, select=select)
+        shape = read_shape(src, select=select, strokes=strokes)
     subs = []
     for k, path in enumerate(shape.subpaths):
         try:
@@ -89,8 +90,9 @@ def _text(entry: dict) -> list[str]:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON (one object, or a list for several files).")
 @click.option("--json-lines", "as_lines", is_flag=True,
               help="Print one JSON object per file and line, as each file is done (for scans).")
+@strokes_option
 @quiet_option
-def turning(files, select, samples, as_json, as_lines, quiet):
+def turning(files, select, samples, strokes, as_json, as_lines, quiet):
     """Print the turning number of each shape (and each subpath of a compound shape),
     its orientation and whether it is regular.
 
@@ -118,7 +120,7 @@ def turning(files, select, samples, as_json, as_lines, quiet):
     failed = 0
     for f in files:
         try:
-            entry = _describe_file(f, select, samples)
+            entry = _describe_file(f, select, samples, strokes)
         except RegmorphError as exc:
             failed += 1
             click.echo(f"Error: {exc.with_source(f)}", err=True)

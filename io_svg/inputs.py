@@ -30,6 +30,7 @@ __all__ = [
     "MorphInputs",
     "prepare_inputs",
     "read_input_shape",
+    "choose_strokes",
 ]
 
 CORRESPONDENCE_MODES = ("arclength", "nodes", "anchors")
@@ -86,7 +87,8 @@ class Pair:
 @dataclass
 class LayerPair:
     """A source layer and its partner: their paints, indices (None: no partner),
-    ``kind`` ("morph", "shrink" or "grow") and the indices of its pairs."""
+    ``kind`` ("morph", "shrink" or "grow"), the indices of its pairs and how its
+    strokes were read."""
 
     paint0: object
     paint1: object
@@ -94,6 +96,8 @@ class LayerPair:
     target_layer: int | None
     kind: str
     pairs: list[int]
+    #: How its strokes were read (``--strokes``): "outline", "centerline" or "none" (fills only).
+    strokes: str = "none"
 
 
 @dataclass(frozen=True)
@@ -128,19 +132,85 @@ class MorphInputs:
     box: object = None
 
 
-def read_input_shape(src, *, select=None, subpath=None, name: str | None = None) -> Shape:
+def read_input_shape(src, *, select=None, subpath=None, name: str | None = None, strokes: str = "auto") -> Shape:
     """The shape of one input: a path, bytes, ``(name, bytes)``, or a Shape already read."""
-    return _read(src, name, select, subpath)
+    return _read(src, name, select, subpath, strokes)
 
 
-def _read(src, name: str | None, select, subpath) -> Shape:
+def _read(src, name: str | None, select, subpath, strokes: str = "auto") -> Shape:
     if isinstance(src, Shape):  # read once by the caller (e.g. to look for data-diagonals)
         return src
     if isinstance(src, tuple):  # (display name, bytes)
         name, src = src
     if isinstance(src, (bytes, bytearray)):
-        return read_shape(bytes(src), select=select, subpath=subpath, name=name or "<stdin>")
-    return read_shape(src, select=select, subpath=subpath, name=name or os.fspath(src))
+        return read_shape(bytes(src), select=select, subpath=subpath, name=name or "<stdin>", strokes=strokes)
+    return read_shape(src, select=select, subpath=subpath, name=name or os.fspath(src), strokes=strokes)
+
+
+def _open_stroke_keys(shape: Shape) -> set:
+    """Paint keys of the open stroked elements the centreline reading of ``shape`` skipped."""
+    r = shape.reading
+    return {it.paint.key() for it, why in r.skipped if why == "an open stroked path"} if r is not None else set()
+
+
+def _draws_joins(shape: Shape, layer) -> bool:
+    """True when the output's stroke (miter joins) draws the layer's strokes as the file does:
+    its stroked elements join with miters, or its subpaths have no corner for a join to show."""
+    r = shape.reading
+    key = layer.paint.key()
+    joins = {it.props.get("stroke-linejoin", "miter").strip().lower() for it in (r.items if r else [])
+             if it.paint.strokes and it.paint.key() == key}
+    if joins <= {"miter", "miter-clip", "arcs"}:
+        return True
+    from .sample import Curve
+
+    return all(len(Curve(o.as_path()).corners()) == 0 for o in layer.oriented)
+
+
+def choose_strokes(shape0: Shape, shape1: Shape, strokes: str) -> tuple[Shape, Shape]:
+    """The two drawings with their strokes read as ``--strokes`` says.
+
+    ``centerline``: as centrelines (open stroked paths skipped); ``outline``: every
+    stroke as the region it paints; ``auto``: per layer pair with a stroke, the
+    centrelines when every stroked subpath of both is closed and their parts pair one to
+    one (no part born or dying, no layer without partner) and the output's miter joins
+    draw their corners as the files do, else the outlines of both layers (and of the
+    open stroked paths).
+    """
+    from .read import STROKE_MODES, outline_strokes
+
+    if strokes not in STROKE_MODES:
+        raise InputError(f"{strokes!r} is not a valid strokes option, must be one of {', '.join(STROKE_MODES)}")
+    if strokes == "outline":
+        return outline_strokes(shape0, None), outline_strokes(shape1, None)
+    if strokes == "centerline":
+        return outline_strokes(shape0, set()), outline_strokes(shape1, set())
+    try:
+        c0, c1 = outline_strokes(shape0, set()), outline_strokes(shape1, set())  # the centreline readings
+    except InputError:  # a drawing of open strokes only: nothing but its outline to morph
+        return outline_strokes(shape0, None), outline_strokes(shape1, None)
+    from .layers import pair_layers
+
+    keys0, keys1 = _open_stroke_keys(c0), _open_stroke_keys(c1)
+    if not (any(layer.paint.strokes for layer in c0.layers) or any(layer.paint.strokes for layer in c1.layers)
+            or keys0 or keys1):
+        return c0, c1
+    pairs = [(0, 0)] if len(c0.layers) == 1 and len(c1.layers) == 1 else pair_layers(c0.layers, c1.layers)
+    for a, b in pairs:
+        la = c0.layers[a] if a is not None else None
+        lb = c1.layers[b] if b is not None else None
+        if not ((la is not None and la.paint.strokes) or (lb is not None and lb.paint.strokes)):
+            continue
+        ka, kb = (la.paint.key() if la else None), (lb.paint.key() if lb else None)
+        keep = la is not None and lb is not None and ka not in keys0 and kb not in keys1 \
+            and _draws_joins(c0, la) and _draws_joins(c1, lb)
+        if keep:
+            m = matched_parts([o.as_path() for o in la.oriented], [o.as_path() for o in lb.oriented])
+            keep = all(p.source is not None and p.target is not None for p in m.pairs)
+        if not keep:
+            keys0 |= {ka} if ka is not None else set()
+            keys1 |= {kb} if kb is not None else set()
+    return (outline_strokes(c0, keys0) if keys0 else c0), (outline_strokes(c1, keys1) if keys1 else c1)
 
 
 def _assign_anchors(shape: Shape, path) -> list[tuple[str, np.ndarray]]:
@@ -175,6 +245,7 @@ def prepare_inputs(
     source_select: str | None = None,
     target_select: str | None = None,
     fit: str = "viewbox",
+    strokes: str = "auto",
 ) -> MorphInputs:
     """Read, pair and sample two SVG drawings into polygon pairs ready to morph.
 
@@ -198,6 +269,9 @@ def prepare_inputs(
         they belong to (default), or refused (InputError).
     fit : {"viewbox", "bbox", "none"}
         How the target is placed in the source's coordinates (:mod:`io_svg.fit`).
+    strokes : {"auto", "outline", "centerline"}
+        Stroked elements as the regions their strokes paint, as centrelines drawn
+        with the stroke, or chosen per layer pair (:func:`choose_strokes`).
 
     Returns
     -------
@@ -219,8 +293,9 @@ def prepare_inputs(
         raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
-    shape0 = _read(source, source_name, source_select if source_select is not None else select, subpath)
-    shape1 = _read(target, target_name, target_select if target_select is not None else select, subpath)
+    shape0 = _read(source, source_name, source_select if source_select is not None else select, subpath, strokes)
+    shape1 = _read(target, target_name, target_select if target_select is not None else select, subpath, strokes)
+    shape0, shape1 = choose_strokes(shape0, shape1, strokes)
     if correspondence == "anchors":
         for shape in (shape0, shape1):  # name the file that repeats an anchor
             names = [a.name for a in shape.anchors]
@@ -263,7 +338,9 @@ def prepare_inputs(
         # stroke would otherwise stay as a dot at its centre.
         p0 = p0 if p0 is not None else (replace(p1, opacity=0.0) if p1 is not None else None)
         p1 = p1 if p1 is not None else (replace(p0, opacity=0.0) if p0 is not None else None)
-        layers.append(LayerPair(p0, p1, a, b, kind, list(range(first, len(pairs)))))
+        modes = [shape.layers[k].strokes for shape, k in ((shape0, a), (shape1, b)) if k is not None and shape.layers]
+        mode = "outline" if "outline" in modes else "centerline" if "centerline" in modes else "none"
+        layers.append(LayerPair(p0, p1, a, b, kind, list(range(first, len(pairs))), mode))
     st0, st1 = shape0.style, shape1.style
     style = InputStyle(st0.fill, st1.fill, st0.stroke, st0.stroke_width, st0.fill_rule, st0.opacity)
     return MorphInputs(pairs, style, notes, shape0.document, shape1.document, n0, n1, shape0, shape1,

@@ -38,6 +38,8 @@ class Layer:
     outlines: list[Outline] = field(default_factory=list)
     labels: list[str] = field(default_factory=list)
     oriented: list[Outline] = field(default_factory=list)
+    #: How its strokes are read: "none" (a fill), "centerline" or "outline" (io_svg/read.py).
+    strokes: str = "none"
 
     @property
     def subpaths(self) -> list:

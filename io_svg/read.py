@@ -44,6 +44,8 @@ __all__ = [
     "read_shape",
     "read_shapes",
     "read_anchors",
+    "outline_strokes",
+    "STROKE_MODES",
 ]
 
 
@@ -93,6 +95,7 @@ class Shape:
     notes: list[str] = field(default_factory=list)
     layers: list[Layer] = field(default_factory=list)
     outlines: list[Outline] = field(default_factory=list)
+    reading: "Reading | None" = field(default=None, repr=False)
 
 
 def style_of(layer: Layer) -> Style:
@@ -166,7 +169,8 @@ def _quiet_overflow(fn):
 
 
 @_quiet_overflow
-def read_shape(source, *, select: str | None = None, subpath: int | None = None, name: str | None = None) -> Shape:
+def read_shape(source, *, select: str | None = None, subpath: int | None = None, name: str | None = None,
+               strokes: str = "centerline") -> Shape:
     """Read what an SVG file or bytes draws, as one (compound, layered) shape.
 
     Parameters
@@ -182,6 +186,10 @@ def read_shape(source, *, select: str | None = None, subpath: int | None = None,
         Keep only subpath number ``subpath`` (0-based, paint order).
     name : str, optional
         Name used in error messages (default: the path, or ``<stdin>`` for bytes).
+    strokes : {"centerline", "outline", "auto"}
+        Stroked elements as their centrelines (open ones skipped), as the regions
+        their strokes paint, or outlined only when the drawing has an open stroked
+        path (see :data:`STROKE_MODES`).
 
     Returns
     -------
@@ -200,17 +208,71 @@ def read_shape(source, *, select: str | None = None, subpath: int | None = None,
     """
     root, name, found = read_document(source, name=name)
     try:
-        return _shape(name, found, select, subpath)
+        return _shape(name, found, select, subpath, strokes)
     except RegmorphError as exc:
         raise exc.with_source(name)
 
 
-def _shape(name: str, found: Walk, select: str | None, subpath: int | None) -> Shape:
+#: How stroked elements are read: as their centreline (drawn with the stroke), as the
+#: region their stroke paints (io_svg/stroke_outline.py), or decided per layer pair
+#: when two drawings are morphed (io_svg/inputs.py; alone, ``auto`` outlines a drawing
+#: with an open stroked path and keeps the centrelines of one whose strokes are closed).
+STROKE_MODES = ("auto", "outline", "centerline")
+
+
+@dataclass
+class Reading:
+    """What the reader kept of one drawing to outline its strokes later (:func:`outline_strokes`)."""
+
+    found: Walk
+    items: list
+    parts: list
+    skipped: list
+    notes: list[str]
+    select: str | None
+    subpath: int | None
+    sel_label: str | None
+
+
+def _shape(name: str, found: Walk, select: str | None, subpath: int | None, strokes: str = "centerline") -> Shape:
+    if strokes not in STROKE_MODES:
+        raise InputError(f"{strokes!r} is not a valid strokes option, must be one of {', '.join(STROKE_MODES)}")
     budget = [MAX_SEGMENTS]
     notes = list(found.notes)
     items, sel_label = select_items(found, select)
     single = select is not None and len(items) == 1
-    parts, skipped = parts_of(items, budget, notes, lenient=not single)
+    parts, skipped = parts_of(items, budget, notes, lenient=not single or strokes != "centerline")
+    reading = Reading(found, items, parts, skipped, notes, select, subpath, sel_label)
+    keys: set | None = set()
+    if strokes == "outline" or (strokes == "auto" and any(why == "an open stroked path" for _, why in skipped)):
+        keys = None
+    return _build(name, reading, keys)
+
+
+def outline_strokes(shape: Shape, keys=None) -> Shape:
+    """``shape`` with the strokes of the elements whose paint key is in ``keys`` (None: all)
+    read as the regions they paint (:mod:`io_svg.stroke_outline`)."""
+    if shape.reading is None:
+        return shape
+    try:
+        return _build(shape.source, shape.reading, keys)
+    except RegmorphError as exc:
+        raise exc.with_source(shape.source)
+
+
+def _build(name: str, r: Reading, keys) -> Shape:
+    """The Shape of a reading, the strokes whose paint key is in ``keys`` outlined (None: all)."""
+    found, items, select, subpath, sel_label = r.found, r.items, r.select, r.subpath, r.sel_label
+    parts, skipped, notes = r.parts, r.skipped, list(r.notes)
+    outlined: set = set()
+    region_keys: set = set()
+    if keys is None or keys:
+        from .stroke_outline import outlined_parts
+        from .sample import DEFAULT_TOLERANCE
+
+        eps = DEFAULT_TOLERANCE * _drawing_size(items, parts)
+        parts, outlined, region_keys = outlined_parts(items, parts, keys, eps)
+        skipped = [(it, why) for it, why in skipped if id(it) not in outlined]
     cannot = [f"{it.label} ({'an' if it.tag[0] in 'aeiou' else 'a'} <{it.tag}>)" for it in found.unmorphable] \
         if select is None else []
     cannot += [f"{it.label} ({why})" for it, why in skipped if why == "an open stroked path"]
@@ -223,13 +285,16 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None) -> S
     if dropped:
         notes.append(f"skipped what draws nothing: {', '.join(dropped)}")
     layers = layers_of(parts)
+    for layer in layers:
+        layer.strokes = "outline" if layer.paint.key() in region_keys else \
+            "centerline" if layer.paint.strokes else "none"
     outlines = [o for layer in layers for o in layer.outlines]
     if subpath is not None:
         if not 0 <= subpath < len(outlines):
             what = sel_label or (parts[0].item.label if len(parts) == 1 else "the drawing")
             raise InputError(f"{what} has {len(outlines)} subpaths (0..{len(outlines) - 1}), not subpath {subpath}")
         keep = outlines[subpath]
-        layers = [Layer(layer.paint, [keep], layer.labels, [keep]) for layer in layers
+        layers = [Layer(layer.paint, [keep], layer.labels, [keep], layer.strokes) for layer in layers
                   if any(o is keep for o in layer.outlines)]
         outlines = [keep]
     if len(parts) == 1:
@@ -244,8 +309,25 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None) -> S
         id=ident, tag=tag, element=element, subpaths=[o.as_path() for o in outlines],
         style=style_of(layers[0]), document=found.document, source=name,
         anchors=read_anchors(found.markers, [MAX_SEGMENTS]), diagonals=diagonals, notes=notes,
-        layers=layers, outlines=outlines,
+        layers=layers, outlines=outlines, reading=r,
     )
+
+
+def _drawing_size(items, parts) -> float:
+    """Largest side of the box of everything selected (stroked elements' centrelines included)."""
+    from .outline import outlines as outlines_of
+
+    pts = [z for p in parts for o in p.outlines for seg in o.path for z in (seg.start, seg.end)]
+    for it in items:
+        if it.paint.strokes:
+            try:
+                pts.extend(z for o in outlines_of(it, [MAX_SEGMENTS]) for seg in o.path for z in (seg.start, seg.end))
+            except RegmorphError:
+                continue
+    if not pts:
+        return 1.0
+    z = np.array(pts)
+    return float(max(np.ptp(z.real), np.ptp(z.imag))) or 1.0
 
 
 def _nothing(found: Walk, items: list[Item], skipped, select) -> None:

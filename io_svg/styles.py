@@ -27,9 +27,13 @@ DEFAULTS = {
     "fill": "black", "fill-opacity": "1", "fill-rule": "nonzero", "stroke": "none",
     "stroke-opacity": "1", "stroke-width": "1", "visibility": "visible", "color": "black",
     "display": "inline", "opacity": "1",
+    # how a stroke is drawn (read when it is morphed as its outline, io_svg/stroke_outline.py)
+    "stroke-linecap": "butt", "stroke-linejoin": "miter", "stroke-miterlimit": "4",
+    "stroke-dasharray": "none", "stroke-dashoffset": "0",
 }
 _INHERITED = ("fill", "fill-opacity", "fill-rule", "stroke", "stroke-opacity", "stroke-width",
-              "visibility", "color")
+              "visibility", "color", "stroke-linecap", "stroke-linejoin", "stroke-miterlimit",
+              "stroke-dasharray", "stroke-dashoffset")
 _PROPS = set(DEFAULTS) | {"transform-origin"}
 #: Paint values equal to this many decimals of a colour channel count as the same paint.
 _CHANNEL_DECIMALS = 3

@@ -30,9 +30,9 @@ def _run(*argv):
 NOTES = [
     ("no Z, filled", '<path d="M2 2 H18 V18 H2"/>',
      "path #1: closed subpath 0 (no Z) as a renderer fills it"),
-    ("text, image, open stroke", SQUARE + '<text x="1" y="5">hi</text><image href="x.png" width="2" height="2"/>'
+    ("text, image", SQUARE + '<text x="1" y="5">hi</text><image href="x.png" width="2" height="2"/>'
      '<path d="M1 1 L5 5" fill="none" stroke="red"/>',
-     "skipped what cannot be morphed: text #1 (a <text>), image #1 (an <image>), path #2 (an open stroked path)"),
+     "skipped what cannot be morphed: text #1 (a <text>), image #1 (an <image>)"),
     ("a subpath without area", '<path d="M2 2 H18 V18 H2 Z M3 3 L6 6 Z"/>',
      "path #1: dropped subpath 1, which encloses no area"),
     ("an element without area", SQUARE + '<path d="M1 1 L9 9 Z"/>',
@@ -63,7 +63,7 @@ def test_note(tmp_path, body, note):
 
 
 ERRORS = [
-    ("only stroked, open", '<path d="M2 2 L18 2 L18 18" fill="none" stroke="black"/>', (),
+    ("only stroked, open", '<path d="M2 2 L18 2 L18 18" fill="none" stroke="black"/>', ("--strokes", "centerline"),
      "path #1 is an open path that is only stroked (it has no Z and no fill): regmorph morphs closed "
      "outlines; closing it silently would change the shape: add Z to close it, or convert the stroke to a "
      "path (Inkscape: Stroke to Path)"),
@@ -83,11 +83,26 @@ ERRORS = [
      '<text id="t"> is a <text> element, which regmorph cannot read; convert it to a path first '
      "(e.g. Inkscape: Object to Path)"),
     ("a selected open stroke", SQUARE + '<path id="o" d="M1 1 L5 5" fill="none" stroke="red"/>',
-     ("--source-select", "o"),
+     ("--source-select", "o", "--strokes", "centerline"),
      '<path id="o"> is an open path that is only stroked (subpath 0 has no Z and no fill): regmorph morphs '
      "closed outlines; closing it silently would change the shape: add Z to close it, or convert the "
      "stroke to a path (Inkscape: Stroke to Path)"),
 ]
+
+
+def test_open_stroke_skipped_as_centerline(tmp_path):
+    """``--strokes centerline``: an open stroked path is skipped with a note (the default outlines it)."""
+    body = SQUARE + '<text x="1" y="5">hi</text><path d="M1 1 L5 5" fill="none" stroke="red"/>'
+    src, tgt = _files(tmp_path, body)
+    out = tmp_path / "o.svg"
+    result = _run(src, tgt, "-o", out, "--frames", "3", "--strokes", "centerline")
+    assert result.exit_code == 0, result.output
+    assert (f"Note: {src}: skipped what cannot be morphed: text #1 (a <text>), path #2 (an open stroked path)"
+            in result.stderr.splitlines())
+    result = _run(src, tgt, "-o", out, "--frames", "3")
+    assert result.exit_code == 0, result.output
+    assert (f"Note: {src}: the layer painted #ff0000 (path #2) has no partner in the target; "
+            f"it shrinks into its centre, fading out") in result.stderr.splitlines()
 
 
 @pytest.mark.parametrize("body, options, error", [c[1:] for c in ERRORS], ids=[c[0] for c in ERRORS])

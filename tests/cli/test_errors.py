@@ -94,9 +94,10 @@ CASES = [
      lambda tmp: _bad("quadratic-blowup.svg"), r"declares XML entities"),
     ("external-entity", lambda tmp: [_bad("external-entity.svg"), str(OK)],
      lambda tmp: _bad("external-entity.svg"), r"external references"),
-    ("no-closed-shape", lambda tmp: [_bad("no-closed-shape.svg"), str(OK)],
+    ("no-closed-shape", lambda tmp: [_bad("no-closed-shape.svg"), str(OK), "--strokes", "centerline"],
      lambda tmp: _bad("no-closed-shape.svg"), r"no closed shape; the file draws only line #1, a <line> \(an open path\)"),
-    ("open-path", lambda tmp: [_bad("open-path.svg"), str(OK)], lambda tmp: _bad("open-path.svg"),
+    ("open-path", lambda tmp: [_bad("open-path.svg"), str(OK), "--strokes", "centerline"],
+     lambda tmp: _bad("open-path.svg"),
      r"open path.*add Z"),
     ("empty-path", lambda tmp: [_bad("empty-path.svg"), str(OK)], lambda tmp: _bad("empty-path.svg"),
      r"path #1 is empty"),
@@ -328,6 +329,8 @@ def test_every_command_refuses_bad_input_cleanly(tmp_path, command, bad, pattern
         pytest.skip(f"no {command} command yet")
     out = tmp_path / "out.svg"
     argv = [a.replace("{out}", str(out)) for a in OTHER_COMMANDS[command](_bad(bad))]
+    if bad == "open-path.svg":  # bad only when stroked paths are read as centrelines (the default outlines it)
+        argv += ["--strokes", "centerline"]
     result = CliRunner().invoke(main, argv)
     assert result.exit_code == 1, result.output
     assert isinstance(result.exception, SystemExit)

@@ -87,7 +87,7 @@ out.svg: bad.svg ok.svg
 
 
 @pytest.mark.skipif(shutil.which("make") is None, reason="needs make")
-@pytest.mark.parametrize("bad", ["open-path.svg", "billion-laughs.svg", "cusp.svg", "pentagram.svg"])
+@pytest.mark.parametrize("bad", ["text-only.svg", "billion-laughs.svg", "cusp.svg", "pentagram.svg"])
 def test_makefile_rule_fails_without_output(tmp_path, bad):
     """Issue 7, done when: a Makefile rule on a bad input fails and leaves no target."""
     regmorph = ROOT / ".venv" / "bin" / "regmorph"
