@@ -173,9 +173,9 @@ def choose_strokes(shape0: Shape, shape1: Shape, strokes: str) -> tuple[Shape, S
     ``centerline``: as centrelines (open stroked paths skipped); ``outline``: every
     stroke as the region it paints; ``auto``: per layer pair with a stroke, the
     centrelines when every stroked subpath of both is closed and their parts pair one to
-    one (no part born or dying, no layer without partner) and the output's miter joins
-    draw their corners as the files do, else the outlines of both layers (and of the
-    open stroked paths).
+    one (no part born or dying) and the output's miter joins draw their corners as the
+    files do, else the outlines of both layers; open stroked paths are always outlined.
+    A layer without partner keeps its closed centrelines (it fades as it shrinks).
     """
     from .read import STROKE_MODES, outline_strokes
 
@@ -201,15 +201,16 @@ def choose_strokes(shape0: Shape, shape1: Shape, strokes: str) -> tuple[Shape, S
         lb = c1.layers[b] if b is not None else None
         if not ((la is not None and la.paint.strokes) or (lb is not None and lb.paint.strokes)):
             continue
-        ka, kb = (la.paint.key() if la else None), (lb.paint.key() if lb else None)
-        keep = la is not None and lb is not None and ka not in keys0 and kb not in keys1 \
-            and _draws_joins(c0, la) and _draws_joins(c1, lb)
+        if la is None or lb is None:
+            continue  # a layer without partner fades out as it shrinks (or in as it grows): no dot is left
+        ka, kb = la.paint.key(), lb.paint.key()
+        keep = ka not in keys0 and kb not in keys1 and _draws_joins(c0, la) and _draws_joins(c1, lb)
         if keep:
             m = matched_parts([o.as_path() for o in la.oriented], [o.as_path() for o in lb.oriented])
             keep = all(p.source is not None and p.target is not None for p in m.pairs)
         if not keep:
-            keys0 |= {ka} if ka is not None else set()
-            keys1 |= {kb} if kb is not None else set()
+            keys0.add(ka)
+            keys1.add(kb)
     return (outline_strokes(c0, keys0) if keys0 else c0), (outline_strokes(c1, keys1) if keys1 else c1)
 
 

@@ -232,6 +232,7 @@ class Reading:
     select: str | None
     subpath: int | None
     sel_label: str | None
+    built: dict = field(default_factory=dict)  # Shapes already built, by the keys outlined
 
 
 def _shape(name: str, found: Walk, select: str | None, subpath: int | None, strokes: str = "centerline") -> Shape:
@@ -262,6 +263,13 @@ def outline_strokes(shape: Shape, keys=None) -> Shape:
 
 def _build(name: str, r: Reading, keys) -> Shape:
     """The Shape of a reading, the strokes whose paint key is in ``keys`` outlined (None: all)."""
+    memo = None if keys is None else frozenset(keys)
+    if memo not in r.built:
+        r.built[memo] = _assemble(name, r, keys)
+    return r.built[memo]
+
+
+def _assemble(name: str, r: Reading, keys) -> Shape:
     found, items, select, subpath, sel_label = r.found, r.items, r.select, r.subpath, r.sel_label
     parts, skipped, notes = r.parts, r.skipped, list(r.notes)
     outlined: set = set()

@@ -63,7 +63,7 @@ def test_mixed_good_and_bad_jobs(tmp_path):
     bad = tmp_path / "missing.svg"
     jobs = [
         f"{STAR} {PENTAGON} {tmp_path / 'a.svg'} --frames 12",
-        f"{BAD / 'open-path.svg'} {OK} {tmp_path / 'b.svg'}",
+        f"{BAD / 'open-path.svg'} {OK} {tmp_path / 'b.svg'} --strokes centerline",
         "# a comment line, and a blank one",
         "",
         f"{OK} {CIRCLE} '{tmp_path / 'c d.svg'}' --frames 5 --report {tmp_path / 'c.json'}",
@@ -79,7 +79,8 @@ def test_mixed_good_and_bad_jobs(tmp_path):
     res = results(result.stdout)
     assert sorted(res) == [1, 2, 5, 6, 7, 8, 9]
     assert {j: r["status"] for j, r in res.items()} == {1: 0, 2: 1, 5: 0, 6: 1, 7: 2, 8: 2, 9: 0}
-    morph_open = run(["morph", str(BAD / "open-path.svg"), str(OK), "-o", str(tmp_path / "x.svg")])
+    morph_open = run(["morph", str(BAD / "open-path.svg"), str(OK), "-o", str(tmp_path / "x.svg"),
+                      "--strokes", "centerline"])
     assert res[2]["error"] == morph_open.stderr.strip().splitlines()[-1]
     assert res[6]["error"] == f"Error: {bad}: no such file; check the path"
     assert res[7]["error"] == "Error: No such option '--fram'. Did you mean '--frames'?"
