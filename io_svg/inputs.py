@@ -148,9 +148,11 @@ def _read(src, name: str | None, select, subpath, strokes: str = "auto") -> Shap
 
 
 def _open_stroke_keys(shape: Shape) -> set:
-    """Paint keys of the open stroked elements the centreline reading of ``shape`` skipped."""
-    r = shape.reading
-    return {it.paint.key() for it, why in r.skipped if why == "an open stroked path"} if r is not None else set()
+    """Paint keys of the stroked elements the centreline reading of ``shape`` skipped (open, or
+    without area: a stroked line drawn as a filled path, whose fill is nothing)."""
+    from .read import skipped_strokes
+
+    return {it.paint.key() for it in skipped_strokes(shape.reading)} if shape.reading is not None else set()
 
 
 def _draws_joins(shape: Shape, layer) -> bool:

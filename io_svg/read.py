@@ -245,9 +245,15 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None, stro
     parts, skipped = parts_of(items, budget, notes, lenient=not single or strokes != "centerline")
     reading = Reading(found, items, parts, skipped, notes, select, subpath, sel_label)
     keys: set | None = set()
-    if strokes == "outline" or (strokes == "auto" and any(why == "an open stroked path" for _, why in skipped)):
+    if strokes == "outline" or (strokes == "auto" and skipped_strokes(reading)):
         keys = None
     return _build(name, reading, keys)
+
+
+def skipped_strokes(r: Reading) -> list:
+    """The stroked items a centreline reading leaves out: open, or without area (a stroke
+    draws them all the same)."""
+    return [it for it, why in r.skipped if it.paint.strokes and why in ("an open stroked path", "zero area")]
 
 
 def outline_strokes(shape: Shape, keys=None) -> Shape:

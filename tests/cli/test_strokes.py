@@ -111,3 +111,15 @@ def test_a_bad_strokes_value_is_a_usage_error():
     result = CliRunner().invoke(main, ["morph", str(HOUSE), str(HEART), "-o", "-", "--strokes", "fat"])
     assert result.exit_code == 2
     assert "Invalid value for '--strokes'" in result.stderr
+
+
+def test_a_stroked_line_drawn_as_a_filled_path_is_outlined(tmp_path):
+    """Ionicons albums-outline: ``<path d="M144 80h224" stroke=...>`` with the default black fill.
+    Its fill is nothing (no area), its stroke a bar: the bar is morphed."""
+    a = tmp_path / "a.svg"
+    a.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 20"><rect x="2" y="8" width="16" '
+                 'height="10" fill="none" stroke="black" stroke-width="2"/><path d="M4 3h12" stroke="black" '
+                 'stroke-width="2"/></svg>')
+    _, _, report, stderr = _morph(tmp_path, a, HEART)
+    assert "skipped" not in stderr
+    assert report["inputs"]["source"]["subpaths"] == 3  # the ring (outer, hole) and the bar
