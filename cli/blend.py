@@ -80,6 +80,10 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
         shapes = [outline_strokes(s, None) for s in shapes]  # one file has an open stroke: outline them all
     names = [s.source for s in shapes]
     m = len(shapes)
+    from .common import check_part_limit
+
+    parts = sum(len(s.subpaths) for s in shapes)
+    check_part_limit(parts, names[0], f"blend has {parts} subpaths in its {m} inputs")
     if grid is not None:
         W = grid_weights(*grid)
     elif weights is not None:
