@@ -9,16 +9,12 @@ morph, or do not match, are listed with the reason in the test's output.
 
 from __future__ import annotations
 
-import json
 import random
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from regmorph_cli.main import main
-
-from .render import in_box, iou, placed_target_box, silhouette
+from .pairs import morph_pairs, summary
 
 pytest.importorskip("cairosvg", reason="the real-icon test renders with cairosvg: pip install 'regmorph[raster]'")
 
@@ -47,30 +43,7 @@ def _pairs():
 
 
 def test_real_icon_pairs_morph_and_both_ends_look_like_the_icons(tmp_path):
-    runner = CliRunner()
-    failures, per_family = [], {f: [] for f in FAMILIES}
-    for a, b in _pairs():
-        frames, report = tmp_path / "f_%d.svg", tmp_path / "r.json"
-        result = runner.invoke(main, ["morph", str(a), str(b), "--frames", "2", "-q", "-o", str(frames),
-                                      "--report", str(report)])
-        name = f"{a.parent.name}/{a.name} -> {b.parent.name}/{b.name}"
-        if result.exit_code != 0:
-            failures.append(f"{name}: {(result.stderr or str(result.exception)).strip()}")
-            continue
-        first = (tmp_path / "f_0.svg").read_bytes()
-        last = in_box((tmp_path / "f_1.svg").read_bytes(), placed_target_box(json.loads(report.read_text())))
-        i0 = iou(silhouette(first), silhouette(a.read_bytes()))
-        i1 = iou(silhouette(last), silhouette(b.read_bytes()))
-        per_family[a.parent.name].append(i0)
-        per_family[b.parent.name].append(i1)
-        if min(i0, i1) < IOU_MIN:
-            failures.append(f"{name}: IoU of frame 0 {i0:.3f}, of the last frame {i1:.3f}")
+    failures, ends = morph_pairs(_pairs(), tmp_path, IOU_MIN)
     rate = 1 - len(failures) / PAIRS
-    print(f"\nreal icons: {PAIRS - len(failures)} of {PAIRS} pairs morph with both ends at IoU >= {IOU_MIN}")
-    for fam, values in per_family.items():
-        if values:
-            print(f"  {fam}: {len(values)} ends, IoU min {min(values):.4f}, "
-                  f"median {sorted(values)[len(values) // 2]:.4f}")
-    for line in failures:
-        print("  " + line)
+    print(summary("real icons", PAIRS, failures, ends, IOU_MIN))
     assert rate >= PASS_RATE_MIN, "\n".join(failures)

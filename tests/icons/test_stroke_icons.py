@@ -18,17 +18,13 @@ cairosvg's 0.971).
 
 from __future__ import annotations
 
-import json
 import random
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
-from regmorph_cli.main import main
-
-from .render import in_box, iou, placed_target_box, silhouette
+from .pairs import morph_pairs, summary
 
 pytest.importorskip("cairosvg", reason="the stroke-icon test renders with cairosvg: pip install 'regmorph[raster]'")
 
@@ -71,37 +67,12 @@ def _pairs():
             for a, b in ((rng.choice(FAMILIES), rng.choice(FAMILIES)) for _ in range(PAIRS))]
 
 
+def _outlined(report) -> str | None:
+    strokes = {layer["strokes"] for layer in report["layers"]}
+    return f"a layer kept its centreline ({sorted(strokes)})" if "centerline" in strokes else None
+
+
 def test_stroke_icon_pairs_morph_and_both_ends_look_like_the_icons(tmp_path):
-    runner = CliRunner()
-    failures, per_family = [], {f: [] for f in FAMILIES}
-    refs: dict[Path, object] = {}
-    for a, b in _pairs():
-        frames, report = tmp_path / "f_%d.svg", tmp_path / "r.json"
-        result = runner.invoke(main, ["morph", str(a), str(b), "--frames", "2", "-q", "-o", str(frames),
-                                      "--report", str(report)])
-        name = f"{a.parent.name}/{a.name} -> {b.parent.name}/{b.name}"
-        if result.exit_code != 0:
-            failures.append(f"{name}: {(result.stderr or str(result.exception)).strip()}")
-            continue
-        rep = json.loads(report.read_text())
-        strokes = {layer["strokes"] for layer in rep["layers"]}
-        if "centerline" in strokes:
-            failures.append(f"{name}: a layer kept its centreline ({strokes})")
-        for p in (a, b):
-            if p not in refs:
-                refs[p] = silhouette(_reference(p))
-        first = (tmp_path / "f_0.svg").read_bytes()
-        last = in_box((tmp_path / "f_1.svg").read_bytes(), placed_target_box(rep))
-        i0, i1 = iou(silhouette(first), refs[a]), iou(silhouette(last), refs[b])
-        per_family[a.parent.name].append(i0)
-        per_family[b.parent.name].append(i1)
-        if min(i0, i1) < IOU_MIN:
-            failures.append(f"{name}: IoU of frame 0 {i0:.3f}, of the last frame {i1:.3f}")
-    print(f"\nstroke icons: {PAIRS - len(failures)} of {PAIRS} pairs morph with both ends at IoU >= {IOU_MIN}")
-    for fam, values in per_family.items():
-        if values:
-            print(f"  {fam}: {len(values)} ends, IoU min {min(values):.4f}, "
-                  f"median {sorted(values)[len(values) // 2]:.4f}")
-    for line in failures:
-        print("  " + line)
+    failures, ends = morph_pairs(_pairs(), tmp_path, IOU_MIN, reference=_reference, check=_outlined)
+    print(summary("stroke icons", PAIRS, failures, ends, IOU_MIN))
     assert not failures, "\n".join(failures)
