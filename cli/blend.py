@@ -17,6 +17,7 @@ import numpy as np
 from morphcore.errors import RegmorphError
 
 from .common import SAMPLES, UsageProblem, quiet_option, read_input
+from .methods import strokes_option
 
 __all__ = ["blend", "parse_weights", "parse_grid", "run_blend", "MAX_GRID_SIDE"]
 
@@ -57,7 +58,7 @@ def parse_grid(text: str | None):
 
 
 def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence="arclength",
-              align="angle", select=None, subpath=None):
+              align="angle", select=None, subpath=None, strokes="auto"):
     """Read, sample and blend; returns (svg text, report dict, notes)."""
     from io_svg.multisample import sample_shapes
     from io_svg.read import read_shape
@@ -70,11 +71,19 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
     for src in sources:
         if isinstance(src, tuple):
             name, data = src
-            shapes.append(read_shape(data, select=select, subpath=subpath, name=name))
+            shapes.append(read_shape(data, select=select, subpath=subpath, name=name, strokes=strokes))
         else:
-            shapes.append(read_shape(src, select=select, subpath=subpath))
+            shapes.append(read_shape(src, select=select, subpath=subpath, strokes=strokes))
+    if strokes == "auto" and any(layer.strokes == "outline" for s in shapes for layer in s.layers):
+        from io_svg.read import outline_strokes
+
+        shapes = [outline_strokes(s, None) for s in shapes]  # one file has an open stroke: outline them all
     names = [s.source for s in shapes]
     m = len(shapes)
+    from .common import check_part_limit
+
+    parts = sum(len(s.subpaths) for s in shapes)
+    check_part_limit(parts, names[0], f"blend has {parts} subpaths in its {m} inputs")
     if grid is not None:
         W = grid_weights(*grid)
     elif weights is not None:
@@ -155,8 +164,9 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
               help="Blend only subpath K (0-based) of each shape.")
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (weights, certificates); - for stdout.")
+@strokes_option
 @quiet_option
-def blend(inputs, output, weights, grid, samples, correspondence, align, select, subpath, report, quiet):
+def blend(inputs, output, weights, grid, samples, correspondence, align, select, subpath, strokes, report, quiet):
     """Blend two or more closed shapes; every blended shape is regular.
 
     \b
@@ -182,7 +192,7 @@ def blend(inputs, output, weights, grid, samples, correspondence, align, select,
 
     check_collisions(inputs, [("-o", output), ("--report", report)])
     sources = [read_input(p) for p in inputs]
-    svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples,
+    svg, data, notes = run_blend(sources, weights=w, grid=size, samples=samples, strokes=strokes,
                                  correspondence=correspondence, align=align, select=select, subpath=subpath)
     if not quiet:
         for note in notes:

@@ -130,7 +130,7 @@ def test_filmstrip_frames_count_against_the_vertex_limit(tmp_path):
                         "--frames", "2", "--filmstrip", tmp_path / "fs.svg", "--filmstrip-frames", "100"])
     assert proc.returncode == 1
     assert error_lines(proc)[-1].startswith(f"Error: {OK}: 100 frames of 200")
-    assert "above the limit of 5000000 for the filmstrip" in error_lines(proc)[-1]
+    assert "above the limit of 2500000 for the filmstrip" in error_lines(proc)[-1]
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
@@ -150,7 +150,7 @@ def test_blend_grid_has_a_limit(tmp_path, grid, code, pattern):
 def test_blend_grid_cells_count_against_the_vertex_limit(tmp_path):
     result = run(["blend", OK, CIRCLE, OK, CIRCLE, "--grid", "50x50", "--samples", "4000",
                   "-o", tmp_path / "g.svg"])
-    one_error(result, 1, r"2500 frames of \d+ vertices is \d+ vertices, above the limit of 5000000 "
+    one_error(result, 1, r"2500 frames of \d+ vertices is \d+ vertices, above the limit of 2500000 "
                          r"\(blends x vertices\)")
 
 
@@ -536,5 +536,179 @@ def test_raster_jobs_have_a_pixel_limit(tmp_path, output, what):
     result = run(["morph", OK, CIRCLE, "--frames", "100", "--width", "4000", "-o", out])
     line = one_error(result, 1, "pixels")
     assert re.search(rf"{what} of 100 frames of 4000 x \d+ pixels is \d+ pixels, above the limit of "
-                     r"250000000; use fewer --frames or a smaller --width$", line), line
+                     r"125000000; use fewer --frames or a smaller --width$", line), line
     assert list(tmp_path.iterdir()) == []
+
+
+# ----------------------------------------------------------------------------- the limits table (bench/limits.py)
+
+
+def _squares(path: Path, count: int, extra: str = "") -> Path:
+    """One path of ``count`` small squares (``count`` subpaths), and ``extra`` elements."""
+    d = "".join(f"M{3 * (i % 40)} {3 * (i // 40)}h2v2h-2z" for i in range(count))
+    path.write_text(f'<svg xmlns="http://www.w3.org/2000/svg"><path id="many" d="{d}"/>{extra}</svg>')
+    return path
+
+
+def test_more_subpaths_than_the_limit_are_refused_before_any_is_built(tmp_path, monkeypatch):
+    from io_svg import outline
+    from io_svg.outline import MAX_SUBPATHS
+
+    built = []
+    real = outline._segments
+    monkeypatch.setattr(outline, "_segments", lambda *a: built.append(1) or real(*a))
+    many = _squares(tmp_path / "many.svg", MAX_SUBPATHS + 1)
+    for argv in (["turning", many], ["check", many, OK], ["morph", OK, many, "-o", tmp_path / "o.svg"],
+                 ["blend", many, OK, "-o", tmp_path / "b.svg"]):
+        line = one_error(run(argv), 1, "subpaths")
+        assert line == (f"Error: {many}: the drawing has more than the limit of {MAX_SUBPATHS} subpaths "
+                        f"(closed outlines); --select a part of it or simplify it")
+        if argv[0] == "turning":
+            assert built == []  # refused from the parsed path data, before any outline is built
+    assert list(tmp_path.iterdir()) == [many]
+
+
+#: A small subpath limit for the tests below (the real one is tested above).
+SMALL_SUBPATHS = 20
+
+
+def test_the_subpath_limit_counts_what_is_selected(tmp_path, monkeypatch):
+    from io_svg import outline
+
+    monkeypatch.setattr(outline, "MAX_SUBPATHS", SMALL_SUBPATHS)
+    MAX_SUBPATHS = SMALL_SUBPATHS
+    # over the limit together, but --select picks one square
+    both = _squares(tmp_path / "both.svg", MAX_SUBPATHS, '<rect id="one" width="5" height="5" x="200"/>')
+    one_error(run(["turning", both]), 1, f"more than the limit of {MAX_SUBPATHS} subpaths")
+    result = run(["turning", both, "--select", "one"])
+    assert result.exit_code == 0 and result.stdout == f"{both}: turning number 1, clockwise, regular\n"
+    result = run(["turning", both, "--select", "many", "--json"])
+    assert result.exit_code == 0
+    import json
+
+    data = json.loads(result.stdout)
+    assert len((data[0] if isinstance(data, list) else data)["subpaths"]) == MAX_SUBPATHS
+
+
+def test_compare_and_blend_count_each_subpath_per_method_and_input(tmp_path, monkeypatch):
+    from io_svg import outline
+
+    monkeypatch.setattr(outline, "MAX_SUBPATHS", SMALL_SUBPATHS)
+    MAX_SUBPATHS = SMALL_SUBPATHS
+    k = MAX_SUBPATHS // 5 + 1  # five methods
+    sq = _squares(tmp_path / "sq.svg", k)
+    one_error(run(["compare", sq, sq, "--frames", "3"]), 1,
+              rf"^Error: {re.escape(str(sq))}: compare runs 5 methods on {k} subpath pairs: {5 * k} subpath "
+              rf"morphs, above the limit of {MAX_SUBPATHS}; --select a part of the drawing$")
+    # two methods of the same pairs are within it
+    result = run(["compare", sq, sq, "--frames", "3", "--methods", "linear,regmorph", "--json"])
+    assert result.exit_code == 0, result.output
+    k = MAX_SUBPATHS // 4 + 1
+    sq = _squares(tmp_path / "sq4.svg", k)
+    one_error(run(["blend", sq, sq, sq, sq, "-o", tmp_path / "b.svg"]), 1,
+              rf"blend has {4 * k} subpaths in its 4 inputs: {4 * k} subpath morphs, above the limit of "
+              rf"{MAX_SUBPATHS}")
+    assert not (tmp_path / "b.svg").exists()
+
+
+def test_compare_counts_the_frames_of_every_method_against_the_memory_limit():
+    from morphcore.tolerances import MAX_FRAME_VERTICES
+
+    one_error(run(["compare", STAR, PENTAGON, "--frames", "2000", "--samples", "300"]), 1,
+              rf"10000 frames of \d+ vertices is \d+ vertices, above the limit of {MAX_FRAME_VERTICES} "
+              r"\(5 methods x 2000 frames\); use fewer --frames or --samples$")
+
+
+def test_a_plain_job_above_the_memory_limit_is_streamed_not_refused(tmp_path, monkeypatch):
+    """Between the in-memory limit and the block size a plain morph streams (the job limit still holds)."""
+    import morphcore.tolerances as tolerances
+    import morphcore.frames as frames_module
+
+    from regmorph_cli import morph as morph_module
+
+    monkeypatch.setattr(tolerances, "MAX_FRAME_VERTICES", 2000)
+    calls = []
+    real = frames_module.iter_morph
+    monkeypatch.setattr(frames_module, "iter_morph", lambda *a, **k: calls.append(1) or real(*a, **k))
+    out = tmp_path / "o.svg"
+    result = run(["morph", STAR, PENTAGON, "--frames", "60", "-o", out, "-q"])  # 60 x 93 > 2000
+    assert result.exit_code == 0 and calls and out.exists()
+    monkeypatch.setattr(morph_module, "MAX_JOB_VERTICES", 2000)
+    one_error(run(["morph", STAR, PENTAGON, "--frames", "60", "-o", out, "-q"]), 1,
+              r"above the limit of 2000 for one job; use fewer --frames or --samples$")
+
+
+# ----------------------------------------------------------------------------- items 1, 3, 6 from the command line
+
+
+def _polygon(path: Path, n: int, tau: int, wobble: int = 0) -> Path:
+    """A regular n-vertex polygon going ``tau`` times round (``wobble``: lobes on its radius)."""
+    import math
+
+    pts = []
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        r = 100 + (10 * math.cos(wobble * a) if wobble else 0)
+        pts.append((r * math.cos(tau * a), r * math.sin(tau * a)))
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg"><path d="M'
+                    + " L".join(f"{x:.9g} {y:.9g}" for x, y in pts) + 'Z"/></svg>')
+    return path
+
+
+@pytest.mark.heavy
+@pytest.mark.parametrize("argv, code, last", [
+    (["check", "{loops}", "{circle}", "-q"], 1, None),
+    (["check", "{loops}", "{circle}", "--allow-flips", "-q"], 0, None),
+    (["morph", "{loops}", "{circle}", "--allow-flips", "--frames", "5", "-q", "-o", "{out}"], 0, None),
+])
+def test_a_turning_number_200_polygon_against_a_circle_is_bounded(tmp_path, argv, code, last):
+    """Item 1: 10 000 vertices of turning number 200 against a circle (24 GB before)."""
+    loops = _polygon(tmp_path / "loops.svg", 10_000, 200)
+    circle = _polygon(tmp_path / "circle.svg", 10_000, 1)
+    out = tmp_path / "out.svg"
+    proc = run_limited([a.format(loops=loops, circle=circle, out=out) for a in argv], timeout=120)
+    assert proc.returncode == code, proc.stderr.decode()[-2000:]
+    assert b"Traceback" not in proc.stderr
+    lines = proc.stdout.decode().splitlines()
+    if argv[0] == "morph":
+        assert out.exists()
+    elif code == 1:
+        assert lines[0].startswith("not feasible: turning numbers 200 and 1 differ, so every morph must pass "
+                                   "through 199 cusps")
+    else:
+        assert lines[-1] == "morph would succeed"
+        assert sum(line.startswith("  flip at vertex ") for line in lines) == 199
+
+
+@pytest.mark.heavy
+def test_three_thousand_tiny_squares_are_refused_at_once(tmp_path):
+    """Item 3: 3 000 subpaths (two minutes of pairing before) are over the subpath limit: one line."""
+    from io_svg.outline import MAX_SUBPATHS
+
+    sq = _squares(tmp_path / "sq.svg", 3000)
+    proc = run_limited(["morph", sq, sq, "-q", "-o", tmp_path / "out.svg"], timeout=60)
+    assert proc.returncode == 1 and error_lines(proc) == [
+        f"Error: {sq}: the drawing has more than the limit of {MAX_SUBPATHS} subpaths (closed outlines); "
+        f"--select a part of it or simplify it"]
+    assert not (tmp_path / "out.svg").exists()
+
+
+@pytest.mark.heavy
+def test_compare_on_a_10000_vertex_pair_is_bounded(tmp_path):
+    """Item 6: compare on 10 000 vertices (129 s before): its default 60 frames x 5 methods are over the
+    in-memory limit (one line), 20 frames are compared under the memory ulimit."""
+    from morphcore.tolerances import MAX_FRAME_VERTICES
+
+    a = _polygon(tmp_path / "a.svg", 10_000, 1, wobble=7)
+    b = _polygon(tmp_path / "b.svg", 10_000, 1)
+    proc = run_limited(["compare", a, b, "--samples", "10000", "-q"], timeout=120)
+    assert proc.returncode == 1
+    assert re.fullmatch(rf"Error: {re.escape(str(a))}: 300 frames of \d+ vertices is \d+ vertices, above the "
+                        rf"limit of {MAX_FRAME_VERTICES} \(5 methods x 60 frames\); use fewer --frames or "
+                        r"--samples", error_lines(proc)[-1]), error_lines(proc)
+    proc = run_limited(["compare", a, b, "--samples", "10000", "--frames", "20", "-q"], timeout=120)
+    assert proc.returncode == 0, proc.stderr.decode()[-2000:]
+    rows = proc.stdout.decode().splitlines()[1:]
+    assert [r.split()[0] for r in rows] == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform",
+                                            "linear"]
+    assert rows[0].split()[1:4] == ["0", "/", "20"]  # regmorph: no irregular frame
