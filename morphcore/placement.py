@@ -8,10 +8,10 @@ The diameter is exact (the largest vertex-vertex distance) and computed for a
 whole batch of frames at once, without a Python loop over frames:
 
 0. Support filter: with D_lo <= D the widest pair of the extreme vertices in
-   the directions 0, 45, ..., 315 degrees and h(u) the support value in
+   the directions 0, 30, ..., 330 degrees and h(u) the support value in
    direction u, an end p of a diameter satisfies h(u) - p . u >= D cos(pi/2K)
    for one of 2K evenly spaced directions u. Vertices failing that for every
-   u of K = 4 axes are dropped; the rest are filtered again with 8 ... 64
+   u of K = 6 axes are dropped; the rest are filtered again with 16 ... 64
    axes (their own support values suffice: both ends of the diameter are
    among them). On curves a few dozen vertices per frame are left, and the
    farthest pair among them is found by brute force; frames keeping more
@@ -51,8 +51,10 @@ _STALL = 0.02
 _OFFSETS = (1, 8, 64)
 #: Frames keeping at most this many vertices after the support filter finish by brute force.
 _BRUTE_MAX = 64
+#: Axes (over a half turn) of the support filter's first round, on every vertex.
+_DENSE_AXES = 6
 #: Directions (axes over a half turn) of the support filter's later rounds, on the vertices kept.
-_FLAT_AXES = (8, 16, 32, 64)
+_FLAT_AXES = (16, 32, 64)
 #: Frames are processed in blocks of at most this many vertices (bounded temporaries).
 _BLOCK_VALUES = 1 << 17
 
@@ -149,10 +151,10 @@ def _diameters(P: np.ndarray) -> np.ndarray:
 def _filtered_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Diameters of finite frames given as x and y planes ``(T, n)`` (module notes, step 0).
 
-    With D_lo <= D the widest pair among the extreme vertices in the eight
-    directions 0, 45, ..., 315 degrees, and h_k the support value in
+    With D_lo <= D the widest pair among the extreme vertices in the 2K
+    directions u_k of :data:`_DENSE_AXES` axes, and h_k the support value in
     direction u_k, a vertex p at distance D from some q satisfies
-    h_k - p . u_k >= (q - p) . u_k >= D cos(pi / 8) for the u_k nearest to
+    h_k - p . u_k >= (q - p) . u_k >= D cos(pi / 2K) for the u_k nearest to
     q - p. Vertices failing that in every direction cannot end a diameter;
     on curves, most vertices fail it. Frames keeping at most
     :data:`_BRUTE_MAX` vertices are finished by brute force over their
@@ -160,15 +162,23 @@ def _filtered_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """
     T, n = x.shape
     rows = np.arange(T)[:, None]
-    s = x + y
-    d = x - y
-    # Extreme vertex in the directions 0, 45, ..., 315 degrees (CCW order).
-    ext = np.stack([x.argmax(1), s.argmax(1), y.argmax(1), d.argmin(1),
-                    x.argmin(1), s.argmin(1), y.argmin(1), d.argmax(1)], axis=1)
-    Vx, Vy, Vs, Vd = (A[rows, ext] for A in (x, y, s, d))
+    # Projections on _DENSE_AXES axes, evenly spaced over a half turn (x first).
+    K = _DENSE_AXES
+    ang = np.pi * np.arange(K) / K
+    P = np.empty((K, T, n))
+    P[0] = x
+    for k in range(1, K):
+        np.multiply(x, np.cos(ang[k]), out=P[k])
+        P[k] += y * np.sin(ang[k])
+    hi_at, lo_at = P.argmax(axis=2), P.argmin(axis=2)  # (K, T): extreme vertices both ways
+    ext = np.concatenate([hi_at, lo_at]).T  # (T, 2K)
+    axes, frames = np.arange(K)[:, None], np.arange(T)[None, :]
+    hi, lo = P[axes, frames, hi_at], P[axes, frames, lo_at]  # (K, T) support values
+    Vx, Vy = x[rows, ext], y[rows, ext]
     # Bounding box centre and a power-of-two scale to size about one (for squares).
-    cx, cy = 0.5 * Vx[:, 0] + 0.5 * Vx[:, 4], 0.5 * Vy[:, 2] + 0.5 * Vy[:, 6]
-    half = np.maximum(0.5 * Vx[:, 0] - 0.5 * Vx[:, 4], 0.5 * Vy[:, 2] - 0.5 * Vy[:, 6])
+    x_hi, x_lo, y_hi, y_lo = Vx.max(axis=1), Vx.min(axis=1), Vy.max(axis=1), Vy.min(axis=1)
+    cx, cy = 0.5 * x_hi + 0.5 * x_lo, 0.5 * y_hi + 0.5 * y_lo
+    half = np.maximum(0.5 * x_hi - 0.5 * x_lo, 0.5 * y_hi - 0.5 * y_lo)
     scale = np.where(half > 0, np.ldexp(1.0, np.minimum(-np.frexp(half)[1], 1000)), 1.0)
     ux = (Vx - cx[:, None]) * scale[:, None]
     uy = (Vy - cy[:, None]) * scale[:, None]
@@ -177,22 +187,22 @@ def _filtered_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     d_lo = np.sqrt((wx * wx + wy * wy).max(axis=(1, 2))) / scale
     # Rounding of the projections (relative to the coordinates' size) and of D_lo.
     size = np.abs(cx) + np.abs(cy) + 2.0 * half
-    thr = d_lo * (np.cos(np.pi / 8) * (1.0 - DIAMETER_FILTER_MARGIN)) - 16.0 * np.finfo(float).eps * size
-    keep = np.zeros((T, n), dtype=bool)
-    tmp = np.empty((T, n))
-    for A, V, k, root2 in ((x, Vx, 0, False), (y, Vy, 2, False), (s, Vs, 1, True), (d, Vd, 7, True)):
-        hi, lo = V[:, k], V[:, (k + 4) % 8]
-        if k == 7:  # d's maximum is direction 315 degrees, its minimum 135
-            hi, lo = V[:, 7], V[:, 3]
-        mid, halfw = 0.5 * hi + 0.5 * lo, 0.5 * hi - 0.5 * lo
-        need = (np.sqrt(2.0) * thr if root2 else thr) - halfw  # |A - mid| >= need
-        np.subtract(A, mid[:, None], out=tmp)
-        np.abs(tmp, out=tmp)
-        keep |= tmp >= need[:, None]
-    keep[rows, ext] = True
-    f_id, v_id = np.nonzero(keep)
-    X, Y = x[f_id, v_id], y[f_id, v_id]
     absm = 16.0 * np.finfo(float).eps * size
+    thr = d_lo * (np.cos(np.pi / (2 * K)) * (1.0 - DIAMETER_FILTER_MARGIN)) - absm
+    keep = np.zeros((T, n), dtype=bool)
+    for k in range(K):  # |p . u_k - mid_k| + half_k >= thr
+        A = P[k]
+        A -= (0.5 * hi[k] + 0.5 * lo[k])[:, None]
+        np.abs(A, out=A)
+        keep |= A >= (thr - (0.5 * hi[k] - 0.5 * lo[k]))[:, None]
+    del P
+    keep[rows, ext] = True
+    at = np.flatnonzero(keep)
+    f_id = at // n
+    if x.flags.c_contiguous and y.flags.c_contiguous:
+        X, Y = x.reshape(-1)[at], y.reshape(-1)[at]
+    else:
+        X, Y = x[f_id, at - f_id * n], y[f_id, at - f_id * n]
     for K in _FLAT_AXES:  # finer directions on the vertices kept so far
         counts = np.bincount(f_id, minlength=T)
         if counts.max() <= _BRUTE_MAX:
