@@ -147,8 +147,12 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
     from morphcore.frames import solve_frames
     from morphcore.polygon import edge_angles, external_angles
 
-    tab = Table(["n", "read", "sample", "align", "close/frame", "place/frame", "frame total",
-                 "write/frame", "(place+write)/close", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
+    from morphcore.certificate import certify
+    from morphcore.ideal import expected_turning_numbers
+    from morphcore.tolerances import CLOSING_CHUNK_VALUES
+
+    tab = Table(["n", "read", "sample", "align", "close/frame", "place/frame", "cert/frame", "write/frame",
+                 "frame total", "(place+cert+write)/close", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
     tab.verdicts = []
     times = np.linspace(0.0, 1.0, T)
     for n in sizes:
@@ -168,8 +172,17 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         smp, setup = pair_at(n)
         t_close = median_time(lambda: newton_close_at(setup, times), reps) / T
         t_frames = median_time(lambda: solve_frames(setup, times), reps) / T
-        t_place = max(t_frames - t_close, 0.0)
-        frames = solve_frames(setup, times).frames
+        block = solve_frames(setup, times)
+        frames = block.frames
+        # The certificate alone, chunk by chunk as the pipeline runs it (on vertex planes).
+        m = max(1, CLOSING_CHUNK_VALUES // setup.n)
+        expected = expected_turning_numbers(setup, times)
+        planes = [(np.ascontiguousarray(frames[lo:lo + m, :, 0]), np.ascontiguousarray(frames[lo:lo + m, :, 1]))
+                  for lo in range(0, T, m)]
+        gaps = block.certificates.closure
+        t_cert = median_time(lambda: [certify(None, expected[lo:lo + m], closure_ratio=gaps[lo:lo + m], planes=xy)
+                                      for lo, xy in zip(range(0, T, m), planes)], reps) / T
+        t_place = max(t_frames - t_close - t_cert, 0.0)
         shapes = [ShapeFrames([frames], {"fill": "#000"})]
         wreps = 1 if n >= 50_000 else reps
         t_write = median_time(lambda: animated_svg(shapes, times), wreps) / T
@@ -180,14 +193,15 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         else:
             ecos_newton_warmup(setup)
             _, ecos = ecos_frames(setup, [0.5])
+        rest = t_place + t_cert + t_write
         tab.row(setup.n, fmt_time(t_read), fmt_time(t_sample), fmt_time(t_align), fmt_time(t_close),
-                fmt_time(t_place), fmt_time(t_frames), fmt_time(t_write),
-                f"{(t_place + t_write) / t_close:.2f}", fmt_time(ecos),
+                fmt_time(t_place), fmt_time(t_cert), fmt_time(t_write), fmt_time(t_frames + t_write),
+                f"{rest / t_close:.2f}", fmt_time(ecos),
                 _ratio(ecos, t_close), _ratio(ecos, t_frames))
         if n == 2000:  # issue 16: place + certificate + write per frame <= close per frame at n = 2012
             tab.verdicts.append(
-                f"n = {setup.n}: place + certificate + write {fmt_time(t_place + t_write)} per frame vs "
-                f"close {fmt_time(t_close)}: {'met' if t_place + t_write <= t_close else 'not met'} "
+                f"n = {setup.n}: place + certificate + write {fmt_time(rest)} per frame vs "
+                f"close {fmt_time(t_close)}: {'met' if rest <= t_close else 'not met'} "
                 f"(target: at most the closing); closing vs ECOS {_ratio(ecos, t_close)} "
                 f"(target >= 1000x: {'met' if np.isfinite(ecos) and ecos >= 1000 * t_close else 'not met'})")
     return tab
@@ -319,11 +333,14 @@ def main(argv=None):
     if want("stages"):
         sizes = [500, 2000, 10000] if quick else [500, 2000, 10000, 100000]
         print("2. Stages, T = 100 frames (read/sample/align per morph; the rest per frame). "
-              "place = rebuild + diameter + centre + certificate")
+              "place = rebuild + diameter + centre (solve_frames less the closing and the certificate); "
+              "write = the animated SVG text; ECOS as in section 1")
         stages = stage_table(sizes, 100, repeats, ecos_cache, quick)
         print(stages)
         for line in stages.verdicts:
             print(line)
+        if not want("closing"):
+            print(ECOS_FORMULATION)
         print()
     if want("warm"):
         print("3. Warm starts: Newton iterations for the whole morph, from the ideal curve (cold) "
