@@ -312,14 +312,16 @@ def units(box, precision: int | None = DEFAULT_PRECISION, *, exact_curves: bool 
 
     In the source's frame (an :class:`io_svg.fit.OutputBox`) coordinates are
     the source's, with :func:`decimals_for` decimals (``exact_curves``: a
-    drawing of exact curves only, which may round to the whole tolerance). In a
-    frame regmorph chose itself (a plain tuple: :func:`view_box` of the frames),
-    the file's unit is the rounding step instead: everything is scaled by
-    10^decimals and written as integers (no decimal points), the viewBox with
-    it, so the drawing looks the same at the same width and height.
+    drawing of exact curves only, which may round to the whole tolerance). Exact
+    curves (B-splines) in a frame regmorph chose itself (a plain tuple:
+    :func:`view_box` of the frames) are written in units of the rounding step
+    instead: everything is scaled by 10^decimals and written as integers (no
+    decimal points), the viewBox with it, so the drawing looks the same at the
+    same width and height. Polygons keep the input's units (blend output is
+    read back in them).
     """
     dec = decimals_for(max(box[2], box[3]), precision, share=1.0 if exact_curves else POLYGON_ROUNDING_SHARE)
-    if hasattr(box, "preserve_aspect_ratio") or dec == 0:
+    if hasattr(box, "preserve_aspect_ratio") or dec == 0 or not exact_curves:
         return 1.0, dec
     return 10.0 ** dec, 0
 
