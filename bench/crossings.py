@@ -33,7 +33,7 @@ ICON_PAIRS, ICON_SEED = 12, 15
 
 def crossings_table(sizes=(None, 512, 2000), T: int = 60, repeats: int = 3) -> Table:
     from io_svg.inputs import prepare_inputs
-    from morphcore.crossing_free import avoid_crossings
+    from morphcore.crossing_free import avoid_crossings, new_crossings
     from morphcore.intersections import self_intersections
     from morphcore.pipeline import morph
 
@@ -46,7 +46,8 @@ def crossings_table(sizes=(None, 512, 2000), T: int = 60, repeats: int = 3) -> T
             P0, P1 = pair.P0, pair.P1
             plain = median_time(lambda: morph(P0, P1, times), repeats)
             m = morph(P0, P1, times)
-            detect = median_time(lambda: self_intersections(m.frames), repeats)
+            ends = int(self_intersections(np.stack([m.setup.P0, m.setup.P1])).max())
+            detect = median_time(lambda: new_crossings(m.frames, ends), repeats)
             avoid = median_time(lambda: avoid_crossings(P0, P1, times), 1 if label != "star -> pentagon" else repeats)
             _, rep = avoid_crossings(P0, P1, times)
             tab.row(label, "default" if samples is None else samples, len(P0), T, fmt_time(plain / T),

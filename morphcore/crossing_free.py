@@ -22,7 +22,8 @@ morph's crossing ones; the one taken is then computed, and counted, at every
 time); when none has, the one with the fewest crossing frames is, and
 the frames that still cross are reported with the reason. When the plain
 morph does not cross, the cost of the mode is one detection pass
-(:func:`morphcore.intersections.self_intersections`).
+(:func:`new_crossings`: GEOS's simplicity test, then counting the frames it
+finds not simple) and the width of WIDTH_FRAMES frames.
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .errors import RegmorphError
-from .intersections import self_intersections
+from .intersections import self_intersections, simple_frames
 from .width import narrowest_width
 
 __all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "WAIST_RATIO", "ACCEPT_WIDTH", "WIDTH_FRAMES", "CrossingReport", "new_crossings",
@@ -57,7 +58,7 @@ ACCEPT_WIDTH = 0.5
 #: spans many frames).
 WIDTH_FRAMES = 7
 #: Points per frame the width check measures to (morphcore.width's ``targets``).
-WIDTH_TARGETS = 256
+WIDTH_TARGETS = 128
 #: Candidates are judged on at most about this many frames (plus as many of the
 #: plain morph's crossing ones); the one chosen is then computed at every time.
 PROBE_FRAMES = 64
@@ -117,7 +118,17 @@ class CrossingReport:
 
 
 def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
-    """(T,) bool: frames with more meeting edge pairs than ``end_crossings``."""
+    """(T,) bool: frames with more meeting edge pairs than ``end_crossings``.
+
+    When the ends are simple (``end_crossings`` 0, the usual case) GEOS's quick
+    simplicity test goes first (:func:`morphcore.intersections.simple_frames`) and
+    only the frames it finds not simple are counted."""
+    frames = np.asarray(frames, dtype=np.float64)
+    if end_crossings == 0:
+        bad = ~simple_frames(frames)
+        if bad.any():
+            bad[bad] = self_intersections(frames[bad]) != 0  # -1: not finite
+        return bad
     counts = self_intersections(frames)
     return (counts > end_crossings) | (counts < 0)
 
@@ -206,11 +217,11 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     plain = first if first is not None else morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
     flips = bool(plain.setup.flips)
     P0, P1 = plain.setup.P0, plain.setup.P1  # repeated points removed
-    # Detection first, in one pass over the ends and every frame: when nothing crosses
-    # (and no part thins) it is, with the width of WIDTH_FRAMES frames, all the mode costs.
-    counts = self_intersections(np.concatenate([P0[None], P1[None], plain.frames]))
-    ends = int(counts[:2].max())
-    bad = (counts[2:] > ends) | (counts[2:] < 0)
+    # Detection first (GEOS's simplicity test of every frame, counting only those it
+    # finds not simple): when nothing crosses (and no part thins) it is, with the width
+    # of WIDTH_FRAMES frames, all the mode costs.
+    ends = int(self_intersections(np.stack([P0, P1])).max())
+    bad = new_crossings(plain.frames, ends)
     # With flips a loop is born or dies: the width across it must go to zero, so only
     # crossings are searched for.
     waist = _width_frames(times) if not flips else np.arange(0)
@@ -295,9 +306,8 @@ def not_searched(m, reason: str):
     """``m`` with a CrossingReport (method ``"not searched"``, ``reason``) of its frames
     with new self-crossings: for morphs the mode does not apply to (a baseline), so that
     the report and the warning say why the frames were not searched."""
-    counts = self_intersections(np.concatenate([m.setup.P0[None], m.setup.P1[None], m.frames]))
-    ends = int(counts[:2].max())
-    frames = tuple(int(f) for f in np.flatnonzero((counts[2:] > ends) | (counts[2:] < 0)))
+    ends = int(self_intersections(np.stack([m.setup.P0, m.setup.P1])).max())
+    frames = tuple(int(f) for f in np.flatnonzero(new_crossings(m.frames, ends)))
     rep = CrossingReport("not searched", 0, (), ends, frames, len(frames), reason=reason)
     return replace(m, crossings=rep)
 

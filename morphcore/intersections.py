@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "crossing_frames", "edge_crossings"]
+__all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "simple_frames", "crossing_frames",
+           "edge_crossings"]
 
 #: An orientation (a cross product) smaller than this fraction of the squared
 #: frame size counts as zero: the point is on the line.
@@ -215,6 +216,36 @@ def self_intersections(frames: np.ndarray) -> np.ndarray:
     work = np.where(finite[:, None, None], frames, 0.0)
     f, _, _ = _meeting(work)
     out[finite] = np.bincount(f, minlength=T)[finite]
+    return out
+
+
+def simple_frames(frames: np.ndarray) -> np.ndarray:
+    """(T,) bool: frames that are simple polygons, no two edges meeting but
+    neighbours at their shared vertex (GEOS's ``is_simple``, through shapely: a
+    monotone-chain sweep in C, several times faster than counting); non-finite
+    frames and frames with a (nearly) zero-length edge are not called simple. :func:`self_intersections` counts the meeting pairs
+    of the others.
+
+    Examples
+    --------
+    >>> sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> simple_frames(np.stack([sq, sq[[0, 2, 1, 3]]])).tolist()
+    [True, False]
+    """
+    import shapely  # GEOS: imported only when a frame is tested
+
+    frames = np.asarray(frames, dtype=np.float64)
+    if frames.ndim == 2:
+        frames = frames[None]
+    out = np.zeros(len(frames), dtype=bool)
+    # Non-finite frames and frames with an edge shorter than 1e-9 of their size (GEOS
+    # may call those simple where the count, with ORIENTATION_TOL, sees a vanished
+    # edge's neighbours meet) are left to the count.
+    ok = np.isfinite(frames).all(axis=(1, 2))
+    size = np.ptp(np.where(ok[:, None, None], frames, 0.0), axis=1).max(axis=1)
+    ok &= (np.abs(np.roll(frames, -1, axis=1) - frames).max(axis=2) > 1e-9 * size[:, None]).all(axis=1)
+    if frames.shape[1] >= 3 and ok.any():
+        out[ok] = shapely.is_simple(shapely.linearrings(frames[ok]))
     return out
 
 

@@ -3,7 +3,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from morphcore.intersections import ORIENTATION_TOL, crossing_pairs, edge_crossings, self_intersections
+from morphcore.intersections import ORIENTATION_TOL, crossing_pairs, edge_crossings, self_intersections, simple_frames
 
 from ..profiles import examples
 from .figures import SQUARE, figure_eight, limacon
@@ -148,3 +148,23 @@ def test_long_stacked_edges_use_the_rtree():
     _, _, per_frame = mi._sweep_pairs(P[None])
     assert per_frame[0] > mi.SWEEP_PAIRS_PER_EDGE * len(P)
     assert [tuple(p) for p in crossing_pairs(P).tolist()] == _brute_pairs(P)
+
+
+_milli_polygon = st.lists(st.tuples(st.integers(-10_000, 10_000), st.integers(-10_000, 10_000)), min_size=3,
+                         max_size=40)
+
+
+@examples(150)
+@given(st.one_of(_grid_polygon, _milli_polygon))
+def test_property_simple_frames_have_no_meeting_pairs(points):
+    """GEOS's simplicity test (the crossing-free mode's quick check) never calls a polygon
+    simple when two of its non-adjacent edges meet; the mode counts every other one.
+    Coordinates on grids (integers, or thousandths in [-10, 10]): no orientation falls
+    within ORIENTATION_TOL of zero without being zero, where GEOS (exact) and the count
+    (with the tolerance) may differ."""
+    P = np.array(points, dtype=float) / (1 if max(map(max, points)) <= 6 else 1000)
+    if simple_frames(P)[0]:
+        assert self_intersections(P)[0] == 0
+    from morphcore.crossing_free import new_crossings
+
+    assert bool(new_crossings(P[None], 0)[0]) == bool(self_intersections(P)[0] != 0)
