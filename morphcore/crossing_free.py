@@ -59,6 +59,10 @@ ACCEPT_WIDTH = 0.5
 WIDTH_FRAMES = 7
 #: Points per frame the width check measures to (morphcore.width's ``targets``).
 WIDTH_TARGETS = 128
+#: Frames with at least this many vertices are first tested by GEOS (shapely, whose
+#: import, about 20 ms, then pays off: counting costs 0.4 ms a frame at n = 2000);
+#: smaller ones, e.g. a typical icon's parts, are counted without importing it.
+QUICK_TEST_VERTICES = 500
 #: Candidates are judged on at most about this many frames (plus as many of the
 #: plain morph's crossing ones); the one chosen is then computed at every time.
 PROBE_FRAMES = 64
@@ -120,11 +124,12 @@ class CrossingReport:
 def new_crossings(frames: np.ndarray, end_crossings: int) -> np.ndarray:
     """(T,) bool: frames with more meeting edge pairs than ``end_crossings``.
 
-    When the ends are simple (``end_crossings`` 0, the usual case) GEOS's quick
-    simplicity test goes first (:func:`morphcore.intersections.simple_frames`) and
-    only the frames it finds not simple are counted."""
+    When the ends are simple (``end_crossings`` 0, the usual case) and the frames
+    have at least :data:`QUICK_TEST_VERTICES` vertices, GEOS's quick simplicity test
+    goes first (:func:`morphcore.intersections.simple_frames`) and only the frames it
+    finds not simple are counted."""
     frames = np.asarray(frames, dtype=np.float64)
-    if end_crossings == 0:
+    if end_crossings == 0 and frames.ndim == 3 and frames.shape[1] >= QUICK_TEST_VERTICES:
         bad = ~simple_frames(frames)
         if bad.any():
             bad[bad] = self_intersections(frames[bad]) != 0  # -1: not finite
