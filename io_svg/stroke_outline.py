@@ -30,7 +30,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from svgpathtools import Line, Path
 
-from morphcore.errors import InputError
+from morphcore.errors import InputError, LimitError
 
 from .outline import REVERSAL_TOL, Outline, outlines
 from .transform import IDENTITY
@@ -48,8 +48,10 @@ MAX_ROUNDS = 40
 MAX_CHORD_ANGLE = math.pi / 8
 #: Shortest edge kept in an outline, as a fraction of the tolerance (shorter: merged).
 MIN_EDGE = 1e-3
-#: Most dash periods along one subpath (a tiny pattern on a long path: bounded work).
-MAX_DASHES = 100_000
+#: Most dashes one element's stroke is cut into (a tiny pattern on a long path: bounded work).
+MAX_DASHES = 1_000
+#: Most vertices the flattening of one subpath may have.
+MAX_FLAT_VERTICES = 200_000
 #: A region subpath whose area is below this fraction of eps^2 draws nothing.
 MIN_AREA = 1e-2
 
@@ -157,6 +159,9 @@ def flatten(segs, eps: float, half_width: float = 0.0) -> np.ndarray:
         if not bad.any():
             break
         mid = 0.5 * (ga[bad] + gb[bad])
+        if len(ga) + len(mid) > MAX_FLAT_VERTICES:
+            raise LimitError(f"its stroke needs more than {MAX_FLAT_VERTICES} vertices to be outlined within "
+                             f"the tolerance; simplify it, or use --strokes centerline")
         ga = np.sort(np.concatenate([ga, mid]))
         gb = np.append(ga[1:], float(m))
     z = np.append(point(ga), point(np.array([float(m)])))
@@ -176,7 +181,10 @@ def _dashed(P: np.ndarray, stroke: Stroke) -> list[np.ndarray]:
     start = -(stroke.dash_offset % period)
     out = []
     k = 0
-    while start + k * period <= total and k < MAX_DASHES:
+    if (total - start) / period * len(stroke.dashes) / 2 > MAX_DASHES:
+        raise LimitError(f"its stroke-dasharray cuts it into more than {MAX_DASHES} dashes; use a longer "
+                         f"pattern, or --strokes centerline")
+    while start + k * period <= total:
         base = start + k * period
         for i in range(0, len(stroke.dashes), 2):
             a, b = max(base + bounds[i], 0.0), min(base + bounds[i + 1], total)
@@ -396,8 +404,12 @@ def _stroke_piece(item, eps: float):
     stroke = stroke_of(item)
     sv = np.linalg.svd(item.ctm[:2, :2], compute_uv=False)
     eps_local = eps / max(float(sv[0]), 1e-300)  # local distances grow at most by the largest singular value
-    polylines = [(flatten(o.path, eps_local / 3, stroke.half_width), o.closed) for o in subs]
-    return _to_document(stroke_region(polylines, stroke, eps_local / 3), item.ctm)
+    try:
+        polylines = [(flatten(o.path, eps_local / 3, stroke.half_width), o.closed) for o in subs]
+        region = stroke_region(polylines, stroke, eps_local / 3)
+    except LimitError as exc:
+        raise LimitError(f"{item.label}: {exc.message}") from None
+    return _to_document(region, item.ctm)
 
 
 def _fill_piece(part, eps: float):

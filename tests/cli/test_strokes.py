@@ -123,3 +123,16 @@ def test_a_stroked_line_drawn_as_a_filled_path_is_outlined(tmp_path):
     _, _, report, stderr = _morph(tmp_path, a, HEART)
     assert "skipped" not in stderr
     assert report["inputs"]["source"]["subpaths"] == 3  # the ring (outer, hole) and the bar
+
+
+def test_a_dash_pattern_too_fine_is_refused_with_one_line(tmp_path):
+    a = tmp_path / "a.svg"
+    a.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 20 20"><path d="M2 2 H18" stroke="black" '
+                 'stroke-dasharray="0.001"/></svg>')
+    out = tmp_path / "o.svg"
+    result = CliRunner().invoke(main, ["morph", str(a), str(HEART), "-o", str(out)])
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f"Error: {a}: path #1: its stroke-dasharray cuts it into more than 1000 dashes; use a longer "
+        f"pattern, or --strokes centerline"]
+    assert not out.exists()
