@@ -162,7 +162,10 @@ def _draws_joins(shape: Shape, layer) -> bool:
         return True
     from .sample import Curve
 
-    return all(len(Curve(o.as_path()).corners()) == 0 for o in layer.oriented)
+    try:
+        return all(len(Curve(o.as_path()).corners()) == 0 for o in layer.oriented)
+    except RegmorphError:  # a centreline with a cusp (feather book-open's spine): its outline has none
+        return False
 
 
 def choose_strokes(shape0: Shape, shape1: Shape, strokes: str) -> tuple[Shape, Shape]:

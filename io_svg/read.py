@@ -251,9 +251,13 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None, stro
 
 
 def skipped_strokes(r: Reading) -> list:
-    """The stroked items a centreline reading leaves out: open, or without area (a stroke
-    draws them all the same)."""
-    return [it for it, why in r.skipped if it.paint.strokes and why in ("an open stroked path", "zero area")]
+    """The stroked items a centreline reading leaves out: open, without area, or of zero
+    length with round or square caps (a stroke draws them all the same)."""
+    def dot(it) -> bool:  # a zero-length subpath draws its caps
+        return it.props.get("stroke-linecap", "butt").strip().lower() in ("round", "square")
+
+    return [it for it, why in r.skipped if it.paint.strokes
+            and (why in ("an open stroked path", "zero area") or (why == "empty" and dot(it)))]
 
 
 def outline_strokes(shape: Shape, keys=None) -> Shape:

@@ -32,7 +32,7 @@ from svgpathtools import Line, Path
 
 from morphcore.errors import InputError, LimitError
 
-from .outline import REVERSAL_TOL, Outline, outlines
+from .outline import REVERSAL_TOL, Outline, outlines, raw_subpaths
 from .transform import IDENTITY
 
 __all__ = ["CAPS", "JOINS", "MAX_ROUNDS", "Stroke", "stroke_of", "flatten", "stroke_region", "fill_region",
@@ -406,10 +406,19 @@ def _stroke_piece(item, eps: float):
     eps_local = eps / max(float(sv[0]), 1e-300)  # local distances grow at most by the largest singular value
     try:
         polylines = [(flatten(o.path, eps_local / 3, stroke.half_width), o.closed) for o in subs]
+        # A subpath of zero length ("M12 16 L12 16", feather's dots) has no outline, but its
+        # round or square caps draw a dot (SVG 2, 'stroke-linecap'); a lone moveto draws nothing.
+        polylines += [(np.array([[r.start.real, r.start.imag]] * 2), False)
+                      for r in raw_subpaths(local, [MAX_SEGMENTS]) if r.segments and _zero_length(r)]
         region = stroke_region(polylines, stroke, eps_local / 3)
     except LimitError as exc:
         raise LimitError(f"{item.label}: {exc.message}") from None
     return _to_document(region, item.ctm)
+
+
+def _zero_length(raw) -> bool:
+    """True when every point of a raw subpath is its start (it has length 0)."""
+    return all(z == raw.start for seg in raw.segments for z in seg[1:] if isinstance(z, complex))
 
 
 def _fill_piece(part, eps: float):

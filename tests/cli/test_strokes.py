@@ -136,3 +136,17 @@ def test_a_dash_pattern_too_fine_is_refused_with_one_line(tmp_path):
         f"Error: {a}: path #1: its stroke-dasharray cuts it into more than 1000 dashes; use a longer "
         f"pattern, or --strokes centerline"]
     assert not out.exists()
+
+
+def test_a_centreline_with_a_cusp_is_outlined_by_auto(tmp_path):
+    """feather book-open: the closed centreline doubles back at the spine's foot (a cusp);
+    its stroke's outline has none."""
+    a = tmp_path / "a.svg"
+    a.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 24 24" fill="none" stroke="black" '
+                 'stroke-width="2" stroke-linejoin="round"><path d="M2 3h6a4 4 0 0 1 4 4v14a3 3 0 0 0-3-3H2z"/>'
+                 '</svg>')
+    _, _, report, _ = _morph(tmp_path, a, HEART)
+    assert [layer["strokes"] for layer in report["layers"]] == ["outline"]
+    result = CliRunner().invoke(main, ["morph", str(a), str(HEART), "-o", str(tmp_path / "o.svg"),
+                                       "--strokes", "centerline"])
+    assert result.exit_code == 1 and "cusp" in result.stderr

@@ -184,3 +184,15 @@ def test_any_polyline_stroke_outlines_into_regular_rings(points, cap, join, hw):
         z = np.array([seg.start for seg in o.path])
         check_regular(np.column_stack([z.real, z.imag]))
         assert find_cusp(o) is None
+
+
+@pytest.mark.parametrize("cap, area", [("round", math.pi), ("square", 4.0), ("butt", None)])
+def test_a_zero_length_subpath_draws_its_caps(cap, area):
+    """feather divide-circle's dots: ``<line x1="12" y1="16" x2="12" y2="16">`` with round caps."""
+    body = (f'<rect x="0" y="0" width="4" height="4"/><line x1="12" y1="16" x2="12" y2="16" stroke="black" '
+            f'stroke-width="2" stroke-linecap="{cap}"/>')
+    rings = [R for R in _rings(_outline(body)) if R[:, 0].min() > 5]
+    if area is None:
+        assert rings == []  # butt caps: nothing is drawn
+    else:
+        assert len(rings) == 1 and _area(rings[0]) == pytest.approx(area, rel=AREA_TOL)
