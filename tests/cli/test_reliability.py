@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -712,3 +713,31 @@ def test_compare_on_a_10000_vertex_pair_is_bounded(tmp_path):
     assert [r.split()[0] for r in rows] == ["regmorph", "regmorph-avoid", "angle-length", "angle-length-uniform",
                                             "linear"]
     assert rows[0].split()[1:4] == ["0", "/", "20"]  # regmorph: no irregular frame
+
+
+# ----------------------------------------------------------------------------- item 15: a signal while starting
+
+
+@pytest.mark.parametrize("sig, code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_a_signal_while_the_commands_load_gives_the_same_line_not_a_traceback(sig, code):
+    """The console script handles signals from its first line: one arriving while click, numpy and
+    the commands are imported stops the run as every interrupted command does."""
+    script = (f"import os, signal, sys; sys.argv = ['regmorph', 'turning', {OK!r}]; "
+              "from regmorph_cli import entry; real = entry._import_main; "
+              f"entry._import_main = lambda: (os.kill(os.getpid(), signal.{sig}), real())[1]; entry.run()")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, env=env(), timeout=60)
+    assert proc.returncode == code
+    assert proc.stderr.decode() == f"Error: interrupted ({sig}); existing outputs were left as they were\n"
+    assert proc.stdout == b""
+
+
+def test_the_console_script_is_the_signal_safe_entry():
+    import tomllib
+
+    from regmorph_cli import entry
+
+    scripts = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["scripts"]
+    assert scripts == {"regmorph": "regmorph_cli.entry:run"} and callable(entry.run)
+    proc = subprocess.run([sys.executable, "-c", "from regmorph_cli.entry import run; run()", "turning", OK],
+                          capture_output=True, env=env(), timeout=60)
+    assert proc.returncode == 0 and proc.stdout.decode() == f"{OK}: turning number 1, clockwise, regular\n"
