@@ -126,7 +126,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     extended = extended_morph(shape0, tgt, anim.times, output=output, samples=samples, solver=solver,
                               correspondence=correspondence, align=align, select=sel1, subpath=subpath,
                               quiet=quiet, diagonals=diagonal, show_diagonals=show_diagonals, bspline=bspline,
-                              method=method, allow_flips=allow_flips)
+                              method=method, allow_flips=allow_flips, fit=fit)
     if extended is not None:
         rendering, notes = extended
         clock["read_sample"] = clock["morph"] = time.perf_counter()

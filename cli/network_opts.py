@@ -63,7 +63,7 @@ def _diagonal_names(options: tuple, shape0, shape1) -> tuple[list[tuple[str, str
 
 def extended_morph(src, tgt, times, *, output, samples=None, solver="newton", correspondence="arclength",
                    align="angle", select=None, subpath=None, quiet=False, diagonals=(), show_diagonals=False,
-                   bspline=None, method="regmorph", allow_flips=False):
+                   bspline=None, method="regmorph", allow_flips=False, fit="viewbox"):
     """Run a network or B-spline morph when asked for (``--diagonal``,
     ``--show-diagonals``, ``--bspline``, or ``data-diagonals`` on the source path
     with ``--correspondence anchors``).
@@ -71,7 +71,7 @@ def extended_morph(src, tgt, times, *, output, samples=None, solver="newton", co
     Returns ``(rendering, notes)``, or None to let the ordinary morph run.
     """
     opts = dict(output=output, samples=samples, solver=solver, correspondence=correspondence, align=align,
-                select=select, subpath=subpath)
+                select=select, subpath=subpath, fit=fit)
     if bspline is not None:
         if diagonals or show_diagonals:
             raise click.UsageError("--bspline cannot be combined with --diagonal or --show-diagonals")
@@ -113,7 +113,7 @@ def _check_frames(frames: int, vertices: int, source: str) -> None:
 
 
 def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples, solver, correspondence,
-                align, select, subpath, show_diagonals=False):
+                align, select, subpath, fit="viewbox", show_diagonals=False):
     """Morph a shape cut by diagonals between anchors (8.1): ``(Rendering, notes)``."""
     from io_svg.inputs import prepare_inputs
     from io_svg.nodes import anchor_vertices
@@ -124,7 +124,7 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
     from .report import timings
 
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence="anchors", align=align,
-                            select=select, subpath=subpath)
+                            select=select, subpath=subpath, fit=fit)
     notes = list(inputs.notes)
     if correspondence != "anchors":
         notes.append("diagonals join anchors, so the anchors correspondence is used")
@@ -208,8 +208,10 @@ def _control_pair(path0, path1, align, label):
     return C0, np.roll(C1, -start_shift(C0, C1, align), axis=0), notes
 
 
-def run_bspline(src, tgt, times, *, degree, output, samples, solver, correspondence, align, select, subpath):
+def run_bspline(src, tgt, times, *, degree, output, samples, solver, correspondence, align, select, subpath,
+                fit="viewbox"):
     """Morph closed uniform B-splines through their control polygons (Lemma 8.1): ``(Rendering, notes)``."""
+    from io_svg.fit import fit_target
     from io_svg.inputs import read_input_shape
     from io_svg.pairing import pair_subpaths
     from io_svg.write import ShapeFrames
@@ -221,6 +223,10 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
 
     shape0 = read_input_shape(src, select=select, subpath=subpath)
     shape1 = read_input_shape(tgt, select=select, subpath=subpath)
+    try:
+        shape1, _ = fit_target(shape0, shape1, fit)  # --fit: the target's nodes in the source's box
+    except RegmorphError as exc:
+        raise exc.with_source(shape1.source)
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     if samples is not None or correspondence != "arclength":
