@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import RegmorphError
+from .polygon import winding_numbers
 
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
            "auto_diagonals"]
@@ -71,16 +72,7 @@ def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     touching = (e == i[:, None]) | (e == (i[:, None] - 1) % n) | (e == j[:, None]) | (e == (j[:, None] - 1) % n)
     crosses = (hit & ~touching).any(axis=1)
     mid = 0.5 * (P[i] + P[j])
-    return ~crosses & (np.abs(_winding(P, mid)) > 0)
-
-
-def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Winding numbers of polygon P around points q (k, 2)."""
-    d = P[None, :, :] - q[:, None, :]
-    ang = np.arctan2(d[..., 1], d[..., 0])
-    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
-    turn = (turn + np.pi) % (2 * np.pi) - np.pi
-    return np.rint(turn.sum(axis=1) / (2 * np.pi)).astype(np.int64)
+    return ~crosses & (np.abs(winding_numbers(P, mid)) > 0)
 
 
 def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:

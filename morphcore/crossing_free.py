@@ -155,7 +155,8 @@ def _run(P0, P1, times, diagonals, solver, allow_flips=False):
 
     nm = morph_network(P0, P1, diagonals, times, solver=solver)
     return Morph(frames=nm.frames, times=nm.times, certificates=nm.certificates, iterations=nm.iterations,
-                 setup=prepare(P0, P1), solver=solver, notes=list(nm.notes))
+                 setup=prepare(P0, P1), solver=solver, notes=list(nm.notes), fallback=nm.fallback,
+                 rungs=nm.rungs)
 
 
 def _probe(bad: np.ndarray) -> np.ndarray:
