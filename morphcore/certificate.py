@@ -163,6 +163,11 @@ def _cross_dot(ex: np.ndarray, ey: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return cross, dot
 
 
+#: Below -1 + this, the least cosine does not single out the largest turn (turns within
+#: about 1.4e-5 rad of pi): the frame's largest turn comes from every arctangent instead.
+NEAR_PI_COS = 1e-10
+
+
 def _max_turn(cross: np.ndarray, dot: np.ndarray, L: np.ndarray) -> np.ndarray:
     """max_j |theta_j| per frame: the arctangent at the vertex of least cos theta_j."""
     T = L.shape[0]
@@ -173,8 +178,11 @@ def _max_turn(cross: np.ndarray, dot: np.ndarray, L: np.ndarray) -> np.ndarray:
     j = cos.argmin(axis=1)  # a NaN (a zero-length edge) is taken first
     rows = np.arange(T)
     out = np.abs(np.arctan2(cross[rows, j], dot[rows, j]))
-    bad = ~np.isfinite(cos[rows, j])
-    if bad.any():  # a zero-length edge: every arctangent
+    # A zero-length edge, or a turn so near pi that cos cannot tell it from another
+    # (1 + cos ~ delta**2 / 2 drowns in rounding below delta ~ 1e-8, wider than
+    # ANGLE_MARGIN): every arctangent of that frame.
+    bad = ~np.isfinite(cos[rows, j]) | (cos[rows, j] < NEAR_PI_COS - 1.0)
+    if bad.any():
         out[bad] = np.abs(np.arctan2(cross[bad], dot[bad])).max(axis=-1)
     return out
 

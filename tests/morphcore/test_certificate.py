@@ -42,3 +42,13 @@ def test_property_random_polygons(P):
 def test_property_integer_polygons_with_zero_edges_and_reversals(P):
     # Repeated vertices (zero-length edges) and exact reversals (turns of pi): the angle sum.
     _same_as_angle_sum(P)
+
+
+def test_the_largest_turn_near_pi_is_found_even_when_cosines_tie():
+    # Two spikes whose cosines both round to -1: the frame's largest turn is the sharper
+    # one (within ANGLE_MARGIN of pi, so the frame is not regular), wherever it comes.
+    P = np.array([[[1e-10, 1.0], [0.0, 0.0], [0.0, 3.0]]])
+    _same_as_angle_sum(P)
+    spikes = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 1e-7], [-5.0, 3.0], [0.0, 3.0 + 5e-9], [0.0, 6.0]])
+    _same_as_angle_sum(spikes[None])
+    assert certify(spikes, 0).max_turn[0] == np.abs(external_angles(spikes[None])).max()
