@@ -17,7 +17,7 @@ import numpy as np
 
 from morphcore.polygon import winding_numbers
 
-from .outline import Outline
+from .outline import Outline, _probe
 from .styles import Paint
 
 __all__ = ["Layer", "layers_of", "orientation", "pair_layers", "probe_polygon", "reversed_outline"]
@@ -54,10 +54,7 @@ class Layer:
 
 def probe_polygon(outline: Outline, n: int = _PROBE) -> np.ndarray:
     """About ``n`` points along the outline (every segment gets some)."""
-    per = max(2, n // max(len(outline.path), 1))
-    t = np.linspace(0.0, 1.0, per + 1)[:-1]
-    z = np.concatenate([np.asarray(seg.point(t), dtype=complex).reshape(-1) for seg in outline.path])
-    return np.column_stack([z.real, z.imag])
+    return _probe(outline.path, max(2, n // max(len(outline.path), 1)))
 
 
 def _area(P: np.ndarray) -> float:

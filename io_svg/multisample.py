@@ -27,8 +27,8 @@ from morphcore.errors import InputError, RegmorphError
 from morphcore.polygon import edge_angles
 
 from .pairing import pair_subpaths
-from .sample import (ALIGN_SAMPLES, BASE_SAMPLES, Curve, Track, _tolerances, initial_parameters, refine,
-                     sample_count, uniform_polygon)
+from .sample import (ALIGN_SAMPLES, Curve, Track, _tolerances, base_samples, initial_parameters, refine,
+                     uniform_polygon)
 
 __all__ = ["MULTI_CORRESPONDENCE_MODES", "SampledGroup", "sample_many", "sample_shapes"]
 
@@ -64,8 +64,7 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
     """
     m = len(paths)
     labels = labels or [f"input {l}" for l in range(m)]
-    N = sample_count(samples, align) if samples is not None else BASE_SAMPLES
-    sample_count(None, align)
+    N = base_samples(samples, align)
     if correspondence not in MULTI_CORRESPONDENCE_MODES:
         raise InputError(f"{correspondence!r} is not a valid correspondence for a blend, must be one of "
                          f"{', '.join(MULTI_CORRESPONDENCE_MODES)}")

@@ -440,6 +440,13 @@ def sample_count(samples: int | None, align: str) -> int:
     return N
 
 
+def base_samples(samples: int | None, align: str) -> int:
+    """Uniform samples the refinement starts from: ``samples``, or :data:`BASE_SAMPLES`
+    when it is None; ``samples`` and ``align`` checked (:func:`sample_count`)."""
+    N = sample_count(samples, align)
+    return N if samples is not None else BASE_SAMPLES
+
+
 def sample_pair(
     path0: Path,
     path1: Path,
@@ -485,8 +492,7 @@ def sample_pair(
     -------
     Sampled
     """
-    N = sample_count(samples, align) if samples is not None else BASE_SAMPLES
-    sample_count(None, align)
+    N = base_samples(samples, align)
     notes: list[str] = []
     c0 = Curve(path0)
     c1 = Curve(path1)
