@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["compact_rows", "compact_text", "EXACT_LIMIT", "MAX_DECIMALS"]
+__all__ = ["compact_rows", "compact_text", "rounded_ints", "EXACT_LIMIT", "MAX_DECIMALS"]
 
 #: |k| below this: k is exact in a float and in the digit arrays.
 EXACT_LIMIT = 2 ** 53
@@ -106,6 +106,15 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     rows[:, -1] = np.tile(np.asarray(suffix, dtype=np.uint8), R)
     data = rows.reshape(R, -1)
     return [data[r].tobytes().translate(None, b"\0").decode("ascii") for r in range(R)]
+
+
+def rounded_ints(values, decimals: int) -> np.ndarray:
+    """Finite ``values`` rounded to ``decimals`` as integers in units of 10^-decimals:
+    int64, or Python integers (dtype object) when some is not below 2^51."""
+    k = np.rint(np.asarray(values, dtype=np.float64) * 10.0 ** decimals)
+    if np.abs(k).max(initial=0) < 2.0 ** 51:
+        return k.astype(np.int64)
+    return np.array([int(v) for v in k.ravel()], dtype=object).reshape(k.shape)
 
 
 def compact_text(ints, decimals: int, prefix, suffix) -> str:

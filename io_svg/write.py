@@ -145,9 +145,9 @@ def path_ds(subpaths, decimals: int) -> list[str]:
     for D in np.unique(dec).tolist():
         frames = np.flatnonzero(dec == D)
         moves = _moves(arrays, frames, D)
-        texts = None if moves is None else compact_rows(moves, D, prefix, suffix)
+        texts = None if moves.dtype == object else compact_rows(moves, D, prefix, suffix)
         if texts is None:  # beyond exact integers: Python integers, one frame at a time
-            texts = [compact_text(row, D, prefix, suffix) for row in _moves(arrays, frames, D, exact=True)]
+            texts = [compact_text(row, D, prefix, suffix) for row in moves]
         for f, text in zip(frames.tolist(), texts):
             out[f] = text
     return out
@@ -171,8 +171,8 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     edge along the way: the rounded frame has the same crossings, the same
     nesting and no new zero-length edge or fold. A frame where some vertex is
     nearer gets one more decimal until it is safe (at most
-    :data:`MAX_EXTRA_DECIMALS`). Found with one R-tree of all frames' edges
-    (shapely's STRtree, ``dwithin``), the frames side by side.
+    :data:`MAX_EXTRA_DECIMALS`). Found with one grid of all frames' edges
+    (:func:`_near`), the frames side by side.
     """
     T = arrays[0].shape[0]
     dec = np.full(T, decimals, dtype=np.int64)
@@ -244,22 +244,16 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
     return out
 
 
-def _moves(arrays, frames, D: int, exact: bool = False):
+def _moves(arrays, frames, D: int):
     """The numbers of every polygon's ``M x y l dx dy ... L x y l ... z`` as integers in units of
-    10^-D, one row per frame (see :func:`_marks`).
-
-    None when some integer is not exact in an int64 array (then ``exact=True``
-    gives Python integers).
+    10^-D, one row per frame (see :func:`_marks`): int64, or Python integers (dtype object)
+    when some is not exact in an int64 array (:func:`io_svg.numbers.rounded_ints`).
     """
+    from .numbers import rounded_ints
+
     rows = []
     for F in arrays:
-        K = np.rint(F[frames] * 10.0 ** D)
-        if exact:
-            K = np.array([int(v) for v in K.ravel()], dtype=object).reshape(K.shape)
-        elif not np.abs(K).max(initial=0) < 2.0 ** 51:
-            return None
-        else:
-            K = K.astype(np.int64)
+        K = rounded_ints(F[frames], D)
         out = K.copy()
         rel = np.arange(K.shape[1]) % RELATIVE_RUN != 0  # the others are written absolute
         out[:, rel] = K[:, rel] - K[:, np.flatnonzero(rel) - 1]

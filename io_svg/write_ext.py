@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
-from .numbers import compact_rows, compact_text
+from .numbers import compact_rows, compact_text, rounded_ints
 from .write import DISPLAY_SIZE, DEFAULT_PRECISION, decimals_for, path_d
 
 __all__ = ["spline_d", "segments_d", "grid_svg"]
@@ -30,12 +30,9 @@ SMOOTH_TOL = 1e-9
 
 def _ints(values: np.ndarray, decimals: int) -> np.ndarray:
     """``values`` rounded to ``decimals`` as integers in units of 10^-decimals (Python ints if large)."""
-    k = np.rint(np.asarray(values, dtype=np.float64) * 10.0 ** decimals)
-    if not np.isfinite(k).all():
+    if not np.isfinite(np.asarray(values, dtype=np.float64) * 10.0 ** decimals).all():
         raise ValueError("path data needs finite coordinates")
-    if np.abs(k).max(initial=0) < 2.0 ** 51:
-        return k.astype(np.int64)
-    return np.array([int(v) for v in k.ravel()], dtype=object).reshape(k.shape)
+    return rounded_ints(values, decimals)
 
 
 def _text(numbers, decimals: int, prefix: list[int]) -> str:
