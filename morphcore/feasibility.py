@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .align import _corr as _correlate  # c[s] = sum_j x[j] y[(j + s) % n], by FFT
 from .errors import RegmorphError
 from .ideal import prepare, spread
 from .tolerances import ANGLE_MARGIN
@@ -222,11 +223,6 @@ def sufficient_pair(phi0: np.ndarray, phi1: np.ndarray) -> tuple[int, int] | Non
         if hit.size:
             return int(i[hit[0, 0]]), int(hit[0, 1])
     return None
-
-
-def _correlate(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``c[s] = sum_j x[j] y[(j + s) % n]`` for every shift s, by FFT."""
-    return np.fft.irfft(np.conj(np.fft.rfft(x)) * np.fft.rfft(y), n=len(x))
 
 
 def _shift_works(phi0, l0, phiq, lq) -> np.ndarray:
