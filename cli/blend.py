@@ -16,7 +16,7 @@ import numpy as np
 
 from morphcore.errors import RegmorphError
 
-from .common import SAMPLES, UsageProblem, quiet_option, read_input
+from .common import SAMPLES, SAMPLES_HELP, UsageProblem, check_part_limit, quiet_option, read_input
 from .methods import strokes_option
 
 __all__ = ["blend", "parse_weights", "parse_grid", "run_blend", "MAX_GRID_SIDE"]
@@ -80,8 +80,6 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
         shapes = [outline_strokes(s, None) for s in shapes]  # one file has an open stroke: outline them all
     names = [s.source for s in shapes]
     m = len(shapes)
-    from .common import check_part_limit
-
     parts = sum(len(s.subpaths) for s in shapes)
     check_part_limit(parts, names[0], f"blend has {parts} subpaths in its {m} inputs")
     if grid is not None:
@@ -154,9 +152,7 @@ def run_blend(sources, *, weights=None, grid=None, samples=None, correspondence=
               help="With exactly four inputs (top-left, top-right, bottom-left, bottom-right): "
                    "the bilinear grid of blends, R rows by C columns.")
 @click.option("--samples", type=SAMPLES, default=None,
-              help="A fixed count of uniform samples per curve instead of the default adaptive "
-                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
-                   "knots and the vertices that keep turning numbers and corner signs are always added.")
+              help=SAMPLES_HELP)
 @click.option("--correspondence", type=click.Choice(["arclength", "nodes"]), default="arclength",
               show_default=True, help="Equal arc length, or segment by segment.")
 @click.option("--align", type=click.Choice(["angle", "position", "none"]), default="angle",

@@ -13,7 +13,14 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 
 __all__ = ["read_input", "read_stdin", "check_vertex_limit", "UsageProblem", "FiniteFloatRange",
            "quiet_option", "check_frame_pattern", "MAX_PATTERN_WIDTH", "LimitedInt", "SAMPLES",
-           "require_raster_usage", "require_stdout", "check_certified", "cli_message", "PARAMETER_FLAGS"]
+           "require_raster_usage", "require_stdout", "check_certified", "cli_message", "PARAMETER_FLAGS",
+           "check_part_limit", "SAMPLES_HELP"]
+
+
+#: ``--samples`` help, the same for every command that samples curves.
+SAMPLES_HELP = ("A fixed count of uniform samples per curve instead of the default adaptive "
+                "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
+                "knots and the vertices that keep turning numbers and corner signs are always added.")
 
 
 class UsageProblem(click.ClickException):

@@ -12,7 +12,7 @@ import numpy as np
 
 from morphcore.baselines import METHODS
 
-from .common import SAMPLES
+from .common import SAMPLES, SAMPLES_HELP
 
 __all__ = ["method_option", "allow_flips_option", "input_options", "strokes_option", "morph_with",
            "extra_notes"]
@@ -49,9 +49,7 @@ def input_options(f):
     """The input options ``morph`` has, for commands that must see what ``morph`` sees."""
     opts = [
         click.option("--samples", type=SAMPLES, default=None,
-                     help="A fixed count of uniform samples per curve instead of the default adaptive "
-                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
-                   "knots and the vertices that keep turning numbers and corner signs are always added."),
+                     help=SAMPLES_HELP),
         click.option("--correspondence", type=click.Choice(["arclength", "nodes", "anchors"]),
                      default="arclength", show_default=True,
                      help="Which points correspond (as for morph)."),

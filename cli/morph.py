@@ -9,7 +9,7 @@ import click
 from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import RegmorphError
 
-from .common import (SAMPLES, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
+from .common import (SAMPLES, SAMPLES_HELP, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
                      quiet_option, read_input)
 from .methods import allow_flips_option, extra_notes, method_option, strokes_option
 from .outputs import animation_options, build_shapes, check_filmstrip_path, resolve_animation
@@ -30,9 +30,7 @@ MAX_FRAMES = 100_000
 @click.option("--frames", type=LimitedInt(2, MAX_FRAMES, "frames"), default=60, show_default=True,
               help=f"Number of frames, source and target included (at most {MAX_FRAMES}).")
 @click.option("--samples", type=SAMPLES, default=None,
-              help="A fixed count of uniform samples per curve instead of the default adaptive "
-                   "sampling (each polygon within 1/1600 of the drawing's size of its curve); corners, "
-                   "knots and the vertices that keep turning numbers and corner signs are always added.")
+              help=SAMPLES_HELP)
 @click.option("--duration", type=FiniteFloatRange(0, None, min_open=True), default=2.0,
               show_default=True, help="Animation length in seconds.")
 @click.option("--solver", type=click.Choice(["newton", "ecos"]), default="newton",

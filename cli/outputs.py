@@ -406,6 +406,7 @@ def build_shapes(inputs, results, times):
                                values=values or None, box=inputs.box))
     return out
 
+
 def check_filmstrip_path(path: str | None) -> None:
     """Fail early (before any work) on a filmstrip name that cannot be written."""
     if path is None:
@@ -418,4 +419,3 @@ def check_filmstrip_path(path: str | None) -> None:
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise InputError(f"the output folder {folder} does not exist; create it first", source=path)
-

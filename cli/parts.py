@@ -75,12 +75,11 @@ def _new_crossings(m, adjusted, T: int) -> np.ndarray:
     nesting repair moved since are counted again."""
     rep = getattr(m, "crossings", None)
     ends = None
+    new = np.zeros(T, dtype=bool)
     if rep is None:
         redo = np.arange(T)
-        new = np.zeros(T, dtype=bool)
     else:
         redo = np.asarray(adjusted, dtype=np.int64)
-        new = np.zeros(T, dtype=bool)
         new[list(rep.frames)] = True
         ends = rep.end_crossings
     if len(redo):
