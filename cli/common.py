@@ -14,7 +14,7 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 __all__ = ["read_input", "read_stdin", "check_vertex_limit", "UsageProblem", "FiniteFloatRange",
            "quiet_option", "check_frame_pattern", "MAX_PATTERN_WIDTH", "LimitedInt", "SAMPLES",
            "require_raster_usage", "require_stdout", "check_certified", "cli_message", "PARAMETER_FLAGS",
-           "check_part_limit", "SAMPLES_HELP"]
+           "check_part_limit", "SAMPLES_HELP", "given_options"]
 
 
 #: ``--samples`` help, the same for every command that samples curves.
@@ -96,6 +96,15 @@ def require_stdout() -> None:
     """For commands whose result is standard output: a closed one (``>&-``) is an error, exit 1."""
     if sys.stdout is None:
         raise InputError("standard output is closed; this command prints its result there", source="-")
+
+
+def given_options(ctx: click.Context) -> frozenset:
+    """The names of the options given on the command line (or the environment), not left at
+    their defaults."""
+    from click.core import ParameterSource
+
+    return frozenset(name for name in ctx.params
+                     if ctx.get_parameter_source(name) not in (ParameterSource.DEFAULT, None))
 
 
 def quiet_option(f):

@@ -10,7 +10,7 @@ from morphcore.crossing_free import CROSSING_MODES
 from morphcore.errors import RegmorphError
 
 from .common import (SAMPLES, SAMPLES_HELP, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
-                     quiet_option, read_input)
+                     given_options, quiet_option, read_input)
 from .methods import allow_flips_option, extra_notes, method_option, strokes_option
 from .outputs import animation_options, build_shapes, check_filmstrip_path, resolve_animation
 from .report import build_report
@@ -97,6 +97,15 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
                              max_frames=MAX_FRAMES)
     frames, duration = anim.frames, anim.duration
     check_filmstrip_path(animation["filmstrip"])
+    # Options a network or B-spline morph cannot honour: usage errors before any file is read.
+    from .network_opts import refuse_options, section_8_mode
+
+    options = dict(method=method, allow_flips=allow_flips, correspondence=correspondence, samples=samples,
+                   unpaired=unpaired, crossings=crossings, diagonal=diagonal, show_diagonals=show_diagonals)
+    given = given_options(click.get_current_context())
+    mode = section_8_mode(diagonal, show_diagonals, bspline)
+    if mode is not None:
+        refuse_options(mode, options, given)
     frame_files = _frame_files(output, anim)
     from .collisions import check_collisions
 
@@ -127,7 +136,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
     extended = extended_morph(shape0, tgt, anim.times, output=output, samples=samples, solver=solver,
                               correspondence=correspondence, align=align, select=sel1, subpath=subpath,
                               quiet=quiet, diagonals=diagonal, show_diagonals=show_diagonals, bspline=bspline,
-                              method=method, allow_flips=allow_flips, fit=fit)
+                              fit=fit, strokes=strokes, options=options, given=given)
     if extended is not None:
         rendering, notes = extended
         clock["read_sample"] = clock["morph"] = time.perf_counter()

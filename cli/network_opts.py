@@ -23,7 +23,7 @@ from morphcore.errors import InputError, RegmorphError
 from .common import check_certified
 from .outputs import Rendering, build_shapes, frames_at
 
-__all__ = ["extended_morph", "run_network", "run_bspline", "DIAGONAL_COLOUR"]
+__all__ = ["extended_morph", "section_8_mode", "refuse_options", "run_network", "run_bspline", "DIAGONAL_COLOUR"]
 
 #: Stroke colour of drawn diagonals.
 DIAGONAL_COLOUR = "#d62728"
@@ -61,47 +61,94 @@ def _diagonal_names(options: tuple, shape0, shape1) -> tuple[list[tuple[str, str
     return out, (origins[0] if len(set(origins)) == 1 else None)
 
 
+def section_8_mode(diagonals=(), show_diagonals=False, bspline=None) -> str | None:
+    """The option that asks for a network or B-spline morph, or None (data-diagonals are seen later)."""
+    if bspline is not None:
+        return "--bspline"
+    return "--diagonal" if diagonals else "--show-diagonals" if show_diagonals else None
+
+
+def refuse_options(mode: str, options: dict, given) -> None:
+    """Options of ``morph`` that a network or B-spline morph cannot honour: a usage
+    error (exit 2) whose one line names both options and why.
+
+    ``mode`` is what chose the mode (``--diagonal``, ``--show-diagonals``,
+    ``data-diagonals`` or ``--bspline``); ``options`` holds the morph command's
+    values (method, allow_flips, correspondence, samples, unpaired, crossings,
+    diagonal, show_diagonals); ``given`` the names of the options given on the
+    command line. An option given with the value the mode uses anyway is accepted:
+    ``--crossings allow``; ``--correspondence anchors`` for a network;
+    ``--correspondence nodes`` and ``--unpaired refuse`` for B-splines. Every
+    other option works in both modes (``--samples`` samples a network's outline
+    between its anchors; ``--strokes``, ``--align``, ``--fit``, the selections and
+    every output option as for the plain morph).
+    """
+    bspline = mode == "--bspline"
+
+    def refuse(option: str, why: str):
+        raise click.UsageError(f"{option} cannot be combined with {mode}: {why}")
+
+    if bspline:
+        for name, flag in (("diagonal", "--diagonal"), ("show_diagonals", "--show-diagonals")):
+            if options.get(name):  # worded from --bspline, as it always was
+                raise click.UsageError(f"--bspline cannot be combined with {flag}: diagonals cut a polygon into "
+                                       f"a network, and --bspline morphs control polygons")
+    method = options.get("method", "regmorph")
+    if method != "regmorph":
+        refuse(f"--method {method}", "the baselines morph single polygons")
+    if options.get("allow_flips"):
+        refuse("--allow-flips", "its inputs need one turning number")
+    correspondence = options.get("correspondence")
+    if "correspondence" in given and correspondence != ("nodes" if bspline else "anchors"):
+        refuse(f"--correspondence {correspondence}",
+               "the control polygons correspond node by node" if bspline else
+               "diagonals join anchors, so a network uses the anchors correspondence")
+    if bspline and "samples" in given:
+        refuse("--samples", "the paths' nodes are the control points; nothing is sampled")
+    unpaired = options.get("unpaired")
+    if "unpaired" in given and (not bspline or unpaired != "refuse"):
+        refuse(f"--unpaired {unpaired}", "B-spline parts pair one to one, a part without partner is refused"
+               if bspline else "a network morphs one closed subpath into one")
+    if "crossings" in given and options.get("crossings") != "allow":
+        refuse(f"--crossings {options.get('crossings')}",
+               "the crossing-free mode searches polygon morphs; a B-spline morph is the paper's as it is"
+               if bspline else "the crossing-free mode chooses its own diagonals; a network morph keeps the ones it is given")
+
+
 def extended_morph(src, tgt, times, *, output, samples=None, solver="newton", correspondence="arclength",
                    align="angle", select=None, subpath=None, quiet=False, diagonals=(), show_diagonals=False,
-                   bspline=None, method="regmorph", allow_flips=False, fit="viewbox"):
+                   bspline=None, fit="viewbox", strokes="auto", options=None, given=frozenset()):
     """Run a network or B-spline morph when asked for (``--diagonal``,
     ``--show-diagonals``, ``--bspline``, or ``data-diagonals`` on the source path
     with ``--correspondence anchors``).
 
+    The morph command calls :func:`refuse_options` for ``--diagonal``,
+    ``--show-diagonals`` and ``--bspline`` before it reads a file; a network
+    that the source's ``data-diagonals`` choose is checked here, with
+    ``options`` and ``given`` as :func:`refuse_options` takes them.
     Returns ``(rendering, notes)``, or None to let the ordinary morph run.
     """
     opts = dict(output=output, samples=samples, solver=solver, correspondence=correspondence, align=align,
-                select=select, subpath=subpath, fit=fit)
+                select=select, subpath=subpath, fit=fit, strokes=strokes)
     if bspline is not None:
-        if diagonals or show_diagonals:
-            raise click.UsageError("--bspline cannot be combined with --diagonal or --show-diagonals")
-        _refuse_options("--bspline", method, allow_flips)
         return run_bspline(src, tgt, times, degree=bspline, **opts)
     from io_svg.inputs import read_input_shape
 
-    shape0 = read_input_shape(src, select=select, subpath=subpath)
+    shape0 = read_input_shape(src, select=select, subpath=subpath, strokes=strokes)
     from_file = bool(shape0.diagonals) and correspondence == "anchors"
     if not (diagonals or show_diagonals or from_file):
         if shape0.diagonals and not quiet:
             click.echo(f"Note: {shape0.source}: ignoring data-diagonals; they join anchors, so they apply with "
                        f"--correspondence anchors", err=True)
         return None
-    _refuse_options("--diagonal" if diagonals else "data-diagonals", method, allow_flips)
-    shape1 = read_input_shape(tgt, select=select, subpath=subpath)
+    if section_8_mode(diagonals, show_diagonals) is None:
+        refuse_options("data-diagonals", options or {}, given)
+    shape1 = read_input_shape(tgt, select=select, subpath=subpath, strokes=strokes)
     names, origin = _diagonal_names(diagonals, shape0, shape1)
     if not names:
         raise InputError("--show-diagonals needs diagonals: add --diagonal NAME:NAME or a data-diagonals "
                          "attribute naming two anchors", source=shape0.source)
     return run_network(src, tgt, names, times, show_diagonals=show_diagonals, diagonal_source=origin, **opts)
-
-
-def _refuse_options(mode: str, method: str, allow_flips: bool) -> None:
-    """Options that have no meaning for a network or B-spline morph: a usage error (exit 2)."""
-    if method != "regmorph":
-        raise click.UsageError(f"--method {method} cannot be combined with {mode}: the baselines morph "
-                               f"single polygons")
-    if allow_flips:
-        raise click.UsageError(f"--allow-flips cannot be combined with {mode}: its inputs need one turning number")
 
 
 def _check_frames(frames: int, vertices: int, source: str) -> None:
@@ -113,7 +160,7 @@ def _check_frames(frames: int, vertices: int, source: str) -> None:
 
 
 def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples, solver, correspondence,
-                align, select, subpath, fit="viewbox", show_diagonals=False):
+                align, select, subpath, fit="viewbox", strokes="auto", show_diagonals=False):
     """Morph a shape cut by diagonals between anchors (8.1): ``(Rendering, notes)``."""
     from io_svg.inputs import prepare_inputs
     from io_svg.nodes import anchor_vertices
@@ -124,7 +171,7 @@ def run_network(src, tgt, names, times, *, diagonal_source=None, output, samples
     from .report import timings
 
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence="anchors", align=align,
-                            select=select, subpath=subpath, fit=fit)
+                            select=select, subpath=subpath, fit=fit, strokes=strokes)
     notes = list(inputs.notes)
     if correspondence != "anchors":
         notes.append("diagonals join anchors, so the anchors correspondence is used")
@@ -209,10 +256,10 @@ def _control_pair(path0, path1, align, label):
 
 
 def run_bspline(src, tgt, times, *, degree, output, samples, solver, correspondence, align, select, subpath,
-                fit="viewbox"):
+                fit="viewbox", strokes="auto"):
     """Morph closed uniform B-splines through their control polygons (Lemma 8.1): ``(Rendering, notes)``."""
     from io_svg.fit import fit_target
-    from io_svg.inputs import read_input_shape
+    from io_svg.inputs import choose_strokes, read_input_shape
     from io_svg.pairing import pair_subpaths
     from io_svg.write import ShapeFrames
     from io_svg.write_ext import spline_d
@@ -221,17 +268,15 @@ def run_bspline(src, tgt, times, *, degree, output, samples, solver, corresponde
 
     from .report import timings
 
-    shape0 = read_input_shape(src, select=select, subpath=subpath)
-    shape1 = read_input_shape(tgt, select=select, subpath=subpath)
+    shape0 = read_input_shape(src, select=select, subpath=subpath, strokes=strokes)
+    shape1 = read_input_shape(tgt, select=select, subpath=subpath, strokes=strokes)
+    shape0, shape1 = choose_strokes(shape0, shape1, strokes)
     try:
         shape1, _ = fit_target(shape0, shape1, fit)  # --fit: the target's nodes in the source's box
     except RegmorphError as exc:
         raise exc.with_source(shape1.source)
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
-    if samples is not None or correspondence != "arclength":
-        notes.append("--bspline uses the paths' nodes as control points; --samples and --correspondence "
-                     "do not apply")
     try:
         pairings = pair_subpaths(shape0.subpaths, shape1.subpaths, unpaired="refuse")
     except RegmorphError as exc:

@@ -37,7 +37,7 @@ import numpy as np
 from io_svg.easing import EASINGS
 from morphcore.errors import InputError
 
-from .common import FiniteFloatRange, UsageProblem, check_frame_pattern, require_raster_usage
+from .common import FiniteFloatRange, UsageProblem, check_frame_pattern, given_options, require_raster_usage
 
 __all__ = [
     "DEFAULT_FRAMES",
@@ -148,14 +148,10 @@ def resolve_animation(ctx: click.Context, output: str, frames: int, duration: fl
     line; ``options`` holds the values of :func:`animation_options` (fps,
     easing, loop, precision, raster_width; filmstrip keys are ignored).
     """
-    from click.core import ParameterSource
-
-    def given(name):
-        return ctx.get_parameter_source(name) not in (ParameterSource.DEFAULT, None)
-
+    given = given_options(ctx)
     fps, easing, loop = options.get("fps"), options.get("easing", "linear"), options.get("loop", "repeat")
     precision, raster_width = options.get("precision"), options.get("raster_width")
-    frames_given, duration_given = given("frames"), given("duration")
+    frames_given, duration_given = "frames" in given, "duration" in given
     from io_svg.easing import sequence_times
     from io_svg.raster import DEFAULT_WIDTH
     from io_svg.write import DEFAULT_PRECISION

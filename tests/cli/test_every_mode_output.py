@@ -2,11 +2,14 @@
 
 ``--easing``, ``--loop``, GIF, PNG frames and filmstrips behave with
 ``--diagonal`` and ``--bspline`` exactly as with the plain morph; options that
-have no meaning there (``--method``, ``--allow-flips``) are usage errors.
+have no meaning there (``--method``, ``--allow-flips``, ``--crossings avoid``,
+``--unpaired``, a foreign ``--correspondence``, ``--samples`` for B-splines)
+are usage errors from the option parser, and the others work.
 """
 
 from __future__ import annotations
 
+import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -137,3 +140,119 @@ def test_options_without_meaning_are_usage_errors(tmp_path, mode, option, line):
     flag = "--diagonal" if mode == "diagonal" else "--bspline"
     assert line.format(mode=flag) in r.stderr.strip().splitlines()[-1]
     assert not out.exists()
+
+
+# Every other option of morph in the section-8 modes: it works there, or the option parser refuses
+# it (exit 2, one line naming both options) before any file is read; never a note.
+NETWORK = "the crossing-free mode chooses its own diagonals; a network morph keeps the ones it is given"
+REFUSED = [
+    ("diagonal", ["--correspondence", "arclength"], "--correspondence arclength cannot be combined with "
+     "--diagonal: diagonals join anchors, so a network uses the anchors correspondence"),
+    ("diagonal", ["--correspondence", "nodes"], "--correspondence nodes cannot be combined with "
+     "--diagonal: diagonals join anchors, so a network uses the anchors correspondence"),
+    ("diagonal", ["--unpaired", "shrink"], "--unpaired shrink cannot be combined with --diagonal: "
+     "a network morphs one closed subpath into one"),
+    ("diagonal", ["--unpaired", "refuse"], "--unpaired refuse cannot be combined with --diagonal: "
+     "a network morphs one closed subpath into one"),
+    ("diagonal", ["--crossings", "avoid"], f"--crossings avoid cannot be combined with --diagonal: {NETWORK}"),
+    ("diagonal", ["--bspline", "3"], "--bspline cannot be combined with --diagonal: diagonals cut a polygon "
+     "into a network, and --bspline morphs control polygons"),
+    ("bspline", ["--samples", "40"], "--samples cannot be combined with --bspline: the paths' nodes are the "
+     "control points; nothing is sampled"),
+    ("bspline", ["--correspondence", "arclength"], "--correspondence arclength cannot be combined with "
+     "--bspline: the control polygons correspond node by node"),
+    ("bspline", ["--correspondence", "anchors"], "--correspondence anchors cannot be combined with "
+     "--bspline: the control polygons correspond node by node"),
+    ("bspline", ["--unpaired", "shrink"], "--unpaired shrink cannot be combined with --bspline: B-spline "
+     "parts pair one to one, a part without partner is refused"),
+    ("bspline", ["--crossings", "avoid"], "--crossings avoid cannot be combined with --bspline: the "
+     "crossing-free mode searches polygon morphs; a B-spline morph is the paper's as it is"),
+    ("bspline", ["--show-diagonals"], "--bspline cannot be combined with --show-diagonals: diagonals cut a "
+     "polygon into a network, and --bspline morphs control polygons"),
+]
+
+
+@pytest.mark.parametrize("mode, option, line", REFUSED, ids=[f"{m}{' '.join(o)}" for m, o, _ in REFUSED])
+def test_options_a_mode_cannot_honour_are_refused_by_the_parser(tmp_path, mode, option, line):
+    out = tmp_path / "o.svg"
+    r = run("morph", *MODES[mode], "-o", out, *option)
+    assert r.exit_code == 2, r.output
+    assert r.stderr.strip().splitlines()[-1] == f"Error: {line}"
+    assert "Note:" not in r.stderr and not out.exists()
+    # The parser refuses before any file is read: a missing input does not change the answer.
+    missing = [tmp_path / "missing.svg" if str(a).endswith(".svg") else a for a in MODES[mode]]
+    r = run("morph", *missing, "-o", out, *option)
+    assert r.exit_code == 2 and r.stderr.strip().splitlines()[-1] == f"Error: {line}"
+
+
+def with_data_diagonals(tmp_path: Path) -> list[Path]:
+    out = []
+    for name in ("snake-a.svg", "snake-b.svg"):
+        p = tmp_path / name
+        p.write_text((SAMPLES / name).read_text().replace('id="snake"', 'id="snake" data-diagonals="belly:back"'))
+        out.append(p)
+    return out
+
+
+@pytest.mark.parametrize("option, line", [
+    (["--crossings", "avoid"], f"--crossings avoid cannot be combined with data-diagonals: {NETWORK}"),
+    (["--unpaired", "refuse"], "--unpaired refuse cannot be combined with data-diagonals: a network morphs "
+     "one closed subpath into one"),
+    (["--allow-flips"], "--allow-flips cannot be combined with data-diagonals: its inputs need one turning "
+     "number"),
+])
+def test_a_network_the_file_asks_for_refuses_them_too(tmp_path, option, line):
+    out = tmp_path / "o.svg"
+    r = run("morph", *with_data_diagonals(tmp_path), "--correspondence", "anchors", "-o", out, *option)
+    assert r.exit_code == 2, r.output
+    assert r.stderr.strip().splitlines()[-1] == f"Error: {line}"
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("mode, option", [
+    ("diagonal", ["--crossings", "allow"]), ("diagonal", ["--correspondence", "anchors"]),
+    ("bspline", ["--crossings", "allow"]), ("bspline", ["--correspondence", "nodes"]),
+    ("bspline", ["--unpaired", "refuse"]),
+])
+def test_the_value_a_mode_uses_anyway_is_accepted(tmp_path, mode, option):
+    """``--crossings allow`` and the mode's own correspondence change nothing: the same bytes."""
+    plain, given = tmp_path / "plain.svg", tmp_path / "given.svg"
+    morph(tmp_path, mode, "-o", plain)
+    r = morph(tmp_path, mode, "-o", given, *option)
+    assert "Note:" not in r.stderr
+    assert given.read_bytes() == plain.read_bytes()
+
+
+def test_samples_resample_a_network_between_its_anchors(tmp_path):
+    counts = []
+    for samples in ("60", "200"):
+        r = morph(tmp_path, "diagonal", "-o", tmp_path / "o.svg", "--samples", samples, "--report", "-")
+        data = json.loads(r.stdout)
+        assert data["mode"] == "network" and data["all_regular"]
+        counts.append(data["vertices"])
+    # At least the samples asked for (corners and anchors are always added): 72 and 200 measured.
+    assert 60 <= counts[0] < 200 <= counts[1] < 240
+
+
+@pytest.mark.parametrize("mode", ["diagonal", "bspline"])
+@pytest.mark.parametrize("strokes", ["outline", "centerline"])
+def test_strokes_read_both_files_alike(tmp_path, mode, strokes):
+    """The snake and the B-spline samples are filled: every --strokes reading is the same morph."""
+    plain, given = tmp_path / "plain.svg", tmp_path / "given.svg"
+    morph(tmp_path, mode, "-o", plain)
+    morph(tmp_path, mode, "-o", given, "--strokes", strokes)
+    assert given.read_bytes() == plain.read_bytes()
+
+
+def test_data_diagonals_take_every_output_option(tmp_path):
+    strip, out = tmp_path / "strip.svg", tmp_path / "o.svg"
+    r = run("morph", *with_data_diagonals(tmp_path), "--correspondence", "anchors", "--frames", FRAMES, "-q",
+            "-o", out, "--easing", "ease-in-out", "--loop", "pingpong", "--filmstrip", strip,
+            "--filmstrip-frames", 3, "--report", "-")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["mode"] == "network"
+    anims = d_animations(out)
+    assert anims and all(a.get("calcMode") == "spline" and a.get("dur") == "4s" for a in anims)
+    assert all(len(a.get("values").split(";")) == 2 * FRAMES - 1 for a in anims)
+    labels = [t.text for t in ET.fromstring(strip.read_text()).iter(f"{SVG}text")]
+    assert [lab for lab in labels if lab and lab.startswith("t = ")] == ["t = 0", "t = 0.5", "t = 1"]
