@@ -149,7 +149,7 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
     from io_svg.write import ShapeFrames, animated_svg
     from morphcore.align import best_cyclic_shift
     from morphcore.frames import solve_frames
-    from morphcore.polygon import edge_angles, external_angles
+    from morphcore.polygon import edge_angles, turning_number
 
     from morphcore.certificate import certify
     from morphcore.ideal import expected_turning_numbers
@@ -169,7 +169,7 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         def align():
             c0, c1 = Curve(p0), Curve(p1)
             Q0, Q1 = uniform_polygon(c0, n), uniform_polygon(c1, n)
-            tau1 = int(np.rint(external_angles(Q1).sum() / (2 * np.pi)))
+            tau1 = turning_number(Q1)
             return best_cyclic_shift(edge_angles(Q0), edge_angles(Q1), tau1)
 
         t_align = median_time(align, reps)

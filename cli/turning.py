@@ -37,15 +37,17 @@ def orientation(tau: int | None) -> str:
 def describe_subpath(path, samples: int | None = None) -> dict:
     """Exact turning number, orientation and regularity of one closed svgpathtools path,
     and the vertex count of its sampled polygon (``samples``: as ``morph --samples``)."""
-    from io_svg.sample import Curve, sample_pair
+    from io_svg.multisample import sample_curve
+    from io_svg.sample import Curve
     from morphcore.errors import NotRegularError
 
+    curve = Curve(path)
     try:
-        tau = Curve(path).turning.turning_number
+        tau = curve.turning.turning_number
     except NotRegularError as exc:
         return {"turning_number": None, "orientation": orientation(None), "regular": False,
                 "problem": exc.message, "vertices": None}
-    P = sample_pair(path, path, samples=samples, align="none").P0
+    P = sample_curve(curve, samples=samples)
     return {"turning_number": tau, "orientation": orientation(tau), "regular": True,
             "problem": None, "vertices": int(len(P))}
 

@@ -30,7 +30,7 @@ from .pairing import pair_subpaths
 from .sample import (ALIGN_SAMPLES, Curve, Track, _tolerances, base_samples, initial_parameters, refine,
                      uniform_polygon)
 
-__all__ = ["MULTI_CORRESPONDENCE_MODES", "SampledGroup", "sample_many", "sample_shapes"]
+__all__ = ["MULTI_CORRESPONDENCE_MODES", "SampledGroup", "sample_many", "sample_shapes", "sample_curve"]
 
 MULTI_CORRESPONDENCE_MODES = ("arclength", "nodes")
 
@@ -99,12 +99,24 @@ def sample_many(paths: list[Path], *, samples: int | None = None, correspondence
                              f"{segs[0]} and {labels[l]} has {segs[l]}. Use --correspondence arclength")
         knots = [c.joint_s for c in curves]
         knots_u = np.mean(knots, axis=0)
+    polys, u = _sampled(curves, knots_u, knots, offs, samples, N)
+    return SampledGroup(polys, u, offs, rev, notes)
+
+
+def sample_curve(curve: Curve, *, samples: int | None = None) -> np.ndarray:
+    """The polygon of one closed curve, from its own start, as :func:`io_svg.sample.sample_pair`
+    samples it (``samples``: a fixed count, else adaptive); what ``regmorph turning`` counts."""
+    return _sampled([curve], np.array([0.0]), [np.array([0.0])], [0.0], samples, base_samples(samples, "none"))[0][0]
+
+
+def _sampled(curves, knots_u, knots, offs, samples, N) -> tuple[np.ndarray, np.ndarray]:
+    """Polygons (m, n, 2) of ``curves`` at one common parameter u, and u: ``knots_u`` map
+    to each curve's ``knots`` (arc length from its start ``offs``), refined from N samples."""
     ku = np.append(knots_u, 1.0)
     eps = _tolerances(curves, samples, None, None)
     tracks = [Track(c, ku, np.append(knots[l], 1.0), offs[l], eps[l]) for l, c in enumerate(curves)]
     u = refine(tracks, initial_parameters(tracks, N))
-    polys = np.stack([tr.curve.points(tr.s(u)) for tr in tracks])
-    return SampledGroup(polys, u, offs, rev, notes)
+    return np.stack([tr.curve.points(tr.s(u)) for tr in tracks]), u
 
 
 def sample_shapes(shapes, *, samples: int | None = None, correspondence: str = "arclength",

@@ -281,15 +281,18 @@ def subpath_room() -> list[int]:
     return [MAX_SUBPATHS]
 
 
-def outlines(item, budget: list[int], room: int | None = None) -> list[Outline]:
+def outlines(item, budget: list[int], room: int | None = None, *, raws: list[RawSubpath] | None = None
+             ) -> list[Outline]:
     """Every non-empty subpath of a shape element, in document coordinates.
 
     A subpath with Z (or ending where it starts) is closed; one ending a
     rounding-sized gap from its start is snapped shut. Open subpaths stay
     open (:func:`close` closes them). More than ``room`` subpaths with
     segments is a LimitError (:data:`MAX_SUBPATHS`), raised before any is built.
+    ``raws``: the element's subpaths as :func:`raw_subpaths` parsed them already
+    (they do not depend on its transform).
     """
-    raws = raw_subpaths(item, budget)
+    raws = raw_subpaths(item, budget) if raws is None else raws
     if sum(1 for raw in raws if raw.segments) > (MAX_SUBPATHS if room is None else room):
         raise LimitError(f"the drawing has more than the limit of {MAX_SUBPATHS} subpaths (closed outlines); "
                          f"--select a part of it or simplify it")

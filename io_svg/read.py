@@ -233,6 +233,7 @@ class Reading:
     subpath: int | None
     sel_label: str | None
     built: dict = field(default_factory=dict)  # Shapes already built, by the keys outlined
+    parsed: dict = field(default_factory=dict)  # the stroked items' raw subpaths, by id(item)
 
 
 def _shape(name: str, found: Walk, select: str | None, subpath: int | None, strokes: str = "centerline") -> Shape:
@@ -242,8 +243,9 @@ def _shape(name: str, found: Walk, select: str | None, subpath: int | None, stro
     notes = list(found.notes)
     items, sel_label = select_items(found, select)
     single = select is not None and len(items) == 1
-    parts, skipped = parts_of(items, budget, notes, lenient=not single or strokes != "centerline")
-    reading = Reading(found, items, parts, skipped, notes, select, subpath, sel_label)
+    parsed: dict = {}
+    parts, skipped = parts_of(items, budget, notes, lenient=not single or strokes != "centerline", parsed=parsed)
+    reading = Reading(found, items, parts, skipped, notes, select, subpath, sel_label, parsed=parsed)
     keys: set | None = set()
     if strokes == "outline" or (strokes == "auto" and skipped_strokes(reading)):
         keys = None
@@ -288,8 +290,8 @@ def _assemble(name: str, r: Reading, keys) -> Shape:
         from .stroke_outline import outlined_parts
         from .sample import DEFAULT_TOLERANCE
 
-        eps = DEFAULT_TOLERANCE * _drawing_size(items, parts)
-        parts, outlined, region_keys = outlined_parts(items, parts, keys, eps)
+        eps = DEFAULT_TOLERANCE * _drawing_size(items, parts, r.parsed)
+        parts, outlined, region_keys = outlined_parts(items, parts, keys, eps, r.parsed)
         skipped = [(it, why) for it, why in skipped if id(it) not in outlined]
     cannot = [f"{it.label} ({'an' if it.tag[0] in 'aeiou' else 'a'} <{it.tag}>)" for it in found.unmorphable] \
         if select is None else []
@@ -331,15 +333,16 @@ def _assemble(name: str, r: Reading, keys) -> Shape:
     )
 
 
-def _drawing_size(items, parts) -> float:
-    """Largest side of the box of everything selected (stroked elements' centrelines included)."""
+def _drawing_size(items, parts, parsed: dict) -> float:
+    """Largest side of the box of everything selected (stroked elements' centrelines included;
+    ``parsed``: their raw subpaths, by ``id(item)``, as the reader parsed them)."""
     from .outline import outlines as outlines_of
 
     pts = [z for p in parts for o in p.outlines for seg in o.path for z in (seg.start, seg.end)]
     for it in items:
         if it.paint.strokes:
             try:
-                pts.extend(z for o in outlines_of(it, [MAX_SEGMENTS]) for seg in o.path for z in (seg.start, seg.end))
+                pts.extend(z for o in outlines_of(it, [MAX_SEGMENTS], raws=parsed.get(id(it))) for seg in o.path for z in (seg.start, seg.end))
             except RegmorphError:
                 continue
     if not pts:

@@ -16,7 +16,7 @@ import numpy as np
 from morphcore.errors import InputError, LimitError
 
 from .drawing import Item, Walk
-from .outline import Outline, check_size, close, has_area, outlines, remove_spikes, subpath_room
+from .outline import Outline, check_size, close, has_area, outlines, raw_subpaths, remove_spikes, subpath_room
 
 __all__ = ["Part", "select_items", "parts_of"]
 
@@ -78,7 +78,8 @@ def _plural(n: int, word: str) -> str:
 
 
 def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient: bool = True,
-             room: list[int] | None = None) -> tuple[list[Part], list[tuple[Item, str]]]:
+             room: list[int] | None = None, parsed: dict | None = None
+             ) -> tuple[list[Part], list[tuple[Item, str]]]:
     """Closed outlines of ``items`` and the items left out, with why.
 
     Open subpaths of a filled element are closed as a renderer fills them;
@@ -89,6 +90,8 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient:
     single element the user picked) an open stroked element is an error.
     ``room`` (one int, decremented in place, default io_svg.outline.MAX_SUBPATHS) is
     how many more subpaths the items may have (a LimitError past it).
+    ``parsed``, when given, receives the raw subpaths of every stroked item by
+    ``id(item)``, for outlining its stroke without parsing it again.
     """
     room = subpath_room() if room is None else room
     raw: list[tuple[Item, list[Outline]]] = []
@@ -96,7 +99,10 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient:
     unreadable: list[InputError] = []
     for it in items:
         try:
-            outs = outlines(it, budget, room[0])
+            raws = raw_subpaths(it, budget)
+            if parsed is not None and it.paint.strokes:
+                parsed[id(it)] = raws
+            outs = outlines(it, budget, room[0], raws=raws)
         except LimitError:
             raise
         except InputError as exc:

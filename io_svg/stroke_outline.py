@@ -395,12 +395,14 @@ def _fill_only(paint):
     return replace(paint, stroke=None, stroke_current=False)
 
 
-def _stroke_piece(item, eps: float):
-    """The region (document coordinates) the stroke of ``item`` paints."""
+def _stroke_piece(item, eps: float, raws=None):
+    """The region (document coordinates) the stroke of ``item`` paints; ``raws``: its raw
+    subpaths if they were parsed already."""
     from .pathdata import MAX_SEGMENTS
 
     local = replace(item, ctm=IDENTITY.copy())
-    subs = outlines(local, [MAX_SEGMENTS])
+    raws = raw_subpaths(local, [MAX_SEGMENTS]) if raws is None else raws
+    subs = outlines(local, [MAX_SEGMENTS], raws=raws)
     stroke = stroke_of(item)
     sv = np.linalg.svd(item.ctm[:2, :2], compute_uv=False)
     eps_local = eps / max(float(sv[0]), 1e-300)  # local distances grow at most by the largest singular value
@@ -409,7 +411,7 @@ def _stroke_piece(item, eps: float):
         # A subpath of zero length ("M12 16 L12 16", feather's dots) has no outline, but its
         # round or square caps draw a dot (SVG 2, 'stroke-linecap'); a lone moveto draws nothing.
         polylines += [(np.array([[r.start.real, r.start.imag]] * 2), False)
-                      for r in raw_subpaths(local, [MAX_SEGMENTS]) if r.segments and _zero_length(r)]
+                      for r in raws if r.segments and _zero_length(r)]
         region = stroke_region(polylines, stroke, eps_local / 3)
     except LimitError as exc:
         raise LimitError(f"{item.label}: {exc.message}") from None
@@ -426,7 +428,7 @@ def _fill_piece(part, eps: float):
     return fill_region(rings, part.item.paint.fill_rule)
 
 
-def outlined_parts(items, parts, keys, eps: float) -> tuple[list, set, set]:
+def outlined_parts(items, parts, keys, eps: float, parsed: dict | None = None) -> tuple[list, set, set]:
     """Parts to morph, with the strokes of ``items`` whose paint key is in ``keys`` (None:
     every stroke) replaced by the regions they paint.
 
@@ -436,7 +438,8 @@ def outlined_parts(items, parts, keys, eps: float) -> tuple[list, set, set]:
     stroke region. All the regions of one paint, and the fills of that paint,
     are united into one part, placed where its first piece was in paint
     order. Returns (parts, ids of the items whose strokes were outlined, the paint keys of
-    the outlined regions).
+    the outlined regions). ``parsed``: the items' raw subpaths by ``id(item)``, as
+    :func:`io_svg.selection.parts_of` parsed them (others are parsed here).
     """
     from .selection import Part
 
@@ -452,7 +455,8 @@ def outlined_parts(items, parts, keys, eps: float) -> tuple[list, set, set]:
                 fp = _fill_only(paint)
                 pieces.append((fp.key(), Part(replace(it, paint=fp), part.outlines), None))
             rp = _region_paint(paint)
-            pieces.append((rp.key(), None, (replace(it, paint=rp), _stroke_piece(it, eps))))
+            pieces.append((rp.key(), None, (replace(it, paint=rp),
+                           _stroke_piece(it, eps, (parsed or {}).get(id(it))))))
         elif part is not None:
             pieces.append((paint.key(), part, None))
     region_keys = {k for k, _, g in pieces if g is not None}

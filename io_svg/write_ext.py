@@ -14,10 +14,9 @@ is :func:`spline_d` or :func:`segments_d`.
 from __future__ import annotations
 
 import numpy as np
-from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 from .numbers import compact_rows, compact_text, rounded_ints
-from .write import DISPLAY_SIZE, DEFAULT_PRECISION, decimals_for, path_d
+from .write import DEFAULT_PRECISION, _drawing, decimals_for, path_d  # _drawing: the one root element
 
 __all__ = ["spline_d", "segments_d", "grid_svg"]
 
@@ -90,14 +89,6 @@ def segments_d(P: np.ndarray, pairs: np.ndarray, decimals: int) -> str:
     numbers = np.concatenate([K[:, 0], K[:, 1] - K[:, 0]], axis=1).reshape(-1)
     prefix = [ord("M"), 0, ord("l"), 0] * len(K)
     return _text(numbers, decimals, prefix)
-
-
-def _drawing(box, decimals: int) -> Drawing:
-    x, y, w, h = box
-    f = f"{{:.{decimals}f}}".format
-    k = DISPLAY_SIZE / max(w, h)
-    return Drawing(size=(f"{w * k:.0f}", f"{h * k:.0f}"),
-                            viewBox=f"{f(x)} {f(y)} {f(w)} {f(h)}", profile="full", debug=False)
 
 
 def _attrs(style: dict) -> dict:

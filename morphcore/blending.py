@@ -29,7 +29,7 @@ from .certificate import Certificate, certify
 from .closing import newton_close
 from .errors import InfeasibleError, InputError, RegmorphError, TurningNumberError
 from .ladder import fallback_note
-from .placement import centre_of_mass, diameter, place, rebuild
+from .placement import centre_of_mass, diameter, placed_frames
 from .polygon import as_polygon, check_regular, edge_angles, edge_lengths, turning_numbers
 from .tolerances import ANGLE_MARGIN, MAX_NEWTON_ITER, WEIGHT_TOL
 
@@ -245,10 +245,9 @@ def blend(polygons: Sequence[ArrayLike] | None, weights: ArrayLike, *, setup: Bl
             )
     res = newton_close(a, phi, warm_start=False, max_iter=max_iter)  # through the fallback ladder
     L = res.lengths
-    E = np.stack([L * np.cos(phi), L * np.sin(phi)], axis=-1)
-    unit, closure = rebuild(E)  # (5.3); unit perimeter, so the closure is relative
-    frames = place(unit, W @ setup.diam, W @ setup.centre, inplace=True)
-    perimeter = edge_lengths(frames).sum(axis=-1)
-    cert = certify(frames, setup.tau, closure=closure * perimeter)
+    # Rebuild (5.3) and place (5.4, 5.5) as every frame pipeline does; certified on the
+    # rebuilt vertices (placing only scales and moves them); unit perimeter: the gap is relative.
+    frames, x, y, closure = placed_frames(L, L * np.cos(phi), L * np.sin(phi), W @ setup.diam, W @ setup.centre)
+    cert = certify(None, setup.tau, closure_ratio=closure, planes=(x, y))
     return Blend(frames=frames, weights=W, certificates=cert, iterations=res.iterations, setup=setup,
                  rungs=res.rungs, fallback=res.fallback, notes=fallback_note(res.fallback))

@@ -34,7 +34,7 @@ import numpy as np
 
 from .errors import RegmorphError
 from .intersections import self_intersections, simple_frames
-from .width import narrowest_width
+from .width import least_ratio, narrowest_width
 
 __all__ = ["CROSSING_MODES", "SHIFT_COST_FACTOR", "MAX_SHIFTS", "PROBE_FRAMES", "WAIST_RATIO", "ACCEPT_WIDTH", "WIDTH_FRAMES", "CrossingReport", "new_crossings",
            "candidate_shifts", "avoid_crossings", "morph_as_planned", "not_searched"]
@@ -233,7 +233,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     waist = _width_frames(times) if not flips else np.arange(0)
     widths = narrowest_width(np.concatenate([P0[None], P1[None], plain.frames[waist]]), targets=WIDTH_TARGETS)
     end_widths = widths[:2]
-    width0 = _ratio_min(widths[2:], times[waist], end_widths)
+    width0 = least_ratio(widths[2:], times[waist], end_widths)
     if not bad.any() and width0 >= WAIST_RATIO:
         rep = CrossingReport("plain", 0, (), ends, (), 0, width=width0, plain_width=width0)
         return replace(plain, crossings=rep), rep
@@ -330,17 +330,7 @@ def _min_width(frames: np.ndarray, times: np.ndarray, end_widths: np.ndarray) ->
     """Smallest narrowest width of ``frames`` over the width interpolated between the ends."""
     if len(frames) == 0:
         return 1.0
-    return _ratio_min(narrowest_width(frames, targets=WIDTH_TARGETS), times, end_widths)
-
-
-def _ratio_min(widths: np.ndarray, times: np.ndarray, end_widths: np.ndarray) -> float:
-    """Smallest of ``widths`` (frames at ``times``) over the width interpolated between the ends."""
-    if len(widths) == 0:
-        return 1.0
-    ref = (1 - times) * end_widths[0] + times * end_widths[1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        r = np.where(ref > 0, widths / ref, 1.0)
-    return float(np.nan_to_num(r, nan=0.0).min())
+    return least_ratio(narrowest_width(frames, targets=WIDTH_TARGETS), times, end_widths)
 
 
 def morph_as_planned(P0, P1, times, report: CrossingReport, *, solver: str = "newton",

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["NECK_ARC", "WIDTH_POINTS", "narrowest_width", "width_ratio"]
+__all__ = ["NECK_ARC", "WIDTH_POINTS", "narrowest_width", "width_ratio", "ratio_to_ends", "least_ratio"]
 
 #: Two points count as across the shape when the shorter arc between them is
 #: at least this fraction of the perimeter.
@@ -83,6 +83,19 @@ def width_ratio(frames: np.ndarray, times: np.ndarray) -> np.ndarray:
     times = np.asarray(times, dtype=np.float64)
     t0, t1 = times[0], times[-1]
     u = (times - t0) / (t1 - t0) if t1 > t0 else np.zeros_like(times)
-    ref = (1 - u) * w[0] + u * w[-1]
+    return ratio_to_ends(w, u, (w[0], w[-1]))
+
+
+def ratio_to_ends(widths: np.ndarray, times: np.ndarray, end_widths) -> np.ndarray:
+    """``widths`` of frames at ``times`` in [0, 1] over ``(1 - t) w0 + t w1``, the width
+    interpolated between the ends' ``end_widths`` (w0, w1); 1 where that is 0."""
+    ref = (1 - times) * end_widths[0] + times * end_widths[1]
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(ref > 0, w / ref, 1.0)
+        return np.where(ref > 0, widths / ref, 1.0)
+
+
+def least_ratio(widths: np.ndarray, times: np.ndarray, end_widths) -> float:
+    """The smallest :func:`ratio_to_ends` (NaN counted as 0); 1.0 for no frames."""
+    if len(widths) == 0:
+        return 1.0
+    return float(np.nan_to_num(ratio_to_ends(widths, times, end_widths), nan=0.0).min())
