@@ -24,7 +24,10 @@ Prints, measured side by side in one run on this machine:
 13. sampling (issue 13, bench/sampling.py): adaptive sampling's time and vertex counts
     against the old fixed 400 samples and against closing the 60 frames of the morph;
 14. output size (issue 13, bench/output_size.py): the default animated SVG of every
-    bundled sample pair against its size before issue 13, and its fidelity (IoU).
+    bundled sample pair against its size before issue 13, and its fidelity (IoU);
+15. before/after issue 14 (bench/before_after.py): plain, flips, network, B-spline,
+    blend and CLI workloads on the code before the redesign and on this tree,
+    interleaved in one run, with the ratios.
 
 Timings are medians of several runs (the machine is shared; single runs are
 noisy). Nothing here is a test: no timing is asserted. Run ``--quick`` for a
@@ -318,7 +321,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer sizes and repeats (about a minute)")
     ap.add_argument("--only", default="", help="comma-separated sections: closing,stages,warm,growth,memory,cli,crossings,"
-                                          "imports,batch,drawing,limits,pairing,sampling,output-size")
+                                          "imports,batch,drawing,limits,pairing,sampling,output-size,before-after")
     args = ap.parse_args(argv)
     only = set(filter(None, args.only.split(",")))
     want = lambda s: not only or s in only  # noqa: E731
@@ -421,6 +424,14 @@ def main(argv=None):
               "before issue 13 and now; smallest silhouette IoU of a frame (60 frames at 512 px) against "
               "--samples 4000 --precision 8, and against --precision 8 alone (rounding only)")
         print(output_size_table())
+    if want("before-after"):
+        from before_after import before_after_table  # issue 14's section
+
+        print("15. Before/after issue 14's redesign: the same workloads on the code before it (git archive "
+              "of its parent commit) and on this tree, interleaved in one run (bench/before_after.py)")
+        tab = before_after_table(runs=3 if quick else 7)
+        print(tab)
+        print(tab.note, end="\n\n")
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
 
