@@ -21,6 +21,8 @@ time (for integers beyond the exact range of the arrays).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 __all__ = ["compact_rows", "compact_text", "rounded_ints", "EXACT_LIMIT", "MAX_DECIMALS"]
@@ -63,6 +65,8 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     top = int(m.max())
     if not top < EXACT_LIMIT:
         return None
+    if decimals <= _SHORT_DECIMALS and top < _SHORT_WHOLE * 10 ** decimals:
+        return _short_rows(a.reshape(R, N), m.reshape(R, N), decimals, prefix, suffix)
     scale = int(_POW10[decimals])
     ndig = max(decimals + 1, len(str(top)))
     groups = -(-ndig // 4)
@@ -106,6 +110,95 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     rows[:, -1] = np.tile(np.asarray(suffix, dtype=np.uint8), R)
     data = rows.reshape(R, -1)
     return [data[r].tobytes().translate(None, b"\0").decode("ascii") for r in range(R)]
+
+
+#: Numbers with at most this many decimals and an integer part below _SHORT_WHOLE are
+#: written by :func:`_short_rows`: at most 4 + 1 + 4 characters, from two tables.
+_SHORT_DECIMALS = 4
+_SHORT_WHOLE = 10_000
+
+
+@functools.lru_cache(maxsize=8)
+def _text_words(decimals: int):
+    """Tables of the integer parts 0 ... 9999 ("" for 0) and of the fractions
+    0 ... 10^decimals - 1 ("." and the digits without trailing zeros, "" for 0) as
+    little-endian words of their ASCII bytes (NUL-padded), with their lengths."""
+    def words(texts):
+        raw = b"".join(t.ljust(8, b"\0") for t in texts)
+        return np.frombuffer(raw, dtype="<u8").copy(), np.array([len(t) for t in texts], dtype=np.uint64)
+
+    whole = words([str(i).encode() if i else b"" for i in range(_SHORT_WHOLE)])
+    frac = words([b"." + str(f).rjust(decimals, "0").rstrip("0").encode() if f else b""
+                  for f in range(10 ** decimals)])
+    return whole, frac
+
+
+def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> list[str]:
+    """:func:`compact_rows` for numbers of at most :data:`_SHORT_DECIMALS` decimals and an
+    integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word (the
+    suffix before it, its prefix, sign or separator, then up to five characters;
+    columns with a longer number get a second word), all rows at once, and one
+    ``bytes.translate`` deletes the NUL padding of the whole block."""
+    R, N = a.shape
+    (whole, whole_len), (frac, frac_len) = _text_words(decimals)
+    scale = 10 ** decimals
+    ip = m // scale
+    fp = m - ip * scale
+    iw, il = whole[ip], whole_len[ip]
+    fw, fl = frac[fp], frac_len[fp]
+    zero = m == 0  # written "0"
+    iw[zero] = ord("0")
+    il[zero] = 1
+    neg = a < 0
+    has_point = fl > 0
+    pre = np.asarray(prefix, dtype=np.uint64)
+    # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
+    sep = (il == 0) & has_point
+    sep[:, 1:] &= has_point[:, :-1]
+    sep[:, 0] = False
+    sep |= neg
+    sep |= (pre != 0)
+    sep = ~sep
+    # Word: suffix of the number before, prefix, "-" or " ", then the text from byte 3.
+    marks = np.zeros(N, dtype=np.uint64)
+    marks[1:] = np.asarray(suffix, dtype=np.uint64)[:-1]
+    marks_len = (marks != 0).astype(np.int64) + (pre != 0)
+    marks |= pre << np.uint64(8)
+    code = sep.view(np.uint8) * np.uint8(2)
+    code += neg.view(np.uint8)
+    w0 = _HEADS[code]
+    w0 |= marks
+    shift = il << np.uint64(3)
+    text = fw << shift
+    text |= iw
+    w0 |= text << np.uint64(24)
+    length = il + fl
+    row_len = (length.sum(axis=1).astype(np.int64) + np.count_nonzero(code, axis=1) + int(marks_len.sum())).tolist()
+    wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
+    if wide.any():
+        words = wide.astype(np.intp) + 1
+        at = np.cumsum(words) - words
+        out = np.zeros((R, int(at[-1] + words[-1])), dtype=np.uint64)
+        out[:, at] = w0
+        cols = np.flatnonzero(wide)
+        t, sh = text[:, cols], shift[:, cols]
+        # The rest of the text (a ninth character only when both parts are full).
+        rest = (fw[:, cols] >> np.maximum(np.uint64(64) - sh, np.uint64(8))) << np.uint64(24)
+        rest |= t >> np.uint64(40)
+        out[:, at[cols] + 1] = rest
+    else:
+        out = w0
+    flat = out.tobytes().translate(None, b"\0").decode("ascii")
+    end = chr(int(suffix[-1])) if suffix[-1] else ""
+    rows, at = [], 0
+    for n in row_len:
+        rows.append(flat[at:at + n] + end)
+        at += n
+    return rows
+
+
+#: The word's byte 2 for code 2 sep + neg: nothing, "-" (a minus sign needs no separator), " ".
+_HEADS = np.array([0, 45 << 16, 32 << 16, 45 << 16], dtype=np.uint64)
 
 
 def rounded_ints(values, decimals: int) -> np.ndarray:

@@ -171,18 +171,27 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     edge along the way: the rounded frame has the same crossings, the same
     nesting and no new zero-length edge or fold. A frame where some vertex is
     nearer gets one more decimal until it is safe (at most
-    :data:`MAX_EXTRA_DECIMALS`). Found with one grid of all frames' edges
-    (:func:`_near`), the frames side by side.
+    :data:`MAX_EXTRA_DECIMALS`). Most frames are decided at once for every step by
+    bounds on their clearance (:func:`io_svg.clearance.clearance_bounds`); the
+    others by one grid of their edges (:func:`_near`), the frames side by side.
     """
     T = arrays[0].shape[0]
     dec = np.full(T, decimals, dtype=np.int64)
     total = sum(F.shape[1] for F in arrays)
     if T * total > MAX_CHECKED_VERTICES:
         return dec + UNCHECKED_EXTRA
+    from .clearance import clearance_bounds
+
+    safe, unsafe = clearance_bounds(arrays)
     todo = np.arange(T)
     for extra in range(MAX_EXTRA_DECIMALS + 1):
         reach = math.sqrt(2) * 10.0 ** -(decimals + extra)  # 2r
-        todo = todo[_near(arrays, todo, reach)]
+        # Most frames are decided by the bounds (io_svg.clearance); the rest by the grid.
+        near = unsafe[todo] < reach * reach
+        open_ = np.flatnonzero(~near & ~(safe[todo] >= reach))
+        if open_.size:
+            near[open_] = _near(arrays, todo[open_], reach)
+        todo = todo[near]
         if not todo.size or extra == MAX_EXTRA_DECIMALS:
             break
         dec[todo] += 1
@@ -251,14 +260,15 @@ def _moves(arrays, frames, D: int):
     """
     from .numbers import rounded_ints
 
+    every = frames.size == arrays[0].shape[0]  # all frames, in order: no copy
     rows = []
     for F in arrays:
-        K = rounded_ints(F[frames], D)
-        out = K.copy()
-        rel = np.arange(K.shape[1]) % RELATIVE_RUN != 0  # the others are written absolute
-        out[:, rel] = K[:, rel] - K[:, np.flatnonzero(rel) - 1]
+        K = rounded_ints(F if every else F[frames], D)
+        out = np.empty_like(K)
+        np.subtract(K[:, 1:], K[:, :-1], out=out[:, 1:])
+        out[:, ::RELATIVE_RUN] = K[:, ::RELATIVE_RUN]  # these are written absolute
         rows.append(out.reshape(len(frames), -1))
-    return np.concatenate(rows, axis=1)
+    return rows[0] if len(rows) == 1 else np.concatenate(rows, axis=1)
 
 
 #: Vertices per run of relative moves: every RELATIVE_RUN-th vertex is written absolute

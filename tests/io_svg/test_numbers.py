@@ -9,7 +9,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from io_svg.numbers import compact_rows, compact_text
@@ -54,6 +54,7 @@ def read_back(frames_text: list[str], subpaths: list[np.ndarray], decimals: int)
             np.testing.assert_allclose(P, R, rtol=0, atol=READ_BACK_TOL * 10.0 ** -dec + sum_tol)
 
 
+@settings(deadline=None)  # up to ten rounds of the grid per frame; a loaded machine took 270 ms
 @given(frames=hnp.arrays(np.float64, st.tuples(st.integers(1, 4), st.integers(2, 9), st.just(2)),
                          elements=COORD),
        decimals=st.integers(0, 9))
@@ -61,6 +62,7 @@ def test_property_reads_back_as_the_rounded_vertices(frames, decimals):
     read_back(path_ds([frames], decimals), [frames], decimals)
 
 
+@settings(deadline=None)
 @given(a=hnp.arrays(np.float64, st.tuples(st.just(3), st.integers(2, 6), st.just(2)), elements=COORD),
        b=hnp.arrays(np.float64, st.tuples(st.just(3), st.integers(2, 6), st.just(2)), elements=COORD),
        decimals=st.integers(0, 6))
