@@ -29,11 +29,16 @@ import numpy as np
 
 from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
 
-__all__ = ["chord_deviation", "hausdorff_bound"]
+__all__ = ["chord_deviation", "hausdorff_bound", "sub_pieces"]
 
 
-def _sub_pieces(m: int, ga: np.ndarray, gb: np.ndarray):
-    """Split each piece [ga, gb] at the joints: (piece index, segment, ta, tb) per sub-piece."""
+def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
+    """Split each piece [ga, gb] at the joints: (piece index, segment, ta, tb) per sub-piece.
+
+    ``m`` is the number of segments of the piece's curve (an int, or one per piece, for
+    pieces of several curves whose segments are concatenated); ``base`` (likewise) the
+    index of the curve's first segment: the segment returned is ``base + k mod m``.
+    """
     ka = np.floor(ga).astype(np.int64)
     kb = np.maximum(np.ceil(gb).astype(np.int64) - 1, ka)
     counts = kb - ka + 1
@@ -42,29 +47,34 @@ def _sub_pieces(m: int, ga: np.ndarray, gb: np.ndarray):
     k = ka[piece] + (np.arange(len(piece)) - first)
     ta = np.clip(ga[piece] - k, 0.0, 1.0)
     tb = np.clip(gb[piece] - k, 0.0, 1.0)
-    return piece, np.mod(k, m), ta, tb
+    if np.ndim(m):
+        return piece, base[piece] + np.mod(k, m[piece]), ta, tb
+    return piece, base + np.mod(k, m), ta, tb
 
 
 def _cubic_restrict(P: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
-    """(k, 4) control points of cubics ``P`` restricted to [ta, tb] (blossoms)."""
-    def blossom(x, y, z):
-        u = (1 - x, x)
-        v = (1 - y, y)
-        w = (1 - z, z)
-        out = 0
-        # B(x, y, z) = sum over choices of the products; the control index counts the "t" factors
-        for i in (0, 1):
-            for j in (0, 1):
-                for k in (0, 1):
-                    out = out + u[i] * v[j] * w[k] * P[:, i + j + k]
-        return out
+    """(k, 4) control points of cubics ``P`` restricted to [ta, tb] (blossoms).
 
-    return np.column_stack([blossom(ta, ta, ta), blossom(ta, ta, tb), blossom(ta, tb, tb),
-                            blossom(tb, tb, tb)])
+    The four blossoms B(ta, ta, ta), B(ta, ta, tb), B(ta, tb, tb), B(tb, tb, tb) are
+    computed side by side as the columns of (k, 4) arrays.
+    """
+    x = np.column_stack([ta, ta, ta, tb])
+    y = np.column_stack([ta, ta, tb, tb])
+    z = np.column_stack([ta, tb, tb, tb])
+    u = (1 - x, x)
+    v = (1 - y, y)
+    w = (1 - z, z)
+    out = 0
+    # B(x, y, z) = sum over choices of the products; the control index counts the "t" factors
+    for i in (0, 1):
+        for j in (0, 1):
+            for k in (0, 1):
+                out = out + u[i] * v[j] * w[k] * P[:, i + j + k, None]
+    return out
 
 
 def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
-                    chord: np.ndarray) -> np.ndarray:
+                    chord: np.ndarray, pieces=None) -> np.ndarray:
     """Upper bound of the angle between each chord and the curve's tangents under it.
 
     Parameters
@@ -76,6 +86,9 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
         Unwrapped global parameters of each chord's ends, ``ga < gb``.
     chord : (k,) complex array
         The chord vectors (end point minus start point).
+    pieces : tuple, optional
+        :func:`sub_pieces` of the chords, when the caller has them (chords of several
+        curves whose segments ``S`` concatenates).
 
     Returns
     -------
@@ -85,7 +98,7 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
     """
     ga = np.asarray(ga, dtype=np.float64)
     gb = np.asarray(gb, dtype=np.float64)
-    piece, seg, ta, tb = _sub_pieces(S.m, ga, gb)
+    piece, seg, ta, tb = sub_pieces(S.m, ga, gb) if pieces is None else pieces
     c = chord[piece]
     dev = np.full(len(piece), np.inf)
     arc = S.kind[seg] == KIND_ARC
@@ -139,16 +152,18 @@ def _arc_offset(S: Segments, seg, ta, tb, a, c) -> np.ndarray:
 
 
 def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarray, chord: np.ndarray,
-                    D: np.ndarray) -> np.ndarray:
+                    D: np.ndarray, pieces=None) -> np.ndarray:
     """How far each chord and its piece of curve can be apart (Hausdorff), for D < pi/2.
 
     The projection onto the chord is monotone, so the distance is the largest
     distance from the chord's line: for a Bezier sub-piece at most that of its
     control points (convex hull), for an arc sub-piece that of its point whose
     tangent is parallel to the chord (or of its ends).
-    ``start`` are the chords' start points (complex).
+    ``start`` are the chords' start points (complex); ``pieces`` as for :func:`chord_deviation`.
     """
-    piece, seg, ta, tb = _sub_pieces(S.m, np.asarray(ga, float), np.asarray(gb, float))
+    if pieces is None:
+        pieces = sub_pieces(S.m, np.asarray(ga, float), np.asarray(gb, float))
+    piece, seg, ta, tb = pieces
     c = chord[piece]
     norm = np.abs(chord)
     with np.errstate(invalid="ignore", divide="ignore"):

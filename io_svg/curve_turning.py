@@ -51,6 +51,7 @@ __all__ = [
     "Segments",
     "CurveTurning",
     "segment_arrays",
+    "segment_points",
     "direction_hodograph",
     "end_directions",
     "segment_sweeps",
@@ -123,6 +124,26 @@ def segment_arrays(path) -> Segments:
     return Segments(kind, ctrl, arc, arc_delta)
 
 
+def segment_points(S: Segments, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Complex points of segments ``seg`` (indices into ``S``) at local parameters ``t``."""
+    seg = np.asarray(seg)
+    t = np.asarray(t, dtype=np.float64)
+    out = np.empty(seg.shape, dtype=np.complex128)
+    cub = S.kind[seg] == KIND_CUBIC
+    if np.any(cub):
+        P = S.ctrl[seg[cub]]
+        u = t[cub]
+        v = 1.0 - u
+        out[cub] = (v ** 3) * P[:, 0] + 3 * v * v * u * P[:, 1] + 3 * v * u * u * P[:, 2] + u ** 3 * P[:, 3]
+    arc = ~cub
+    if np.any(arc):
+        a = S.arc[seg[arc]]
+        th = a[:, 5] + t[arc] * S.arc_delta[seg[arc]]
+        rot = np.exp(1j * a[:, 4])
+        out[arc] = (a[:, 0] + 1j * a[:, 1]) + rot * (a[:, 2] * np.cos(th) + 1j * a[:, 3] * np.sin(th))
+    return out
+
+
 def direction_hodograph(S: Segments) -> np.ndarray:
     """(m, 3) complex: quadratic Bezier control points of each cubic's direction hodograph g.
 
@@ -152,14 +173,12 @@ def direction_hodograph(S: Segments) -> np.ndarray:
     return G
 
 
-def _blossom(G: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Blossom of quadratic Beziers ``G`` (k, 3) at (x, y), vectorised."""
-    return ((1 - x) * (1 - y) * G[:, 0] + ((1 - x) * y + x * (1 - y)) * G[:, 1] + x * y * G[:, 2])
-
-
 def restrict(G: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
-    """(k, 3) control points of the quadratic Beziers ``G`` restricted to [ta, tb]."""
-    return np.column_stack([_blossom(G, ta, ta), _blossom(G, ta, tb), _blossom(G, tb, tb)])
+    """(k, 3) control points of the quadratic Beziers ``G`` restricted to [ta, tb]: the
+    blossoms B(ta, ta), B(ta, tb), B(tb, tb), side by side as the columns of (k, 3) arrays."""
+    x = np.column_stack([ta, ta, tb])
+    y = np.column_stack([ta, tb, tb])
+    return (1 - x) * (1 - y) * G[:, 0, None] + ((1 - x) * y + x * (1 - y)) * G[:, 1, None] + x * y * G[:, 2, None]
 
 
 def arc_direction(S: Segments, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -189,13 +208,14 @@ def _wrap(x: np.ndarray) -> np.ndarray:
     return np.pi - np.mod(np.pi - x, 2 * np.pi)
 
 
-def end_directions(S: Segments) -> tuple[np.ndarray, np.ndarray]:
+def end_directions(S: Segments, G: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Unit tangent directions (complex) at the start and the end of every segment.
 
     For a Bezier whose first control points coincide with its start, this is the
-    limit direction (the first control point of the direction hodograph).
+    limit direction (the first control point of the direction hodograph ``G``, computed
+    when not given).
     """
-    G = direction_hodograph(S)
+    G = direction_hodograph(S) if G is None else G
     start, end = G[:, 0].copy(), G[:, 2].copy()
     arc = np.flatnonzero(S.kind == KIND_ARC)
     if arc.size:
@@ -225,8 +245,9 @@ def _in_half_plane(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return nonzero & (hi - lo < np.pi), a2
 
 
-def segment_sweeps(S: Segments) -> np.ndarray:
-    """(m,) exact change of the tangent angle inside every segment (radians).
+def segment_sweeps(S: Segments, G: np.ndarray | None = None) -> np.ndarray:
+    """(m,) exact change of the tangent angle inside every segment (radians); ``G`` is
+    the direction hodograph, computed when not given.
 
     Raises
     ------
@@ -237,7 +258,7 @@ def segment_sweeps(S: Segments) -> np.ndarray:
     arc = np.flatnonzero(S.kind == KIND_ARC)
     if arc.size:
         sweep[arc] = arc_sweep(S, arc, np.zeros(arc.size), np.ones(arc.size))
-    G = direction_hodograph(S)
+    G = direction_hodograph(S) if G is None else G
     seg = np.flatnonzero(S.kind == KIND_CUBIC)
     ta = np.zeros(seg.size)
     tb = np.ones(seg.size)
@@ -258,10 +279,11 @@ def segment_sweeps(S: Segments) -> np.ndarray:
                           f"inside the segment; smooth it or split it there")
 
 
-def corner_turns(S: Segments) -> np.ndarray:
+def corner_turns(S: Segments, ends: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """(m,) principal turn theta_i in (-pi, pi] at joint i, from the end of segment
-    i-1 (segment m-1 for joint 0: the path is closed) to the start of segment i."""
-    start, end = end_directions(S)
+    i-1 (segment m-1 for joint 0: the path is closed) to the start of segment i;
+    ``ends`` are :func:`end_directions`, computed when not given."""
+    start, end = end_directions(S) if ends is None else ends
     return np.angle(start / np.roll(end, 1))
 
 
@@ -282,13 +304,17 @@ class CurveTurning:
         return float(self.sweeps.sum() + self.turns.sum())
 
 
-def curve_turning(path) -> CurveTurning:
+def curve_turning(path, G: np.ndarray | None = None, ends: tuple[np.ndarray, np.ndarray] | None = None
+                  ) -> CurveTurning:
     """The exact turning number of a closed path (document coordinates, y down).
 
     Parameters
     ----------
     path : svgpathtools.Path or Segments
         Closed: the last segment ends where the first starts.
+    G, ends : optional
+        The path's :func:`direction_hodograph` and :func:`end_directions`, when the
+        caller has them.
 
     Returns
     -------
@@ -309,7 +335,7 @@ def curve_turning(path) -> CurveTurning:
     -1
     """
     S = path if isinstance(path, Segments) else segment_arrays(path)
-    turns = corner_turns(S)
+    turns = corner_turns(S, ends)
     cusp = np.flatnonzero(np.abs(turns) >= np.pi - CUSP_MARGIN)
     if cusp.size:
         i = int(cusp[0])
@@ -319,6 +345,6 @@ def curve_turning(path) -> CurveTurning:
             f"cusp at the start of segment {i} ({z.real:.6g}, {z.imag:.6g}): segment {prev} arrives "
             f"there in the opposite direction (turn within {CUSP_MARGIN:g} rad of pi); remove the spike"
         )
-    sweeps = segment_sweeps(S)
+    sweeps = segment_sweeps(S, G)
     tau = int(turns_to_turning_number(np.concatenate([sweeps, turns])))
     return CurveTurning(tau, sweeps, turns)

@@ -19,7 +19,7 @@ from morphcore.polygon import check_regular
 
 from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
-from .sample import ALIGN_MODES, sample_pair
+from .sample import ALIGN_MODES, sample_pairs
 
 __all__ = [
     "CORRESPONDENCE_MODES",
@@ -404,7 +404,25 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
     out: list[Pair] = []
     at0: dict[int, int] = {}  # local source / target index -> position in out
     at1: dict[int, int] = {}
+    # Every pair of the layer is sampled in one batch (io_svg.sample.sample_pairs); the
+    # results are taken in order, so the first problem is the one reported, as one by one.
+    jobs, late = [], None
     for part in matching.pairs:
+        a = g0[part.source] if part.source is not None else None
+        b = g1[part.target] if part.target is not None else None
+        if a is None or b is None:
+            sub = a if b is None else b
+            jobs.append(dict(path0=sub.path, path1=sub.path, samples=samples, align="none"))
+            continue
+        try:
+            a0 = _assign_anchors(shape0, a.path) if correspondence == "anchors" else None
+            a1 = _assign_anchors(shape1, b.path) if correspondence == "anchors" else None
+        except RegmorphError as exc:
+            late = exc  # after the problems of the pairs before it
+            break
+        jobs.append(dict(path0=a.path, path1=b.path, samples=samples, correspondence=correspondence, align=align,
+                         anchors0=a0, anchors1=a1, label=f"target subpath {b.index}" if compound else "target"))
+    for part, job, smp in zip(matching.pairs, jobs, sample_pairs(jobs)):
         li, lj = part.source, part.target
         a = g0[li] if li is not None else None
         b = g1[lj] if lj is not None else None
@@ -415,23 +433,18 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
         if a is not None and b is not None:
             i, j = a.index, b.index
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
-            tlabel = f"target subpath {j}" if compound else "target"
-            a0 = _assign_anchors(shape0, a.path) if correspondence == "anchors" else None
-            a1 = _assign_anchors(shape1, b.path) if correspondence == "anchors" else None
-            try:
-                smp = sample_pair(a.path, b.path, samples=samples,
-                                  correspondence=correspondence, align=align, anchors0=a0, anchors1=a1,
-                                  label=tlabel)
-            except RegmorphError as exc:  # the source's own problems name the source
-                raise exc.with_source(shape0.source if exc.message.startswith("source ") else shape1.source)
+            tlabel = job["label"]
+            if isinstance(smp, RegmorphError):  # the source's own problems name the source
+                raise smp.with_source(shape0.source if smp.message.startswith("source ") else shape1.source)
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
             _check(smp.P1, tlabel, n1, b.outline)
             notes.extend(f"{n1}: {m}" for m in smp.notes)
             out.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
                             smp.shift, smp.reversed, smp.k, layer=layer))
         else:
-            out.append(_born_or_dying(part, a if b is None else b, shape0 if b is None else shape1, samples,
-                                      layer))
+            out.append(_born_or_dying(part, a if b is None else b, shape0 if b is None else shape1, smp, layer))
+    if late is not None:
+        raise late
     # Pair.parent: the pair holding the contour of each hole. A subpath inside one
     # drawn the same way round is no hole of it: pieces of one paint that overlap
     # (a bar across a frame, drawn as two elements) fill where either does.
@@ -456,11 +469,13 @@ def _holds(info, k: int) -> bool:
     return parent >= 0 and (info[k].area > 0) != (info[parent].area > 0)
 
 
-def _born_or_dying(part, sub: _Sub, shape: Shape, samples, layer: int) -> Pair:
-    """A part without partner as a pair: itself and its tiny copy about the seed."""
+def _born_or_dying(part, sub: _Sub, shape: Shape, smp, layer: int) -> Pair:
+    """A part without partner as a pair: itself (``smp``, sampled with itself) and its
+    tiny copy about the seed."""
     dying = part.target is None
     idx = sub.index
-    smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
+    if isinstance(smp, RegmorphError):
+        raise smp
     P = smp.P0
     _check(P, f"{'source' if dying else 'target'} subpath {idx}", shape.source, sub.outline)
     seed = np.asarray(part.seed, dtype=np.float64)
@@ -487,8 +502,10 @@ def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer:
     """A layer without partner: every subpath shrinks into (or grows from) the layer's centre."""
     _refuse_cusps(shape, group)
     polys = []
-    for sub in group:
-        smp = sample_pair(sub.path, sub.path, samples=samples, align="none")
+    jobs = [dict(path0=sub.path, path1=sub.path, samples=samples, align="none") for sub in group]
+    for sub, smp in zip(group, sample_pairs(jobs)):
+        if isinstance(smp, RegmorphError):
+            raise smp
         _check(smp.P0, f"{'source' if side == 0 else 'target'} subpath {sub.index}", shape.source, sub.outline)
         polys.append((sub.index, smp))
     allpts = np.concatenate([smp.P0 for _, smp in polys])

@@ -33,11 +33,11 @@ from svgpathtools import Path
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
 from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphError
 from morphcore.polygon import edge_angles, turning_numbers
-from morphcore.tolerances import (ARC_TABLE_POINTS, CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE,
-                                  MAX_SAMPLED_VERTICES, MAX_SAMPLES, MERGE_TOL, MIN_PIECE, REFINE_ROUNDS)
+from morphcore.tolerances import ARC_TABLE_POINTS, CORNER_TOL, JOINT_SNAP_TOL, MAX_SAMPLES, MERGE_TOL
 
-from .chord_bounds import chord_deviation, hausdorff_bound
-from .curve_turning import CurveTurning, curve_turning, direction_hodograph, end_directions, segment_arrays
+from .curve_turning import (CurveTurning, curve_turning, direction_hodograph, end_directions, segment_arrays,
+                            segment_points)
+from .refine import raise_first, refine_groups
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -48,6 +48,7 @@ __all__ = [
     "Curve",
     "Sampled",
     "sample_pair",
+    "sample_pairs",
     "uniform_polygon",
 ]
 
@@ -64,7 +65,6 @@ DEFAULT_TOLERANCE = 1 / (4 * 400)
 #: (none: refinement adds what the curves need, and nothing on straight runs).
 BASE_SAMPLES = 0
 ALIGN_MODES = ("angle", "position", "none")
-_KIND_CUBIC = 0
 
 
 class Curve:
@@ -84,6 +84,7 @@ class Curve:
         self.kind, self.ctrl, self.arc, self.arc_delta = S.kind, S.ctrl, S.arc, S.arc_delta
         self._turning: CurveTurning | None = None
         self._G: np.ndarray | None = None
+        self._ends: tuple[np.ndarray, np.ndarray] | None = None
         K = int(max(8, min(ARC_TABLE_POINTS, 2_000_000 // m)))
         t = np.linspace(0.0, 1.0, K + 1)
         seg = np.repeat(np.arange(m), K)
@@ -107,7 +108,7 @@ class Curve:
     def turning(self) -> CurveTurning:
         """The exact turning number and its parts (:func:`io_svg.curve_turning.curve_turning`)."""
         if self._turning is None:
-            self._turning = curve_turning(self.segments)
+            self._turning = curve_turning(self.segments, self.hodograph, self.tangents())
         return self._turning
 
     @property
@@ -121,27 +122,14 @@ class Curve:
 
     def eval(self, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
         """Complex points of segments ``seg`` at local parameters ``t``."""
-        seg = np.asarray(seg)
-        t = np.asarray(t, dtype=np.float64)
-        out = np.empty(seg.shape, dtype=np.complex128)
-        cub = self.kind[seg] == _KIND_CUBIC
-        if np.any(cub):
-            P = self.ctrl[seg[cub]]
-            u = t[cub]
-            v = 1.0 - u
-            out[cub] = (v ** 3) * P[:, 0] + 3 * v * v * u * P[:, 1] + 3 * v * u * u * P[:, 2] + u ** 3 * P[:, 3]
-        arc = ~cub
-        if np.any(arc):
-            a = self.arc[seg[arc]]
-            th = a[:, 5] + t[arc] * self.arc_delta[seg[arc]]
-            rot = np.exp(1j * a[:, 4])
-            out[arc] = (a[:, 0] + 1j * a[:, 1]) + rot * (a[:, 2] * np.cos(th) + 1j * a[:, 3] * np.sin(th))
-        return out
+        return segment_points(self.segments, seg, t)
 
     def tangents(self) -> tuple[np.ndarray, np.ndarray]:
         """Unit tangent directions (complex) at the start and end of every segment (limit
         directions where control points coincide)."""
-        return end_directions(self.segments)
+        if self._ends is None:
+            self._ends = end_directions(self.segments, self.hodograph)
+        return self._ends
 
     def corners(self) -> np.ndarray:
         """Normalised arc length of every joint where the tangent turns by more than CORNER_TOL."""
@@ -266,128 +254,19 @@ class Track:
         return self.off + np.interp(u, self.ku, self.kr)
 
 
-class _Polygon:
-    """A track's polygon at the parameters ``u`` of :func:`refine`, kept from round to round.
-
-    Which edges miss a bound (:mod:`io_svg.chord_bounds`: chord angle, Hausdorff
-    distance) depends on that edge's two ends only, so a split computes it for
-    the two new edges alone, and only the new vertices are evaluated; the
-    corner checks (which look at both edges of a corner) are redone every round.
-    """
-
-    def __init__(self, track: Track, u: np.ndarray) -> None:
-        self.track = track
-        c = track.curve
-        self.start, self.end = c.tangents()
-        self.g = c.global_params(track.s(u))
-        self.z = c.at(self.g)
-        self.D, self.edge_bad = self._edges(np.arange(len(u)))
-
-    def _edges(self, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """D and the bound failures of edges ``idx`` (edge i runs from vertex i to i + 1)."""
-        c, g, z = self.track.curve, self.g, self.z
-        n = len(g)
-        nxt = idx + 1
-        last = nxt == n
-        nxt[last] = 0
-        ga, gb = g[idx], np.where(last, g[0] + c.m, g[nxt])
-        za = z[idx]
-        chord = z[nxt] - za
-        D = chord_deviation(c.segments, c.hodograph, ga, gb, chord)
-        bad = D > MAX_CHORD_ANGLE
-        if math.isfinite(self.track.eps):
-            bad |= hausdorff_bound(c.segments, ga, gb, za, chord, D) > self.track.eps
-        return D, bad
-
-    def split(self, at: np.ndarray, u_mid: np.ndarray) -> None:
-        """Split edges ``at`` (sorted indices) at parameters ``u_mid``."""
-        c = self.track.curve
-        g_mid = c.global_params(self.track.s(u_mid))
-        self.g = np.insert(self.g, at + 1, g_mid)
-        self.z = np.insert(self.z, at + 1, c.at(g_mid))
-        first = at + np.arange(len(at))  # where each split edge's first half now starts
-        changed = np.sort(np.concatenate([first, first + 1]))
-        self.D = np.insert(self.D, at + 1, 0.0)
-        self.edge_bad = np.insert(self.edge_bad, at + 1, False)
-        self.D[changed], self.edge_bad[changed] = self._edges(changed)
-
-    def bad(self) -> np.ndarray:
-        """Which edges of the polygon miss a guarantee (see chord_bounds)."""
-        c, g, z, D = self.track.curve, self.g, self.z, self.D
-        bad = self.edge_bad.copy()
-        # At a corner theta the polygon turns by theta + d_in + d_out exactly, d_in the angle
-        # from the incoming chord to the arriving tangent and d_out from the leaving tangent to
-        # the outgoing chord (both below pi/2: D < pi/2). It must keep the corner's sign and
-        # stay away from +-pi: at least CORNER_SHARE of |theta| and of pi - |theta| are kept.
-        gm = np.mod(g, c.m)
-        joint = np.flatnonzero(gm == np.rint(gm))
-        j = np.rint(gm[joint]).astype(np.int64) % c.m
-        theta = c.turning.turns[j]
-        corner = np.abs(theta) > CORNER_TOL
-        v, j, theta = joint[corner], j[corner], theta[corner]
-        if v.size:
-            n = len(g)
-            chord_out = z[(v + 1) % n] - z[v]
-            chord_in = z[v] - z[v - 1]
-            with np.errstate(invalid="ignore", divide="ignore"):
-                d_in = np.angle(self.end[j - 1] / chord_in)
-                d_out = np.angle(chord_out / self.start[j])
-            turn = theta + d_in + d_out
-            keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
-            lost = ~(np.sign(turn) == np.sign(theta)) | ~(np.abs(turn) >= keep) | ~(np.abs(turn) <= np.pi - keep)
-            lost |= ~np.isfinite(D[v]) | ~np.isfinite(D[v - 1])
-            # refine the side that strays more (both when they stray alike)
-            side_in = np.abs(d_in) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
-            side_out = np.abs(d_out) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
-            bad[v[lost & side_out]] = True
-            bad[v[lost & side_in] - 1] = True
-            bad[v[lost & ~side_in & ~side_out]] = True  # not finite: split the outgoing side
-        return bad
-
-
 def refine(tracks: list[Track], u: np.ndarray) -> np.ndarray:
     """Split edges (at their midpoint in u, on every curve at once) until every curve's
-    polygon keeps its turning number and corner signs and stays within its tolerance.
-
-    Each edge's bound shrinks when it is split (io_svg.chord_bounds), so the loop ends;
-    it is bounded by :data:`REFINE_ROUNDS` rounds and :data:`MAX_SAMPLED_VERTICES` vertices. Only
-    the edges a round splits are bounded again in the next (:class:`_Polygon`).
-    """
-    u = np.asarray(u, dtype=np.float64)
-    polygons = [_Polygon(tr, u) for tr in tracks]
-    for _ in range(REFINE_ROUNDS):
-        bad = np.zeros(len(u), dtype=bool)
-        for poly in polygons:
-            bad |= poly.bad()
-        # A piece this short is a corner that the merge of near-coincident parameters
-        # (MERGE_TOL) left beside a vertex rather than on it: splitting cannot help.
-        bad &= np.diff(np.append(u, 1.0)) > MIN_PIECE
-        if not bad.any():
-            return u
-        if len(u) + int(bad.sum()) > MAX_SAMPLED_VERTICES:
-            raise LimitError(f"sampling within the tolerance needs more than {MAX_SAMPLED_VERTICES} vertices; "
-                             f"give a coarser tolerance or --samples")
-        at = np.flatnonzero(bad)
-        nxt = np.append(u[1:], 1.0)
-        mid = (u[at] + nxt[at]) / 2  # strictly inside its edge (edges are longer than MIN_PIECE)
-        u = np.insert(u, at + 1, mid)
-        for poly in polygons:
-            poly.split(at, mid)
-    raise InputError(f"the curve could not be sampled in {REFINE_ROUNDS} rounds of refinement "
-                     f"(a corner or a bend too sharp to resolve); smooth it")
+    polygon keeps its turning number and corner signs and stays within its tolerance
+    (:func:`io_svg.refine.refine_groups`, for one group)."""
+    return raise_first(refine_groups([(tracks, np.asarray(u, dtype=np.float64))]))[0]
 
 
-def _mapped(c0: Curve, c1: Curve, knots_u, knots_r0, knots_r1, off0: float, off1: float,
-            samples: int, eps0: float = math.inf, eps1: float = math.inf
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sample both curves through piecewise-linear maps u -> own arc length."""
+def _tracks(c0: Curve, c1: Curve, knots_u, knots_r0, knots_r1, off0: float, off1: float,
+            eps0: float = math.inf, eps1: float = math.inf) -> list[Track]:
+    """Both curves' tracks: piecewise-linear maps u -> own arc length through the knots."""
     ku = np.append(np.asarray(knots_u, float), 1.0)
-    tracks = [Track(c0, ku, np.append(np.asarray(knots_r0, float), 1.0), off0, eps0),
-              Track(c1, ku, np.append(np.asarray(knots_r1, float), 1.0), off1, eps1)]
-    u = refine(tracks, initial_parameters(tracks, samples))
-    P0, P1 = (tr.curve.points(tr.s(u)) for tr in tracks)
-    _check_kept(tracks, (P0, P1))
-    return P0, P1, u
+    return [Track(c0, ku, np.append(np.asarray(knots_r0, float), 1.0), off0, eps0),
+            Track(c1, ku, np.append(np.asarray(knots_r1, float), 1.0), off1, eps1)]
 
 
 def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
@@ -492,10 +371,65 @@ def sample_pair(
     -------
     Sampled
     """
+    plan = _plan(path0, path1, samples=samples, tolerance=tolerance, sizes=sizes, correspondence=correspondence,
+                 align=align, anchors0=anchors0, anchors1=anchors1, label=label)
+    return _finish(plan, refine(plan.tracks, plan.u))
+
+
+def sample_pairs(jobs: list[dict]) -> list:
+    """:func:`sample_pair` of many pairs at once: one refinement for all of them
+    (:func:`io_svg.refine.refine_groups`), the same polygons as one call each.
+
+    ``jobs`` are dicts of :func:`sample_pair`'s arguments (``path0``, ``path1`` and
+    any keywords). Returns per job its :class:`Sampled`, or the RegmorphError that
+    :func:`sample_pair` would raise for it.
+    """
+    plans = []
+    for job in jobs:
+        try:
+            plans.append(_plan(**job))
+        except RegmorphError as exc:
+            plans.append(exc)
+    live = [p for p in plans if isinstance(p, _Plan)]
+    refined = iter(refine_groups([(p.tracks, p.u) for p in live]) if live else [])
+    out = []
+    for p in plans:
+        if isinstance(p, _Plan):
+            u = next(refined)
+            try:
+                p = u if isinstance(u, RegmorphError) else _finish(p, u)
+            except RegmorphError as exc:
+                p = exc
+        out.append(p)
+    return out
+
+
+@dataclass
+class _Plan:
+    """A pair ready to refine: its tracks, initial parameters and what Sampled reports."""
+
+    tracks: list[Track]
+    u: np.ndarray
+    shift: float
+    reversed: bool
+    k: int
+    notes: list[str]
+
+
+def _finish(plan: _Plan, u: np.ndarray) -> Sampled:
+    """The polygons at the refined parameters ``u``."""
+    P0, P1 = (tr.curve.points(tr.s(u)) for tr in plan.tracks)
+    _check_kept(plan.tracks, (P0, P1))
+    return Sampled(P0, P1, u, plan.shift, plan.reversed, plan.k, plan.notes)
+
+
+def _plan(path0, path1, *, samples=None, tolerance=None, sizes=None, correspondence="arclength", align="angle",
+          anchors0=None, anchors1=None, label="target") -> _Plan:
+    """Everything :func:`sample_pair` does before the refinement."""
     N = base_samples(samples, align)
     notes: list[str] = []
     c0 = Curve(path0)
-    c1 = Curve(path1)
+    c1 = c0 if path1 is path0 else Curve(path1)  # a part born or dying: itself twice
     tau0, tau1 = exact_turning(c0, "source"), exact_turning(c1, label)
     rev = False
     if tau0 * tau1 < 0:
@@ -516,8 +450,8 @@ def sample_pair(
         elif align == "position":
             d, _ = best_cyclic_shift_position(Q0, Q1)
             shift = d / n_pre
-        P0, P1, u = _mapped(c0, c1, [0.0], [0.0], [0.0], 0.0, shift, N, eps0, eps1)
-        return Sampled(P0, P1, u, shift, rev, int(k), notes)
+        tracks = _tracks(c0, c1, [0.0], [0.0], [0.0], 0.0, shift, eps0, eps1)
+        return _Plan(tracks, initial_parameters(tracks, N), shift, rev, int(k), notes)
     if correspondence == "nodes":
         if c0.m != c1.m:
             raise InputError(
@@ -527,12 +461,12 @@ def sample_pair(
         if rev:
             notes.append(f"with {label} reversed, source segment i corresponds to its segment {c1.m}-1-i")
         ku = (c0.joint_s + c1.joint_s) / 2
-        P0, P1, u = _mapped(c0, c1, ku, c0.joint_s, c1.joint_s, 0.0, 0.0, N, eps0, eps1)
-        return Sampled(P0, P1, u, 0.0, rev, 0, notes)
+        tracks = _tracks(c0, c1, ku, c0.joint_s, c1.joint_s, 0.0, 0.0, eps0, eps1)
+        return _Plan(tracks, initial_parameters(tracks, N), 0.0, rev, 0, notes)
     if correspondence == "anchors":
         ku, k0, k1, off0, off1 = _anchor_knots(c0, c1, anchors0 or [], anchors1 or [], label)
-        P0, P1, u = _mapped(c0, c1, ku, k0, k1, off0, off1, N, eps0, eps1)
-        return Sampled(P0, P1, u, off1, rev, 0, notes)
+        tracks = _tracks(c0, c1, ku, k0, k1, off0, off1, eps0, eps1)
+        return _Plan(tracks, initial_parameters(tracks, N), off1, rev, 0, notes)
     raise InputError(
         f"{correspondence!r} is not a valid correspondence option, must be one of arclength, nodes, anchors"
     )
