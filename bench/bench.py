@@ -22,7 +22,8 @@ Prints, measured side by side in one run on this machine:
     largest input each limit allows, with its time and peak memory.
 12. tree matching of compound shapes with 300 and 1,000 parts (the subpath limit; bench/pairing.py);
 13. sampling (issue 13, bench/sampling.py): adaptive sampling's time and vertex counts
-    against the old fixed 400 samples and against closing the 60 frames of the morph;
+    against the old fixed 400 samples and against closing the 60 frames of the morph,
+    on a few pairs and (13b) per family over the whole corpus;
 14. output size (issue 13, bench/output_size.py): the default animated SVG of every
     bundled sample pair against its size before issue 13, and its fidelity (IoU).
 
@@ -408,12 +409,23 @@ def main(argv=None):
               "against itself; before the sort-and-sweep, k = 1000 took 66.5 s")
         print(pairing_table((300, 1000), repeats=1 if quick else 3))  # 1000: the subpath limit
     if want("sampling"):
-        from sampling import sampling_table  # issue 13's section
+        from sampling import corpus_table, sampling_table  # issue 13's section
 
         print("13. Sampling (issue 13): adaptive (the default, within 1/1600 of the drawing's size) vs "
               "the old fixed --samples 400, vertices over both drawings' subpaths, next to closing the "
               "60 frames of the default morph (and the whole 60-frame morph)")
-        print(sampling_table(repeats=1 if quick else 3))
+        tab = sampling_table(repeats=1 if quick else 3)
+        print(tab)
+        print(tab.note, end="\n\n")
+        step = 8 if quick else 1
+        print(f"13b. Sampling the corpus (../shared/corpus, tests/data/icons; every {step}. file into the next "
+              "of its family, defaults): vertices over both drawings, sampling time (the sample_pairs calls "
+              "of prepare_inputs) and closing all 60 frames of the same morph, per family; baseline: "
+              "python bench/sampling.py --baseline CHECKOUT")
+        fams, worst, line = corpus_table(repeats=1 if quick else 3, step=step)
+        print(fams)
+        print(worst)
+        print(line, end="\n\n")
     if want("output-size"):
         from output_size import output_size_table  # issue 13's section
 
