@@ -39,7 +39,7 @@ def _shapes():
 def _with_svgwrite(monkeypatch, make):
     """``make()`` once with io_svg.svgtree and once with svgwrite's Drawing in its place."""
     ours = make()
-    for module in (io_svg.write, io_svg.filmstrip, io_svg.write_ext):
+    for module in (io_svg.write, io_svg.filmstrip):  # write_ext draws its root with io_svg.write's
         monkeypatch.setattr(module, "Drawing", svgwrite.Drawing)
     theirs = make()
     monkeypatch.undo()
