@@ -5,9 +5,9 @@ Prints, measured side by side in one run on this machine:
 1. closing: Newton vs cvxpy + ECOS per frame at n = 500, 2000, 10000 (ECOS
    builds its problem per frame, as the paper does with YALMIP), their ratio
    and the largest relative difference of the solutions;
-2. stages of the pipeline (read, sample, align, close, place, write) for
-   n = 500 ... 100 000 samples and T = 100 frames, medians over repeats, with
-   the ratio of ECOS's closing time to Newton's;
+2. stages of the pipeline (read, sample, align, close, place, certify, write) for
+   n = 512, 2012, 10012 and 100 000 vertices and T = 100 frames, medians over
+   interleaved repeats, with the ratio of ECOS's closing time to Newton's;
 3. the Newton iterations that warm starts save;
 4. linear growth: time per frame and vertex across n and T;
 5. peak memory of a streamed T = 1000, n = 100 000 morph (in a subprocess);
@@ -142,12 +142,44 @@ def ecos_newton_warmup(setup):
 
 # --------------------------------------------------------------------------- 2. stages
 
+#: Sizes of the stage table (issue 16: n = 512, 2012, 10012; and 100 000 without --quick).
+STAGE_SIZES = (512, 2012, 10012)
+
+
+def pair_with_n(n: int):
+    """``(samples, sampled pair, setup)``: the star -> pentagon pair with exactly n vertices
+    where the sampler allows it (it adds the corners to the samples asked for)."""
+    samples = n
+    for _ in range(4):
+        smp, setup = pair_at(samples)
+        if setup.n == n:
+            break
+        samples -= setup.n - n
+    return samples, smp, setup
+
+
+def interleaved_medians(fns: dict, repeats: int) -> dict:
+    """Median seconds of each of ``fns`` (name -> callable) with the calls interleaved, so
+    that the load of a shared machine falls on all of them alike (one warm-up call each)."""
+    for fn in fns.values():
+        fn()
+    secs = {name: [] for name in fns}
+    for _ in range(max(1, repeats)):
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            secs[name].append(time.perf_counter() - t0)
+    return {name: float(np.median(v)) for name, v in secs.items()}
+
 
 def stage_table(sizes, T, repeats, ecos_cache, quick):
-    """Issue 8's stage table: median seconds per stage (per frame where it says so)."""
+    """Issues 8 and 16's stage table: median seconds per stage (per frame where it says so).
+
+    The per-frame stages (close, close + place + certify, certify alone, write, and the
+    writer's rounding check alone) are timed interleaved, repeat by repeat."""
     from io_svg.read import read_shape
     from io_svg.sample import sample_pair, uniform_polygon, Curve
-    from io_svg.write import ShapeFrames, animated_svg
+    from io_svg.write import ShapeFrames, animated_svg, safe_decimals, units, view_box
     from morphcore.align import best_cyclic_shift
     from morphcore.frames import solve_frames
     from morphcore.polygon import edge_angles, external_angles
@@ -157,7 +189,8 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
     from morphcore.tolerances import CLOSING_CHUNK_VALUES
 
     tab = Table(["n", "read", "sample", "align", "close/frame", "place/frame", "cert/frame", "write/frame",
-                 "frame total", "(place+cert+write)/close", "ECOS/frame", "ECOS/close", "ECOS/frame total"])
+                 "of which check", "frame total", "(place+cert+write)/close", "ECOS/frame", "ECOS/close",
+                 "ECOS/frame total"])
     tab.verdicts = []
     times = np.linspace(0.0, 1.0, T)
     for n in sizes:
@@ -165,18 +198,16 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         t_read = median_time(lambda: (read_shape(str(SOURCE)), read_shape(str(TARGET))), reps)
         s0, s1 = read_shape(str(SOURCE)), read_shape(str(TARGET))
         p0, p1 = s0.subpaths[0], s1.subpaths[0]
-        t_sample = median_time(lambda: sample_pair(p0, p1, samples=n, align="none"), reps)
+        samples, smp, setup = pair_with_n(n)
+        t_sample = median_time(lambda: sample_pair(p0, p1, samples=samples, align="none"), reps)
 
         def align():
             c0, c1 = Curve(p0), Curve(p1)
-            Q0, Q1 = uniform_polygon(c0, n), uniform_polygon(c1, n)
+            Q0, Q1 = uniform_polygon(c0, setup.n), uniform_polygon(c1, setup.n)
             tau1 = int(np.rint(external_angles(Q1).sum() / (2 * np.pi)))
             return best_cyclic_shift(edge_angles(Q0), edge_angles(Q1), tau1)
 
         t_align = median_time(align, reps)
-        smp, setup = pair_at(n)
-        t_close = median_time(lambda: newton_close_at(setup, times), reps) / T
-        t_frames = median_time(lambda: solve_frames(setup, times), reps) / T
         block = solve_frames(setup, times)
         frames = block.frames
         # The certificate alone, chunk by chunk as the pipeline runs it (on vertex planes).
@@ -185,25 +216,32 @@ def stage_table(sizes, T, repeats, ecos_cache, quick):
         planes = [(np.ascontiguousarray(frames[lo:lo + m, :, 0]), np.ascontiguousarray(frames[lo:lo + m, :, 1]))
                   for lo in range(0, T, m)]
         gaps = block.certificates.closure
-        t_cert = median_time(lambda: [certify(None, expected[lo:lo + m], closure_ratio=gaps[lo:lo + m], planes=xy)
-                                      for lo, xy in zip(range(0, T, m), planes)], reps) / T
-        t_place = max(t_frames - t_close - t_cert, 0.0)
         shapes = [ShapeFrames([frames], {"fill": "#000"})]
-        wreps = 1 if n >= 50_000 else reps
-        t_write = median_time(lambda: animated_svg(shapes, times), wreps) / T
+        dec = units(view_box(shapes))[1]
+        med = interleaved_medians({
+            "close": lambda: newton_close_at(setup, times),
+            "frames": lambda: solve_frames(setup, times),
+            "cert": lambda: [certify(None, expected[lo:lo + m], closure_ratio=gaps[lo:lo + m], planes=xy)
+                             for lo, xy in zip(range(0, T, m), planes)],
+            "write": lambda: animated_svg(shapes, times),
+            "check": lambda: safe_decimals([frames], dec),
+        }, reps if n < 50_000 else 1)
+        t_close, t_frames, t_cert, t_write, t_check = (med[k] / T for k in ("close", "frames", "cert", "write",
+                                                                           "check"))
+        t_place = max(t_frames - t_close - t_cert, 0.0)
         if setup.n in ecos_cache:
             ecos = ecos_cache[setup.n]["ecos"]
         elif quick and n >= 50_000:
             ecos = float("nan")
         else:
             ecos_newton_warmup(setup)
-            _, ecos = ecos_frames(setup, [0.5])
+            _, ecos = ecos_frames(setup, [0.5] if n >= 50_000 else [0.25, 0.5, 0.75])
         rest = t_place + t_cert + t_write
         tab.row(setup.n, fmt_time(t_read), fmt_time(t_sample), fmt_time(t_align), fmt_time(t_close),
-                fmt_time(t_place), fmt_time(t_cert), fmt_time(t_write), fmt_time(t_frames + t_write),
-                f"{rest / t_close:.2f}", fmt_time(ecos),
+                fmt_time(t_place), fmt_time(t_cert), fmt_time(t_write), fmt_time(t_check),
+                fmt_time(t_frames + t_write), f"{rest / t_close:.2f}", fmt_time(ecos),
                 _ratio(ecos, t_close), _ratio(ecos, t_frames))
-        if n == 2000:  # issue 16: place + certificate + write per frame <= close per frame at n = 2012
+        if setup.n == 2012:  # issue 16: place + certificate + write per frame <= close per frame at n = 2012
             tab.verdicts.append(
                 f"n = {setup.n}: place + certificate + write {fmt_time(rest)} per frame vs "
                 f"close {fmt_time(t_close)}: {'met' if rest <= t_close else 'not met'} "
@@ -336,10 +374,11 @@ def main(argv=None):
         print(closing_table(sizes, 100, repeats, {500: 3, 2000: 3, 10000: 2}, ecos_cache))
         print(ECOS_FORMULATION)
     if want("stages"):
-        sizes = [500, 2000, 10000] if quick else [500, 2000, 10000, 100000]
-        print("2. Stages, T = 100 frames (read/sample/align per morph; the rest per frame). "
-              "place = rebuild + diameter + centre (solve_frames less the closing and the certificate); "
-              "write = the animated SVG text; ECOS as in section 1")
+        sizes = list(STAGE_SIZES) if quick else [*STAGE_SIZES, 100000]
+        print("2. Stages, T = 100 frames (read/sample/align per morph; the rest per frame, timed "
+              "interleaved). place = rebuild + diameter + centre (solve_frames less the closing and the "
+              "certificate); write = the animated SVG text, of which check = its rounding check "
+              "(safe_decimals); ECOS as in section 1")
         stages = stage_table(sizes, 100, repeats, ecos_cache, quick)
         print(stages)
         for line in stages.verdicts:

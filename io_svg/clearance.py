@@ -112,8 +112,13 @@ def _bounds(x, y, lay, sizes, big):
         turn = np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
         del cross, dot, exn, eyn
         L += Ln  # |e_k| + |e_{k+1}|
-        by_turn = _turn_bounds(turn, L, lay)
-        bound = np.minimum(bound, np.maximum(by_turn, _chord_bounds(x, y, ex, ey, lay)).min(axis=1))
+        chain = _turn_bounds(turn, L, lay)
+        del turn, L
+        redo = np.flatnonzero((chain == 0).any(axis=1))  # frames with a chain the turning cannot bound
+        if redo.size:
+            f = redo if redo.size < x.shape[0] else slice(None)
+            chain[f] = np.maximum(chain[f], _chord_bounds(x[f], y[f], ex[f], ey[f], lay))
+        bound = np.minimum(bound, chain.min(axis=1))
     # 3. Far blocks: the gap between their bounding octagons.
     if lay.far[0].size:
         bound = np.minimum(bound, _octagon_gaps(x, y, lay))

@@ -66,7 +66,10 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     if not top < EXACT_LIMIT:
         return None
     if decimals <= _SHORT_DECIMALS and top < _SHORT_WHOLE * 10 ** decimals:
-        return _short_rows(a.reshape(R, N), m.reshape(R, N), decimals, prefix, suffix)
+        a, m = a.reshape(R, N), m.reshape(R, N)
+        step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay in cache
+        return [text for lo in range(0, R, step)
+                for text in _short_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix)]
     scale = int(_POW10[decimals])
     ndig = max(decimals + 1, len(str(top)))
     groups = -(-ndig // 4)
@@ -113,44 +116,55 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
 
 
 #: Numbers with at most this many decimals and an integer part below _SHORT_WHOLE are
-#: written by :func:`_short_rows`: at most 4 + 1 + 4 characters, from two tables.
-_SHORT_DECIMALS = 4
+#: written by :func:`_short_rows`: at most 4 + 1 + 8 characters, from tables; with at most
+#: _TABLE_DECIMALS decimals the fraction comes from one table of all fractions.
+_SHORT_DECIMALS = 8
 _SHORT_WHOLE = 10_000
+_TABLE_DECIMALS = 4
+#: Numbers per block of rows written together.
+_BLOCK_VALUES = 1 << 15
+
+
+@functools.lru_cache(maxsize=1)
+def _whole_words():
+    """The integer parts 0 ... 9999 as little-endian words of their ASCII digits ("" for 0),
+    and their lengths."""
+    return _words([str(i).encode() if i else b"" for i in range(_SHORT_WHOLE)])
 
 
 @functools.lru_cache(maxsize=8)
-def _text_words(decimals: int):
-    """Tables of the integer parts 0 ... 9999 ("" for 0) and of the fractions
-    0 ... 10^decimals - 1 ("." and the digits without trailing zeros, "" for 0) as
-    little-endian words of their ASCII bytes (NUL-padded), with their lengths."""
-    def words(texts):
-        raw = b"".join(t.ljust(8, b"\0") for t in texts)
-        return np.frombuffer(raw, dtype="<u8").copy(), np.array([len(t) for t in texts], dtype=np.uint64)
+def _fraction_words(decimals: int):
+    """The fractions 0 ... 10^decimals - 1 as words of "." and their digits without trailing
+    zeros ("" for 0), and their lengths."""
+    return _words([b"." + str(f).rjust(decimals, "0").rstrip("0").encode() if f else b""
+                   for f in range(10 ** decimals)])
 
-    whole = words([str(i).encode() if i else b"" for i in range(_SHORT_WHOLE)])
-    frac = words([b"." + str(f).rjust(decimals, "0").rstrip("0").encode() if f else b""
-                  for f in range(10 ** decimals)])
-    return whole, frac
+
+def _words(texts):
+    raw = b"".join(t.ljust(8, b"\0") for t in texts)
+    return np.frombuffer(raw, dtype="<u8").copy(), np.array([len(t) for t in texts], dtype=np.uint64)
+
+
+#: The digit table as one word per group (the high four bytes zero).
+_DIGITS4_U64 = _DIGITS4_WORDS.astype(np.uint64)
+#: Each group of four digits as a word: the digits, and in the top byte how many are left
+#: without the trailing zeros (0 for 0000).
+_GROUPS = _DIGITS4_U64 | (np.array([len(f"{i:04d}".rstrip("0")) for i in range(10_000)],
+                                   dtype=np.uint64) << np.uint64(56))
+#: The low k bytes of a word, k = 0 ... 8.
+_BYTE_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(9)], dtype=np.uint64)
 
 
 def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> list[str]:
     """:func:`compact_rows` for numbers of at most :data:`_SHORT_DECIMALS` decimals and an
     integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word (the
     suffix before it, its prefix, sign or separator, then up to five characters;
-    columns with a longer number get a second word), all rows at once, and one
-    ``bytes.translate`` deletes the NUL padding of the whole block."""
+    columns with a longer number get a second word for up to eight more), all rows
+    at once, and one ``bytes.translate`` deletes the NUL padding of the whole block."""
     R, N = a.shape
-    (whole, whole_len), (frac, frac_len) = _text_words(decimals)
-    scale = 10 ** decimals
-    ip = m // scale
-    fp = m - ip * scale
-    iw, il = whole[ip], whole_len[ip]
-    fw, fl = frac[fp], frac_len[fp]
-    zero = m == 0  # written "0"
-    iw[zero] = ord("0")
-    il[zero] = 1
+    t0, t1, length, il = _texts(m, decimals)
+    has_point = length > il
     neg = a < 0
-    has_point = fl > 0
     pre = np.asarray(prefix, dtype=np.uint64)
     # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
     sep = (il == 0) & has_point
@@ -168,23 +182,22 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
     code += neg.view(np.uint8)
     w0 = _HEADS[code]
     w0 |= marks
-    shift = il << np.uint64(3)
-    text = fw << shift
-    text |= iw
-    w0 |= text << np.uint64(24)
-    length = il + fl
+    w0 |= t0 << np.uint64(24)
     row_len = (length.sum(axis=1).astype(np.int64) + np.count_nonzero(code, axis=1) + int(marks_len.sum())).tolist()
     wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
-    if wide.any():
+    if wide.all():
+        out = np.empty((R, N, 2), dtype=np.uint64)
+        out[:, :, 0] = w0
+        np.left_shift(t1, np.uint64(24), out=out[:, :, 1])
+        out[:, :, 1] |= t0 >> np.uint64(40)
+    elif wide.any():
         words = wide.astype(np.intp) + 1
         at = np.cumsum(words) - words
         out = np.zeros((R, int(at[-1] + words[-1])), dtype=np.uint64)
         out[:, at] = w0
         cols = np.flatnonzero(wide)
-        t, sh = text[:, cols], shift[:, cols]
-        # The rest of the text (a ninth character only when both parts are full).
-        rest = (fw[:, cols] >> np.maximum(np.uint64(64) - sh, np.uint64(8))) << np.uint64(24)
-        rest |= t >> np.uint64(40)
+        rest = t1[:, cols] << np.uint64(24)
+        rest |= t0[:, cols] >> np.uint64(40)
         out[:, at[cols] + 1] = rest
     else:
         out = w0
@@ -195,6 +208,42 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
         rows.append(flat[at:at + n] + end)
         at += n
     return rows
+
+
+def _texts(m: np.ndarray, decimals: int):
+    """The text of each |k| / 10^decimals (:func:`_short_rows`) as two little-endian words
+    (characters 0-7 and 8-12), its length and the length of its integer part."""
+    whole, whole_len = _whole_words()
+    scale = 10 ** decimals
+    ip = m // scale
+    fp = m - ip * scale
+    iw, il = whole[ip], whole_len[ip]
+    zero = m == 0  # written "0"
+    iw[zero] = ord("0")
+    il[zero] = 1
+    shift = il << np.uint64(3)
+    if decimals <= _TABLE_DECIMALS:  # "." and the fraction's digits from one table
+        frac, frac_len = _fraction_words(decimals)
+        fw = frac[fp]
+        t0 = fw << shift
+        t0 |= iw
+        return t0, fw >> (np.uint64(64) - shift), il + frac_len[fp], il
+    # The fraction as 8 digits (two groups of four from the digit table), less its trailing zeros.
+    f8 = fp * 10 ** (8 - decimals)
+    hi = f8 // 10_000
+    lo = f8 - hi * 10_000
+    gh, gl = _GROUPS[hi], _GROUPS[lo]  # digits in the low four bytes, 4 - trailing zeros in the top one
+    kept = gl >> np.uint64(56)
+    kept += np.uint64(4)
+    np.copyto(kept, gh >> np.uint64(56), where=lo == 0)  # 0 for no fraction
+    digits = gl << np.uint64(32)
+    digits |= gh & np.uint64(0xFFFFFFFF)
+    digits &= _BYTE_MASKS[kept]
+    point = kept > 0
+    t0 = iw | ((point * np.uint64(46)) << shift)
+    start = shift + (point.astype(np.uint64) << np.uint64(3))  # bit where the digits begin
+    t0 |= digits << start
+    return t0, digits >> (np.uint64(64) - start), il + point + kept, il
 
 
 #: The word's byte 2 for code 2 sep + neg: nothing, "-" (a minus sign needs no separator), " ".

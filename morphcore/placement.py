@@ -207,16 +207,16 @@ def _filtered_diameters(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         counts = np.bincount(f_id, minlength=T)
         if counts.max() <= _BRUTE_MAX:
             break
-        starts = np.cumsum(counts) - counts
+        starts = np.cumsum(counts) - counts  # every frame keeps at least its diameter's ends
         ang = np.pi * np.arange(K) / K
-        pr = np.stack([X, Y], axis=1) @ np.stack([np.cos(ang), np.sin(ang)])  # (S, K)
-        h = np.maximum.reduceat(pr, starts, axis=0)
-        g = np.minimum.reduceat(pr, starts, axis=0)
-        d_lo = np.maximum(d_lo, (h - g).max(axis=1))  # a width is at most the diameter
+        pr = np.stack([np.cos(ang), np.sin(ang)], axis=1) @ np.stack([X, Y])  # (K, S): rows contiguous
+        h = np.maximum.reduceat(pr, starts, axis=1)  # (K, T)
+        g = np.minimum.reduceat(pr, starts, axis=1)
+        d_lo = np.maximum(d_lo, (h - g).max(axis=0))  # a width is at most the diameter
         thr = d_lo * (np.cos(np.pi / (2 * K)) * (1.0 - DIAMETER_FILTER_MARGIN)) - absm
-        pr -= (0.5 * h + 0.5 * g)[f_id]
+        pr -= np.repeat(0.5 * h + 0.5 * g, counts, axis=1)
         np.abs(pr, out=pr)
-        ok = (pr >= (thr[:, None] - (0.5 * h - 0.5 * g))[f_id]).any(axis=1)
+        ok = (pr >= np.repeat(thr - (0.5 * h - 0.5 * g), counts, axis=1)).any(axis=0)
         f_id, X, Y = f_id[ok], X[ok], Y[ok]
     counts = np.bincount(f_id, minlength=T)
     out = np.empty(T)

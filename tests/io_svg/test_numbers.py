@@ -83,11 +83,13 @@ def test_property_arrays_and_one_number_at_a_time_agree(ints, decimals, data):
     assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
 
 
-@given(data=st.data(), decimals=st.integers(0, 4), rows=st.integers(1, 3), cols=st.integers(1, 12))
+@given(data=st.data(), decimals=st.integers(0, 8), rows=st.integers(1, 3), cols=st.integers(1, 12))
 def test_property_short_numbers_agree_with_one_number_at_a_time(data, decimals, rows, cols):
-    """Integer parts below 10^4 with at most 4 decimals (the one-word path of compact_rows)."""
+    """Integer parts below 10^4 with at most 8 decimals (the word path of compact_rows: one
+    table of fractions up to 4 decimals, groups of four digits beyond)."""
     top = 10 ** (4 + decimals) - 1
-    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-top, top), st.integers(-12, 12)),
+    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-top, top), st.integers(-12, 12),
+                                                 st.integers(-9999, 9999).map(lambda k: k * 10 ** decimals)),
                                        min_size=rows * cols, max_size=rows * cols))).reshape(rows, cols)
     prefix = np.array(data.draw(st.lists(st.sampled_from([0, 0, ord("M"), ord("l")]), min_size=cols,
                                          max_size=cols)))
