@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from svgpathtools import Path
 
+from morphcore.distinct import distinct, distinct_rows
 from morphcore.errors import InputError
 from morphcore.nesting import containment, free_point, points_in_polygon
 from morphcore.polygon import turning_numbers
@@ -144,7 +145,7 @@ def describe(paths: list[Path]) -> list[SubpathInfo]:
 
 def _turning(curve: Curve) -> int:
     """|turning number| of a subpath, from uniform points and its corners (as it is sampled)."""
-    u = np.unique(np.concatenate([np.arange(_TURNING_PROBE) / _TURNING_PROBE, curve.corners()]))
+    u = distinct(np.concatenate([np.arange(_TURNING_PROBE) / _TURNING_PROBE, curve.corners()]))
     P = curve.points(u)
     keep = np.r_[True, np.any(np.abs(np.diff(P, axis=0)) > 0, axis=1)]  # no zero-length edge
     return abs(int(turning_numbers(P[keep])))
@@ -245,7 +246,7 @@ def _assign_sparse(fa, fb, na, nb):
     _, na_of_b = cKDTree(fa[0]).query(fb[0], k=k)
     ia = np.concatenate([np.repeat(np.arange(na), k), np.asarray(na_of_b).reshape(-1)])
     ib = np.concatenate([np.asarray(nb_of_a).reshape(-1), np.repeat(np.arange(nb), k)])
-    cand = np.unique(np.stack([ia, ib], axis=1), axis=0)
+    cand = distinct_rows(np.stack([ia, ib], axis=1))
     ia, ib = cand[:, 0], cand[:, 1]
     cost = _cost(fa, fb, ia, ib)
     fine = cost < _FORBIDDEN

@@ -16,6 +16,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from morphcore.distinct import distinct
+
 from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
 __all__ = [
@@ -142,7 +145,7 @@ def path_ds(subpaths, decimals: int) -> list[str]:
     prefix = np.concatenate([_marks(F.shape[1])[0] for F in arrays])
     suffix = np.concatenate([_marks(F.shape[1])[1] for F in arrays])
     out: list = [None] * T
-    for D in np.unique(dec).tolist():
+    for D in distinct(dec).tolist():
         frames = np.flatnonzero(dec == D)
         moves = _moves(arrays, frames, D)
         texts = None if moves.dtype == object else compact_rows(moves, D, prefix, suffix)
@@ -210,7 +213,7 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
     lo = A.min(axis=0) - 2 * reach
     span = A.max(axis=0) + 2 * reach - lo
     length = np.hypot(*(B - A).T)
-    h = max(float(np.median(length)), reach, float(span.max()) * 1e-9)
+    h = max(_median(length), reach, float(span.max()) * 1e-9)
     while True:
         nx, ny = (np.floor(span / h) + 3).astype(np.int64)
         cell = np.floor((A - lo) / h).astype(np.int64)
@@ -242,6 +245,15 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
     out = np.zeros(k, dtype=bool)
     out[frame[pv[close]]] = True
     return out
+
+
+def _median(x: np.ndarray) -> float:
+    """``np.median`` of a 1-D array, the same value, without the numpy.ma import np.median makes."""
+    k = x.size // 2
+    if x.size % 2:
+        return float(np.partition(x, k)[k])
+    part = np.partition(x, [k - 1, k])
+    return float((part[k - 1] + part[k]) / 2)
 
 
 def _moves(arrays, frames, D: int):

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .distinct import distinct
 from .errors import RegmorphError
 
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
@@ -101,7 +102,7 @@ def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
     want = np.arange(k) / k
     right = np.clip(np.searchsorted(s, want), 1, n - 1)
     nearer = np.where(want - s[right - 1] <= s[right] - want, right - 1, right)
-    return np.unique(nearer)
+    return distinct(nearer)
 
 
 def _arc_fraction(P: np.ndarray) -> np.ndarray:

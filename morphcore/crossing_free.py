@@ -32,6 +32,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .distinct import distinct
 from .errors import RegmorphError
 from .intersections import self_intersections, simple_frames
 from .width import narrowest_width
@@ -181,7 +182,7 @@ def _probe(bad: np.ndarray) -> np.ndarray:
     T = len(bad)
     if T <= PROBE_FRAMES:
         return np.arange(T)
-    even = np.unique(np.linspace(0, T - 1, PROBE_FRAMES).round().astype(np.int64))
+    even = distinct(np.linspace(0, T - 1, PROBE_FRAMES).round().astype(np.int64))
     crossing = np.flatnonzero(bad)
     crossing = crossing[np.linspace(0, len(crossing) - 1, min(len(crossing), PROBE_FRAMES)).astype(np.int64)]
     return np.union1d(even, crossing)
@@ -323,7 +324,7 @@ def _width_frames(times: np.ndarray) -> np.ndarray:
     T = len(times)
     if T <= 2:
         return np.arange(T)
-    return np.unique(np.linspace(0, T - 1, WIDTH_FRAMES + 2).round().astype(np.int64)[1:-1])
+    return distinct(np.linspace(0, T - 1, WIDTH_FRAMES + 2).round().astype(np.int64)[1:-1])
 
 
 def _min_width(frames: np.ndarray, times: np.ndarray, end_widths: np.ndarray) -> float:

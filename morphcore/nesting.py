@@ -31,6 +31,7 @@ Examples
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -438,15 +439,42 @@ def nesting_ok_frames(frames: list[np.ndarray], parents) -> np.ndarray:
 FREE_GRID = 24
 #: :func:`free_point` keeps at least this fraction of the best room found.
 FREE_ROOM = 0.25
+#: Point-boundary pairs up to which :func:`_room` measures every pair directly (a grid
+#: of FREE_GRID^2 points against about 3 600 boundary points), and the pairs per block.
+_ROOM_PAIRS = 1 << 21
+_ROOM_BLOCK = 1 << 16
 
 
 def _room(points: np.ndarray, boundaries: list[np.ndarray]) -> np.ndarray:
     """Distance from each point to the nearest boundary point (vertices and edge
-    midpoints of densely sampled polygons: within half an edge of the exact distance)."""
-    from scipy.spatial import cKDTree
+    midpoints of densely sampled polygons: within half an edge of the exact distance).
 
+    scipy.spatial's k-d tree when it is loaded already (a batch worker) or the pairs
+    are more than :data:`_ROOM_PAIRS`; else every pair directly, in blocks, which
+    gives the same distances (sqrt(dx^2 + dy^2) of the nearest) without the 0.5 s
+    that importing scipy.spatial adds to a ``regmorph morph`` of two compound icons.
+    """
     V = np.concatenate([np.concatenate([Q, 0.5 * (Q + np.roll(Q, -1, axis=0))]) for Q in boundaries])
-    return cKDTree(V).query(points)[0]
+    if "scipy.spatial" in sys.modules or len(points) * len(V) > _ROOM_PAIRS:
+        from scipy.spatial import cKDTree
+
+        return cKDTree(V).query(points)[0]
+    return _direct_room(points, V)
+
+
+def _direct_room(points: np.ndarray, V: np.ndarray) -> np.ndarray:
+    """Distance from each point to the nearest of ``V``, every pair measured (in blocks)."""
+    out = np.empty(len(points))
+    vx, vy = V[:, 0], V[:, 1]
+    step = max(1, _ROOM_BLOCK // max(len(V), 1))
+    for s in range(0, len(points), step):
+        dx = points[s:s + step, 0, None] - vx
+        dy = points[s:s + step, 1, None] - vy
+        dx *= dx
+        dy *= dy
+        dx += dy
+        out[s:s + step] = np.sqrt(dx.min(axis=1))
+    return out
 
 
 def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -> np.ndarray | None:

@@ -413,7 +413,7 @@ def _chain(X, Y, ends, f_id, T, sign):
         if count < _STALL * N:
             offsets = (1,)
         alive = alive[~drop]
-    ok[np.unique(f_id[alive])] = False
+    ok[f_id[alive]] = False
     return alive, ok
 
 

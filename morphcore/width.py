@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .distinct import distinct
+
 __all__ = ["NECK_ARC", "WIDTH_POINTS", "narrowest_width", "width_ratio"]
 
 #: Two points count as across the shape when the shorter arc between them is
@@ -32,7 +34,7 @@ _BLOCK = 1 << 21
 
 
 def _spread(n: int, k: int) -> np.ndarray:
-    return np.unique(np.linspace(0, n, min(k, n), endpoint=False).astype(np.int64))
+    return distinct(np.linspace(0, n, min(k, n), endpoint=False).astype(np.int64))
 
 
 def narrowest_width(frames: np.ndarray, *, targets: int | None = None) -> np.ndarray:
