@@ -19,6 +19,11 @@ summary line goes to standard error. A failing job never stops the others and
 leaves no file (each morph writes its files as one atomic group); the batch
 exits 1 if any job failed, 130 on Ctrl-C (every worker is interrupted, so no
 partial or temporary file is left).
+
+Each output file is fsync'ed before its rename, as by ``morph`` (no partial file
+even after a crash of the machine); the folders' fsyncs, which only make the new
+names durable, are done once per folder when each worker ends instead of once
+per job (:func:`io_svg.atomic.folder_syncs_deferred`).
 """
 
 from __future__ import annotations
@@ -43,7 +48,8 @@ __all__ = ["batch", "Job", "read_jobs", "run_job"]
 INTERRUPT_GRACE_S = 10.0
 #: Modules every job needs, imported before the workers fork (each then pays nothing).
 PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
-           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline")
+           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline",
+           "scipy.spatial")  # compound jobs: morphcore.nesting._room uses its k-d tree once loaded
 
 
 @dataclass
@@ -130,21 +136,6 @@ def _check_job(job: Job) -> None:
             raise ValueError("the output is the third word of a job; drop -o")
 
 
-def _parse(job: Job) -> click.Context | None:
-    """Morph's parser on the job's arguments; sets ``job.error`` on a usage error."""
-    from .morph import morph
-
-    try:
-        ctx = morph.make_context("morph", list(job.args))
-    except click.UsageError as exc:
-        job.error = f"Error: {exc.format_message()}"
-        return None
-    if ctx.params.get("report") == "-":
-        job.error = "Error: a batch job cannot write its report to standard output; give a file"
-        return None
-    return ctx
-
-
 def _outputs(ctx: click.Context) -> list[str]:
     """Every file a parsed job writes (output or its frames, report, filmstrip)."""
     from .morph import MAX_FRAMES
@@ -170,23 +161,35 @@ def _done(ctx: click.Context) -> bool:
         return False  # the job itself reports what is wrong
 
 
-def run_job(args: list) -> dict:
+def run_job(args: list, skip_existing: bool = False) -> dict:
     """Run ``regmorph morph ARGS`` in this process, as the ``regmorph`` command does.
 
-    Returns ``{"status", "error", "seconds", "notes"}``: the exit status morph
-    would have, its ``Error:`` line, the wall time and the lines it printed on
-    stderr (notes). Ctrl-C propagates as KeyboardInterrupt (after the morph's
+    The arguments are parsed once, by morph's own parser, and the command runs
+    inside the group's error handling (:func:`regmorph_cli.main.command_errors`).
+    With ``skip_existing`` a job whose files all exist is not run (``"skipped"``).
+
+    Returns ``{"status", "error", "seconds", "notes", "skipped"}``: the exit status
+    morph would have, its ``Error:`` line, the wall time and the lines it printed
+    on stderr (notes). Ctrl-C propagates as KeyboardInterrupt (after the morph's
     atomic group removed its temporary files).
     """
+    from .main import command_errors
     from .main import main as app
+    from .morph import morph
 
     captured = io.StringIO()
-    status, error = 0, None
+    status, error, skipped = 0, None, False
     t0 = time.perf_counter()
     try:
-        with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(io.StringIO()):
-            app.main(args=["morph", *args], prog_name="regmorph", standalone_mode=False)
-    except click.ClickException as exc:  # RegmorphError (via the group) and usage errors
+        with contextlib.redirect_stderr(captured), contextlib.redirect_stdout(io.StringIO()), \
+                click.Context(app, info_name="regmorph", **app.context_settings) as top, command_errors():
+            with morph.make_context("morph", list(args), parent=top) as ctx:
+                if ctx.params.get("report") == "-":
+                    raise click.UsageError("a batch job cannot write its report to standard output; give a file")
+                skipped = skip_existing and _done(ctx)
+                if not skipped:
+                    morph.invoke(ctx)
+    except click.ClickException as exc:  # RegmorphError (via command_errors) and usage errors
         status, error = exc.exit_code, f"Error: {exc.format_message()}"
     except click.exceptions.Exit as exc:
         status = exc.exit_code
@@ -205,22 +208,25 @@ def run_job(args: list) -> dict:
         status = 1
         error = (f"Error: {args[0]}: internal error ({type(exc).__name__}: {exc}); "
                  "this is a bug, please report it")
-    seconds = time.perf_counter() - t0
+    seconds = 0.0 if skipped else time.perf_counter() - t0
     notes = [line for line in captured.getvalue().splitlines() if line.strip() and line != error]
-    return {"status": status, "error": error, "seconds": seconds, "notes": notes}
+    return {"status": status, "error": error, "seconds": seconds, "notes": notes, "skipped": skipped}
 
 
-def _worker(conn) -> None:
+def _worker(conn, skip_existing: bool = False) -> None:
     """A worker process: run the jobs sent over ``conn`` until it sends None."""
     try:
         for module in PRELOAD:  # spawned workers import once here; forked ones have them
             with contextlib.suppress(ImportError):
                 __import__(module)
-        while True:
-            args = conn.recv()
-            if args is None:
-                return
-            conn.send(run_job(args))
+        from io_svg.atomic import folder_syncs_deferred
+
+        with folder_syncs_deferred():  # each output folder fsync'ed once, when the worker ends
+            while True:
+                args = conn.recv()
+                if args is None:
+                    return
+                conn.send(run_job(args, skip_existing))
     except (KeyboardInterrupt, EOFError, BrokenPipeError):
         sys.exit(128 + signal.SIGINT)
     except BaseException as exc:
@@ -246,8 +252,9 @@ def _cores() -> int:
 class _Pool:
     """Worker processes that each run one job at a time; a dead worker fails its job only."""
 
-    def __init__(self, size: int) -> None:
+    def __init__(self, size: int, skip_existing: bool = False) -> None:
         self.size = size
+        self.skip_existing = skip_existing
         self.mp = _context()
         if self.mp.get_start_method() == "fork":
             for module in PRELOAD:  # imported once, shared by every forked worker
@@ -262,7 +269,7 @@ class _Pool:
         sys.stdout.flush()
         sys.stderr.flush()
         parent, child = self.mp.Pipe()
-        proc = self.mp.Process(target=_worker, args=(child,), daemon=True)
+        proc = self.mp.Process(target=_worker, args=(child, self.skip_existing), daemon=True)
         proc.start()
         child.close()
         return proc, parent
@@ -371,29 +378,30 @@ def batch(jobs_file, workers, shard, skip_existing):
     counts = {"ok": 0, "failed": 0, "skipped": 0}
 
     def emit(job, res):
-        counts["ok" if res["status"] == 0 else "failed"] += 1
-        line = job.result(res["status"], res["error"], res["seconds"], res["notes"])
+        skipped = res.get("skipped", False)
+        counts["skipped" if skipped else "ok" if res["status"] == 0 else "failed"] += 1
+        line = job.result(res["status"], res["error"], res["seconds"], res["notes"], skipped=skipped)
         click.echo(json.dumps(line))
         sys.stdout.flush()
 
+    # Jobs are parsed where they run (once each, by morph's parser): a usage error
+    # in a job's options is that job's result, like any other failure.
     runnable = []
     for job in jobs:
-        ctx = None if job.error else _parse(job)
         if job.error:
             emit(job, {"status": 2, "error": job.error, "seconds": 0.0, "notes": []})
-            continue
-        if skip_existing and _done(ctx):
-            counts["skipped"] += 1
-            click.echo(json.dumps(job.result(0, skipped=True)))
-            continue
-        runnable.append(job)
+        else:
+            runnable.append(job)
     size = workers or _cores()
     try:
         if size == 1:
-            for job in runnable:
-                emit(job, run_job(job.args))
+            from io_svg.atomic import folder_syncs_deferred
+
+            with folder_syncs_deferred():
+                for job in runnable:
+                    emit(job, run_job(job.args, skip_existing))
         else:
-            _Pool(size).run(runnable, emit)
+            _Pool(size, skip_existing).run(runnable, emit)
     except BaseException as exc:  # Ctrl-C or a terminating signal: the group prints it, exits 128 + n
         if not isinstance(exc, Exception):
             click.echo(_summary(counts, len(jobs), started, size, interrupted=True), err=True)

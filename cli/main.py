@@ -45,25 +45,34 @@ class LazyGroup(click.Group):
         return getattr(importlib.import_module(module), attr)
 
     def invoke(self, ctx):
-        from morphcore.errors import RegmorphError
-
-        previous = _terminate_cleanly()
-        try:
+        with command_errors():
             return super().invoke(ctx)
-        except RegmorphError as exc:
-            # One line: the file, what is wrong and what to do.
-            raise click.ClickException(cli_message(str(exc))) from None
-        except KeyboardInterrupt:
-            click.echo("Error: interrupted (SIGINT); existing outputs were left as they were", err=True)
-            raise SystemExit(128 + signal.SIGINT) from None
-        except Terminated as exc:
-            click.echo(f"Error: interrupted ({signal.Signals(exc.signum).name}); existing outputs were left "
-                       f"as they were", err=True)
-            raise SystemExit(128 + exc.signum) from None
-        finally:
-            for sig, handler in previous.items():
-                with contextlib.suppress(ValueError, OSError, TypeError):
-                    signal.signal(sig, handler)
+
+
+@contextlib.contextmanager
+def command_errors():
+    """What the group does around every command (``regmorph batch`` around each job too): a
+    RegmorphError becomes click's one-line error, Ctrl-C and the terminating signals end
+    the run with 128 + the signal after saying so."""
+    from morphcore.errors import RegmorphError
+
+    previous = _terminate_cleanly()
+    try:
+        yield
+    except RegmorphError as exc:
+        # One line: the file, what is wrong and what to do.
+        raise click.ClickException(cli_message(str(exc))) from None
+    except KeyboardInterrupt:
+        click.echo("Error: interrupted (SIGINT); existing outputs were left as they were", err=True)
+        raise SystemExit(128 + signal.SIGINT) from None
+    except Terminated as exc:
+        click.echo(f"Error: interrupted ({signal.Signals(exc.signum).name}); existing outputs were left "
+                   f"as they were", err=True)
+        raise SystemExit(128 + exc.signum) from None
+    finally:
+        for sig, handler in previous.items():
+            with contextlib.suppress(ValueError, OSError, TypeError):
+                signal.signal(sig, handler)
 
 
 class Terminated(BaseException):

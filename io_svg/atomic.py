@@ -30,7 +30,7 @@ import threading
 
 from morphcore.errors import InputError
 
-__all__ = ["TEMP_PREFIX", "TEMP_SUFFIX", "atomic_write", "atomic_open", "AtomicGroup"]
+__all__ = ["TEMP_PREFIX", "TEMP_SUFFIX", "atomic_write", "atomic_open", "AtomicGroup", "folder_syncs_deferred"]
 
 #: Temporary files are named ``.regmorph-XXXXXXXX.tmp`` in the target's folder.
 TEMP_PREFIX = ".regmorph-"
@@ -170,7 +170,14 @@ class AtomicGroup:
     hard-linked to a backup before it is replaced, and if a rename fails half
     way the replaced targets get their old files back and the new ones go.
     Every file is fsync'ed before its rename and every folder after, so a
-    landed group survives a crash of the machine too.
+    landed group survives a crash of the machine too. What each one is for: the
+    rename is what keeps a partial file from ever appearing under the target's
+    name; the file's fsync keeps that true across a crash of the machine (without
+    it the renamed name could reach the disk before the data, a truncated file);
+    the folder's fsync only makes the new name itself durable (without it a crash
+    can bring back the old file, never a partial one). So the folders' fsyncs may
+    be collected and done once each later (:func:`folder_syncs_deferred`, used by
+    ``regmorph batch``); the files' may not.
     """
 
     def __init__(self) -> None:
@@ -276,8 +283,13 @@ class AtomicGroup:
             with contextlib.suppress(OSError):
                 os.unlink(backup)
         if FSYNC:
-            for folder in sorted({os.path.dirname(os.path.abspath(p)) for _, p in self._pending}):
-                _fsync_folder(folder)
+            folders = {os.path.dirname(os.path.abspath(p)) for _, p in self._pending}
+            deferred = getattr(_local, "deferred_folders", None)
+            if deferred is not None:
+                deferred.update(folders)
+            else:
+                for folder in sorted(folders):
+                    _fsync_folder(folder)
         self._pending.clear()
 
     def _cleanup(self) -> None:
@@ -312,6 +324,25 @@ def _backup(path: str) -> str:
             os.replace(path, backup)
             return backup
     raise InputError(f"cannot find a free temporary name in {folder}", source=path)
+
+
+@contextlib.contextmanager
+def folder_syncs_deferred():
+    """Within the block, groups that land leave their folders' fsyncs to its end, where each
+    folder is fsync'ed once (however the block ends). Each file is still fsync'ed before its
+    rename, so no partial file appears, crash or not (see :class:`AtomicGroup`); what waits
+    is only the durability of the new names, until the block ends."""
+    outer = getattr(_local, "deferred_folders", None)
+    if outer is not None:  # nested: the outermost block syncs
+        yield
+        return
+    _local.deferred_folders = folders = set()
+    try:
+        yield
+    finally:
+        _local.deferred_folders = None
+        for folder in sorted(folders):
+            _fsync_folder(folder)
 
 
 def _fsync_folder(folder: str) -> None:

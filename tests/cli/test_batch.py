@@ -231,10 +231,10 @@ def test_a_dead_worker_fails_only_its_job(tmp_path, monkeypatch):
     """A worker killed in the middle of a job (here: exits at once) fails that job; the rest run."""
     real = regmorph_cli.batch.run_job
 
-    def dying(args):
+    def dying(args, *rest):
         if args[3].endswith("dies.svg"):
             os._exit(7)
-        return real(args)
+        return real(args, *rest)
 
     monkeypatch.setattr(regmorph_cli.batch, "run_job", dying)  # the forked workers inherit it
     if regmorph_cli.batch._context().get_start_method() != "fork":
@@ -289,3 +289,26 @@ def test_ctrl_c_leaves_no_partial_file(tmp_path, group, workers, sig):
     assert b"Traceback" not in err
     assert stdout == b""
     assert os.listdir(out) == []
+
+
+def test_each_file_is_fsynced_and_each_folder_once(tmp_path, monkeypatch):
+    """No partial file even after a crash: every output is fsync'ed before its rename, as by
+    morph; the folder (which only makes the new names durable) once, when the jobs are done."""
+    import io_svg.atomic
+
+    synced = []
+    real = os.fsync
+
+    def fsync(fd):
+        synced.append(os.readlink(f"/proc/self/fd/{fd}"))
+        return real(fd)
+
+    if not os.path.exists("/proc/self/fd"):
+        pytest.skip("needs /proc to name the synced files")
+    monkeypatch.setattr(io_svg.atomic.os, "fsync", fsync)
+    lines = [f"{OK} {CIRCLE} {tmp_path / f'{k}.svg'} --frames 3" for k in range(4)]
+    (tmp_path / "jobs.txt").write_text("\n".join(lines))
+    result = run(["batch", str(tmp_path / "jobs.txt"), "-j", "1"])
+    assert result.exit_code == 0
+    assert len(synced) == 5 and synced[-1] == str(tmp_path)
+    assert all(Path(p).parent == tmp_path and Path(p).name.startswith(".regmorph-") for p in synced[:4])
