@@ -2,7 +2,8 @@
 
 - :func:`batch_table`: N pairs of one-contour icons (tests/data/corpus and
   tests/data/icons, drawn with a fixed seed) morphed as N ``regmorph morph`` processes under
-  ``make -j2`` and as one ``regmorph batch -j2``; wall times and their ratio,
+  ``make -j2`` and by ``regmorph batch -j2``, in chunks of 100 pairs with the two ways
+  alternating (the same load for both); wall times and their ratio,
   CPU times (user + system of all the processes: what the other users of a
   shared machine do not change) and theirs, the jobs' own times, and a
   byte-for-byte comparison of every output (a pair that fails fails in both).
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import os
 import random
+import re
 import shlex
 import subprocess
 import sys
@@ -49,9 +51,11 @@ def cli_env() -> dict:
 def icon_pairs(count: int, seed: int = SEED) -> list[tuple[Path, Path]]:
     """``count`` (source, target) pairs of distinct real one-contour icons, drawn with ``seed``.
 
-    One closed contour per icon: compound icons spend their time in the part
-    matching and nesting checks (seconds per pair on this machine), which is
-    not what this table measures (start-up against work).
+    One closed, filled contour per icon: compound icons spend their time in the part
+    matching and nesting checks (seconds per pair on this machine), and a stroked
+    icon (lucide, tabler, ionicons outline) is morphed as the outline its stroke
+    paints, a compound shape: neither is what this table measures (start-up
+    against work).
     """
     from io_svg.read import read_shape
 
@@ -60,63 +64,89 @@ def icon_pairs(count: int, seed: int = SEED) -> list[tuple[Path, Path]]:
     simple = []
     for f in files:
         try:
-            if len(read_shape(str(f)).subpaths) == 1:
-                simple.append(f)
+            shape = read_shape(str(f))
         except Exception:  # unreadable or open: not a candidate
             continue
+        if len(shape.subpaths) == 1 and not any(layer.paint.strokes for layer in shape.layers):
+            simple.append(f)
     rng = random.Random(seed)
     return [tuple(rng.sample(simple, 2)) for _ in range(count)]
 
 
 MAKEFILE_RULE = "{out}:\n\t@$(R) morph {a} {b} -o $@ {opts} 2>/dev/null\n"
+#: Pairs per chunk: the two ways alternate chunk by chunk, so that both see the same load.
+CHUNK = 100
 
 
-def batch_table(count: int, workers: int = 2) -> Table:
-    """make -j{workers} of ``count`` morph processes against one batch, and byte identity."""
+def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
+    """make -j{workers} of ``count`` morph processes against regmorph batch, and byte identity.
+
+    The pairs are run in chunks of ``chunk``: each chunk once as ``make -j{workers}`` of
+    one ``regmorph morph`` per pair and once as one ``regmorph batch -j{workers}``, the
+    order alternating from chunk to chunk, and each way's wall and CPU times summed
+    over the chunks. On a shared machine whose load changes over the minutes of a
+    run, both ways see the same load. Each chunk's batch pays the batch's
+    start-up again (once per chunk instead of once in all): against the batch.
+    """
     pairs = icon_pairs(count)
     env = cli_env()
-    tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
-                 "ratio (CPU)"])
+    opts = " ".join(JOB_OPTIONS)
+    names = [f"{k:04d}.svg" for k in range(count)]
+    times = {"make": [0.0, 0.0], "batch": [0.0, 0.0]}  # wall, CPU
+    loads, stdout, summaries = [], [], []
     with tempfile.TemporaryDirectory(prefix="regmorph-batch-bench-") as tmp:
         tmp = Path(tmp)
         (tmp / "make").mkdir()
         (tmp / "batch").mkdir()
-        names = [f"{k:04d}.svg" for k in range(count)]
-        opts = " ".join(JOB_OPTIONS)
-        rules = [MAKEFILE_RULE.format(out=name, a=shlex.quote(str(a)), b=shlex.quote(str(b)), opts=opts)
-                 for name, (a, b) in zip(names, pairs)]
-        (tmp / "make" / "Makefile").write_text("all: " + " ".join(names) + "\n\n" + "\n".join(rules))
-        jobs = [" ".join(shlex.quote(str(x)) for x in (a, b, tmp / "batch" / name)) + " " + opts
-                for name, (a, b) in zip(names, pairs)]
-        (tmp / "jobs.txt").write_text("\n".join(jobs) + "\n")
         # Warm the bytecode cache and the file cache once, outside the timings.
         subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
                         str(tmp / "warm.svg"), *JOB_OPTIONS], env=env, capture_output=True, check=False)
-        c0, t0 = _children_cpu(), time.perf_counter()
-        subprocess.run(["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], cwd=tmp / "make", env=env,
-                       capture_output=True, check=False)
-        t_make, c_make = time.perf_counter() - t0, _children_cpu() - c0
-        c0, t0 = _children_cpu(), time.perf_counter()
-        res = subprocess.run([REGMORPH, "batch", str(tmp / "jobs.txt"), "-j", str(workers)], env=env,
-                             capture_output=True, text=True, check=False)
-        t_batch, c_batch = time.perf_counter() - t0, _children_cpu() - c0
+        for c, lo in enumerate(range(0, count, chunk)):
+            part = range(lo, min(lo + chunk, count))
+            rules = [MAKEFILE_RULE.format(out=names[k], a=shlex.quote(str(pairs[k][0])),
+                                          b=shlex.quote(str(pairs[k][1])), opts=opts) for k in part]
+            (tmp / "make" / "Makefile").write_text(
+                "all: " + " ".join(names[k] for k in part) + "\n\n" + "\n".join(rules))
+            jobs = [" ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / "batch" / names[k])) + " " + opts
+                    for k in part]
+            (tmp / "jobs.txt").write_text("\n".join(jobs) + "\n")
+            runs = {
+                "make": (["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], tmp / "make"),
+                "batch": ([REGMORPH, "batch", str(tmp / "jobs.txt"), "-j", str(workers)], tmp),
+            }
+            loads.append(os.getloadavg()[0])
+            for way in (("make", "batch") if c % 2 == 0 else ("batch", "make")):
+                cmd, cwd = runs[way]
+                c0, t0 = _children_cpu(), time.perf_counter()
+                res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
+                times[way][0] += time.perf_counter() - t0
+                times[way][1] += _children_cpu() - c0
+                if way == "batch":
+                    stdout.append(res.stdout)
+                    summaries += res.stderr.strip().splitlines()[-1:]
+        loads.append(os.getloadavg()[0])
         made = {p.name for p in (tmp / "make").glob("*.svg")}
         batched = {p.name for p in (tmp / "batch").glob("*.svg")}
         same = sum((tmp / "make" / n).read_bytes() == (tmp / "batch" / n).read_bytes()
                    for n in made & batched)
-        tab.row(f"{count} x regmorph morph, make -j{workers}", count, fmt_time(t_make),
-                fmt_time(t_make / count), fmt_time(c_make), fmt_time(c_make / count), len(made), "1", "1")
-        tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
-                fmt_time(c_batch), fmt_time(c_batch / count), len(batched), f"{t_make / t_batch:.1f}x faster",
-                f"{c_make / c_batch:.1f}x less")
-        summary = res.stderr.strip().splitlines()[-1:] if res.stderr else []
+    (t_make, c_make), (t_batch, c_batch) = times["make"], times["batch"]
+    tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
+                 "ratio (CPU)"])
+    tab.row(f"{count} x regmorph morph, make -j{workers}", count, fmt_time(t_make),
+            fmt_time(t_make / count), fmt_time(c_make), fmt_time(c_make / count), len(made), "1", "1")
+    tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
+            fmt_time(c_batch), fmt_time(c_batch / count), len(batched), f"{t_make / t_batch:.1f}x faster",
+            f"{c_make / c_batch:.1f}x less")
     verdict = "met" if t_make / t_batch >= 20 else "not met"
-    note = (f"byte-identical outputs: {same} of {len(made | batched)} written "
-            f"({len(made ^ batched)} written by one run only; {count - len(made | batched)} pairs fail "
-            f"in both, e.g. open paths or different turning numbers); batch says: "
-            f"{summary[0] if summary else '-'}; target ratio >= 20x: {verdict}\n"
-            f"per job in the batch (its 'seconds'): {job_times(res.stdout)}")
-    tab.note = note
+    failed = sum(int(m.group(1)) for m in (re.search(r"(\d+) failed", s) for s in summaries) if m)
+    tab.note = (f"in {len(loads) - 1} chunks of {chunk} pairs, make and batch alternating first; load average "
+                f"(1 min) during the run {min(loads):.1f} to {max(loads):.1f}, mean {sum(loads) / len(loads):.1f} "
+                f"(2 cores)\n"
+                f"byte-identical outputs: {same} of {len(made | batched)} written "
+                f"({len(made ^ batched)} written by one way only; {count - len(made | batched)} pairs fail "
+                f"in both, e.g. open paths or different turning numbers; batch: {failed} failed jobs); "
+                f"target ratio >= 20x: {verdict}\n"
+                f"per job in the batch (its 'seconds'): {job_times(''.join(stdout))}")
     return tab
 
 
@@ -162,8 +192,8 @@ def import_table(top: int = 12) -> Table:
     tab = Table(["module", "self", "with its imports", "imported by"])
     for self_us, cum_us, name, depth in sorted(rows, reverse=True)[:top]:
         tab.row(name, fmt_time(self_us * 1e-6), fmt_time(cum_us * 1e-6), "top level" if depth == 0 else f"depth {depth}")
-    unused = ("scipy.optimize", "scipy.integrate", "cvxpy", "PIL", "cairosvg", "svgwrite", "shapely",
-              "importlib.metadata", "tinycss2", "urllib.request")
+    unused = ("scipy.optimize", "scipy.integrate", "scipy.spatial", "numpy.ma", "cvxpy", "PIL", "cairosvg",
+              "svgwrite", "shapely", "importlib.metadata", "tinycss2", "urllib.request")
     heavy = [m for m in unused if any(r[2] == m for r in rows)]
     tab.note = (f"{len(rows)} modules, {fmt_time(total * 1e-6)} of import time in all; "
                 f"imported but unused by a plain morph: {', '.join(heavy) if heavy else 'none of ' + ', '.join(unused)}")
