@@ -23,8 +23,14 @@ _COMMON = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, Healt
 settings.register_profile("fuzz", max_examples=3000, **_COMMON)
 settings.register_profile("fuzz-quick", max_examples=20, **_COMMON)
 
+# Every property runs untimed, its own example count aside: speed belongs in `make bench`,
+# and Hypothesis's 200 ms deadline fails properties at random on a loaded machine.
+settings.register_profile("untimed", deadline=None)
+
 if PROFILE in ("fuzz", "fuzz-quick"):
     settings.load_profile(PROFILE)
+else:
+    settings.load_profile("untimed")
 
 
 def examples(n: int) -> settings:
