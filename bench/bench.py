@@ -381,9 +381,10 @@ def main(argv=None):
         count = 100 if quick else 1000
         from batchbench import JOB_OPTIONS
 
-        print(f"9. Batch: {count} pairs of one-contour icons (tests/data corpus and icons, seed 16; "
-              f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs one "
-              "regmorph batch -j2 (wall times; shared machine: quote the ratio)")
+        print(f"9. Batch: {count} pairs of filled one-contour icons (tests/data corpus and icons, seed 16; "
+              f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs "
+              "regmorph batch -j2, alternating in chunks of 100 pairs (one batch per chunk), so that both "
+              "see the same load of the shared machine")
         tab = batch_table(count, workers=2)
         print(tab)
         print(tab.note, end="\n\n")
