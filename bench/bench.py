@@ -418,8 +418,9 @@ def main(argv=None):
         from output_size import output_size_table  # issue 13's section
 
         print("14. Output size (issue 13): the default animated SVG of each bundled sample pair, bytes "
-              "before issue 13 and now; smallest silhouette IoU of a frame (60 frames at 512 px) against "
-              "--samples 4000 --precision 8, and against --precision 8 alone (rounding only)")
+              "before issue 13 and now; smallest coverage IoU of a frame (60 frames at 512 px; the criterion, "
+              ">= 0.995) and silhouette IoU against --samples 4000 --precision 8, and against --precision 8 "
+              "alone (rounding only)")
         print(output_size_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 

@@ -3,12 +3,12 @@
 For every pair of the README's sample commands (and the batch Makefile's), this
 morphs with the default options and with ``--samples 4000 --precision 8`` (the
 dense reference), renders every keyframe of both animations at 512 px with
-cairosvg (each frame as a static SVG), thresholds the alpha channel into a
-silhouette and reports the smallest IoU over the frames, next to the size the
-same command gave before issue 13. ``python bench/output_size.py``, and
-section 13 of ``make bench``; it needs the raster extra (cairosvg, Pillow).
-tests/cli/test_output_size.py asserts the sizes (a third of before at most) and
-the IoU on two pairs.
+cairosvg (each frame as a static SVG) and reports the smallest IoU over the
+frames of the pixels' coverage (the criterion, >= 0.995) and of the
+thresholded silhouettes, next to the size the same command gave before issue
+13. ``python bench/output_size.py``, and section 14 of ``make bench``; it needs
+the raster extra (cairosvg, Pillow). tests/cli/test_output_size.py asserts the
+sizes (a third of before at most) and the coverage IoU on five pairs.
 """
 
 from __future__ import annotations
@@ -122,20 +122,20 @@ def frame_ious(svg: str, ref: str, soft: bool = False) -> list[float]:
 def output_size_table() -> Table:
     """Before and after bytes, their ratio, the gzipped size and the smallest IoUs per pair.
 
-    "min IoU" is against ``--samples 4000 --precision 8`` (the issue's criterion: sampling
-    and rounding together); "rounding only" against ``--precision 8`` with the default
-    sampling, which separates what the lean number format costs from what the sampling does
-    to the morph itself. The last two columns are the same with coverage IoU (see
-    :func:`frame_ious`).
+    "min coverage IoU" is against ``--samples 4000 --precision 8`` (the issue's criterion:
+    sampling and rounding together, on the pixels' coverage, see :func:`frame_ious`);
+    "rounding only" against ``--precision 8`` with the default sampling, which separates
+    what the lean number format costs from what the sampling does to the morph itself.
+    The last two columns are the same for thresholded silhouettes.
     """
-    tab = Table(["pair", "before", "after", "ratio", "gzipped", "min IoU", "rounding only", "coverage IoU",
-                 "rounding only (coverage)"])
+    tab = Table(["pair", "before", "after", "ratio", "gzipped", "min coverage IoU", "rounding only (coverage)",
+                 "min silhouette IoU", "rounding only (silhouette)"])
     with tempfile.TemporaryDirectory() as tmp:
         for name, src, tgt, extra in PAIRS:
             out = morph(src, tgt, extra, Path(tmp) / f"{name}.svg")
             ref = morph(src, tgt, [*extra, "--samples", "4000", "--precision", "8"], Path(tmp) / f"{name}-ref.svg")
             fine = morph(src, tgt, [*extra, "--precision", "8"], Path(tmp) / f"{name}-fine.svg")
-            ious = [min(frame_ious(out.decode(), other.decode(), soft)) for soft in (False, True)
+            ious = [min(frame_ious(out.decode(), other.decode(), soft)) for soft in (True, False)
                     for other in (ref, fine)]
             tab.row(name, f"{BEFORE[name]:,}", f"{len(out):,}", f"{len(out) / BEFORE[name]:.3f}",
                     f"{len(gzip.compress(out)):,}", *(f"{v:.4f}" for v in ious))

@@ -303,7 +303,9 @@ def run_pairs(inputs, times, *, solver="newton", progress=None, method="regmorph
             from morphcore.crossing_free import avoid_crossings
 
             try:
-                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver, allow_flips=allow_flips)
+                # Start shifts only for the arc-length correspondence: anchors and nodes are the user's.
+                m, _ = avoid_crossings(pair.P0, pair.P1, times, first=m, solver=solver, allow_flips=allow_flips,
+                                       shifts=inputs.correspondence == "arclength")
             except RegmorphError as exc:
                 raise exc.with_source(name)
         elif crossings == "avoid":  # a baseline: its frames are what it is compared by

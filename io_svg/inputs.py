@@ -17,6 +17,7 @@ import numpy as np
 from morphcore.errors import InputError, NotRegularError, RegmorphError
 from morphcore.polygon import check_regular
 
+from .flip_vertices import with_flip_vertices
 from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pair
@@ -427,7 +428,10 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
             _check(smp.P1, tlabel, n1, b.outline)
             notes.extend(f"{n1}: {m}" for m in smp.notes)
-            out.append(Pair(smp.P0, smp.P1, smp.s, "morph", label if compound else "shape", i, j,
+            # Turning numbers that differ (--allow-flips): a vertex where each flip goes, placed
+            # by the curves, so that the flips land at the same places at every sampling.
+            P0, P1, s = with_flip_vertices(a.path, b.path, smp, correspondence)
+            out.append(Pair(P0, P1, s, "morph", label if compound else "shape", i, j,
                             smp.shift, smp.reversed, smp.k, layer=layer))
         else:
             out.append(_born_or_dying(part, a if b is None else b, shape0 if b is None else shape1, samples,

@@ -14,11 +14,19 @@ automatically, on a coarse polygon:
 3. Its *thinness* in a polygon is its length over the shorter of the two
    boundary arcs it cuts off; a diagonal is worth adding where that is small
    in both polygons (the shaft of an arrow, the stem of a glyph): a neck that
-   the plain morph, which only controls edges, may squeeze.
+   the plain morph, which only controls edges, may squeeze. It is measured
+   between the points of the curves at the candidate's two arc-length
+   positions (not at the vertices nearest to them), so that it is a function
+   of the curves: a denser sampling of the same curves gives the same values
+   up to the sampling tolerance.
 4. Candidates are taken thinnest first, greedily, while they do not cross the
    ones already taken, and every face they make stays *fat* (isoperimetric
    quotient 4 pi A / P^2 at least :data:`FAT_FACE`) in both polygons and has
    matching turning numbers (checked by :func:`morphcore.network.prepare_network`).
+   Thinness within :data:`THIN_TIE` counts as equal, and equals are taken in
+   order along the curve (by their arc-length positions, not vertex indices):
+   a part of even width has many equally thin necks, and which of them is
+   taken must not depend on how densely the curves are sampled.
 
 A greedy pass over the candidates sorted by thinness replaces the dynamic
 programme over all compatible diagonal sets: the sets wanted are small
@@ -32,8 +40,8 @@ import numpy as np
 
 from .errors import RegmorphError
 
-__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "spread_by_arc", "candidate_diagonals",
-           "auto_diagonals"]
+__all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "THIN_TIE", "spread_by_arc",
+           "candidate_diagonals", "auto_diagonals"]
 
 #: Candidate endpoints per polygon (spread along the curves: 48 left the spiral of
 #: Simple Icons dreamstime -> marvelapp with 22 crossing frames of 30, 96 with 2).
@@ -50,6 +58,11 @@ MAX_DIAGONALS = 8
 #: different designs few necks are thin in both; longer diagonals and thinner
 #: faces then still hold the shape together.
 RELAXED = (1.0, 0.08)
+#: Thinness values in one bin of this relative width (a log scale) are ties, taken in
+#: order along the curve. The snake's body (samples/snake-a.svg, even width) has necks
+#: whose thinness differs by 1-5 %: default sampling and --samples 4000 ranked them in
+#: another order and took different diagonals.
+THIN_TIE = 0.05
 
 
 def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -81,12 +94,35 @@ def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
     return up.sum(axis=1) - down.sum(axis=1)
 
 
-def _thinness(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
-    s = np.concatenate([[0.0], np.cumsum(e)])
-    arc = s[j] - s[i]
-    short = np.minimum(arc, s[-1] - arc)
-    return np.hypot(*(P[j] - P[i]).T) / np.maximum(short, 1e-300)
+def _arc_points(P: np.ndarray, edge: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Points at fraction ``t`` along edges ``edge`` of P, and their arc length from vertex 0."""
+    E = np.roll(P, -1, axis=0) - P
+    e = np.hypot(*E.T)
+    s = np.cumsum(e) - e
+    return P[edge] + t[:, None] * E[edge], s[edge] + t * e[edge], float(e.sum())
+
+
+def _thinness(Q: np.ndarray, arc: np.ndarray, length: float, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Length over the shorter boundary arc between the points ``Q[a]`` and ``Q[b]`` at arc lengths ``arc``."""
+    cut = np.abs(arc[b] - arc[a])
+    short = np.minimum(cut, length - cut)
+    return np.hypot(*(Q[b] - Q[a]).T) / np.maximum(short, 1e-300)
+
+
+def _spread(P0: np.ndarray, P1: np.ndarray, k: int):
+    """For k evenly spaced values of the mean normalised arc length: the nearest vertex
+    (:func:`spread_by_arc`'s choice) and, on each polygon, the point at that value
+    exactly (the same fraction of the same edge on both: corresponding points) with
+    its arc length from vertex 0. Returns ``(idx, (Q0, arc0, L0), (Q1, arc1, L1))``."""
+    n = len(P0)
+    s = 0.5 * (_arc_fraction(P0) + _arc_fraction(P1))
+    want = np.arange(k) / k
+    edge = np.clip(np.searchsorted(s, want, side="right") - 1, 0, n - 1)
+    nxt = np.where(edge + 1 < n, s[np.minimum(edge + 1, n - 1)], 1.0)
+    t = np.clip((want - s[edge]) / np.maximum(nxt - s[edge], 1e-300), 0.0, 1.0)
+    right = np.where(edge + 1 < n, edge + 1, 0)
+    idx = np.where(t <= 0.5, edge, right)
+    return idx, _arc_points(P0, edge, t), _arc_points(P1, edge, t)
 
 
 def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
@@ -115,27 +151,39 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
                         ) -> list[tuple[int, int, float]]:
     """Diagonals (i, j, thinness) inside both polygons, thinnest first.
 
-    ``thinness`` is the larger of the two polygons' (length / shorter arc).
+    ``thinness`` is the larger of the two polygons' (length / shorter arc),
+    measured at the candidates' arc-length positions; ties (:data:`THIN_TIE`) in
+    order along the curve. The ends i, j are the vertices nearest to those
+    positions (:func:`spread_by_arc`).
     """
     P0 = np.asarray(P0, dtype=np.float64)
     P1 = np.asarray(P1, dtype=np.float64)
     n = len(P0)
-    idx = spread_by_arc(P0, P1, coarse)
-    m = len(idx)
-    a, b = np.triu_indices(m, 2)
-    keep = ~((a == 0) & (b == m - 1))
-    i, j = idx[a[keep]], idx[b[keep]]
-    i, j = i[(j - i) % n > 1], j[(j - i) % n > 1]
+    m = min(coarse, n)
+    if n <= coarse:  # every vertex is a candidate end, at its own place
+        idx = np.arange(n)
+        ends = [_arc_points(P, idx, np.zeros(n)) for P in (P0, P1)]
+    else:
+        idx, *ends = _spread(P0, P1, m)
+    a, b = np.triu_indices(m, 1)
+    i, j = idx[a], idx[b]
+    keep = ((j - i) % n > 1) & ((i - j) % n > 1)
+    a, b, i, j = a[keep], b[keep], i[keep], j[keep]
     if i.size == 0:
         return []
-    thin = np.maximum(_thinness(P0, i, j), _thinness(P1, i, j))
+    thin = np.maximum(_thinness(*ends[0], a, b), _thinness(*ends[1], a, b))
     ok = thin <= max_thinness
-    i, j, thin = i[ok], j[ok], thin[ok]
+    a, b, i, j, thin = a[ok], b[ok], i[ok], j[ok], thin[ok]
     ok = _inside(P0, i, j)
     ok[ok] = _inside(P1, i[ok], j[ok])
-    i, j, thin = i[ok], j[ok], thin[ok]
-    order = np.argsort(thin, kind="stable")
-    return [(int(i[k]), int(j[k]), float(thin[k])) for k in order]
+    a, b, i, j, thin = a[ok], b[ok], i[ok], j[ok], thin[ok]
+    tie = np.floor(np.log(np.maximum(thin, 1e-300)) / np.log1p(THIN_TIE))
+    out, seen = [], set()
+    for k in np.lexsort((b, a, tie)):
+        if (i[k], j[k]) not in seen:  # two positions near one vertex: the first
+            seen.add((i[k], j[k]))
+            out.append((int(i[k]), int(j[k]), float(thin[k])))
+    return out
 
 
 def _quotient(P: np.ndarray) -> float:

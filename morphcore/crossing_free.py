@@ -11,6 +11,7 @@ below :data:`WAIST_RATIO` of the ends' on one of :data:`WIDTH_FRAMES` frames,
 1. the **correspondence**: the target's start shifts whose angle work (5.6)
    is within :data:`SHIFT_COST_FACTOR` of the best one (local minima of the
    work over shifts, at most :data:`MAX_SHIFTS`), nearest to optimal first;
+   not when the correspondence is the user's (anchors, nodes: ``shifts=False``);
 2. **automatic diagonals** (:mod:`morphcore.auto_diagonals`): the network
    morph (8.1) with diagonals across the thin parts of both shapes, at the
    aligned start and then at the other candidate shifts; then the same with
@@ -187,7 +188,8 @@ def _probe(bad: np.ndarray) -> np.ndarray:
     return np.union1d(even, crossing)
 
 
-def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_flips: bool = False):
+def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_flips: bool = False,
+                    shifts: bool = True):
     """The crossing-free morph of one corresponding pair (module docstring).
 
     Parameters
@@ -201,6 +203,10 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     allow_flips : bool
         Turning numbers may differ (:func:`morphcore.pipeline.morph`'s flips): then
         only start shifts are searched (the network morph carries no flips).
+    shifts : bool
+        Search start shifts. False when the correspondence is the user's (by
+        anchors or by nodes): a shift would give it up, so only diagonals are
+        searched (which keep every vertex's partner).
 
     Returns
     -------
@@ -266,7 +272,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
             best = (key(b.sum(), w), label, shift, tuple(diagonals), m, b, w)
         return best[0] == key(0, ACCEPT_WIDTH)
 
-    shifts = candidate_shifts(P0, P1)
+    shifts = candidate_shifts(P0, P1) if shifts else []
     done = any(consider(f"shift {d}", d, ()) for d in shifts)
     tiers = () if flips else ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
     for tier, d in ((tier, d) for tier in tiers for d in [0, *shifts]):

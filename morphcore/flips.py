@@ -15,12 +15,25 @@ directions, one turn the other way round), which changes W by
     (theta^1_j - 2 pi sigma - theta^0_j)^2 - (theta^1_j - theta^0_j)^2
         = 4 pi^2 - 4 pi sigma (theta^1_j - theta^0_j).
 
-The extra costs add up, so the |d| vertices with the smallest extra cost
-(distinct vertices, ties to the lower index) are the cheapest flip set F:
-found by a partial sort (argpartition), never by enumerating sets. Only when
-that set leaves the closing infeasible at some t are other sets tried, in
-order of increasing total cost (a best-first walk over the sets that swap a
-few of the cheapest vertices for the next ones), at most :data:`MAX_PLANS`. With the replaced turns theta', sum theta' =
+Where. With evenly spaced vertices (w_j the same) the cheapest flip is where
+sigma (theta^1_j - theta^0_j) is largest: where the target turns most against
+the source. A sampling that places vertices where the curves need them
+(io_svg's adaptive one) has uneven w_j and per-vertex turns that jitter by
+the sampling tolerance, and the morph is sensitive to the flip's place (a
+flip one vertex away, 0.6 % of the size of the bundled limacon, changes
+every middle frame by 1 % of its area). So the places come from the curves,
+not from the vertices (:func:`flip_places`): the turn difference, as a mass
+at each vertex's arc-length position, smoothed along the curve over
+:data:`FLIP_WINDOW` of its length; its |d| highest peaks are the places, the
+same (up to the sampling tolerance) however densely the curves are sampled.
+:func:`flip_edges` says which edges the places fall in, and io_svg puts a
+vertex of both curves there (at the same value of the common parameter) for
+every pair whose turning numbers differ; the first flip set F is the
+vertices nearest to the places. Only when that
+set leaves the closing infeasible at some t are other sets tried, the |d|
+vertices with the smallest extra cost first (a partial sort), then in order
+of increasing total cost (a best-first walk over the sets that swap a few of
+the cheapest vertices for the next ones), at most :data:`MAX_PLANS`. With the replaced turns theta', sum theta' =
 2 pi tau0, and the target's edge angles are rebuilt from them,
 phi'_0 = atan2(edge 0) + 2 pi k*, phi'_j = phi'_{j-1} + theta'_j (k* of (5.6)).
 The frames then come from the same projection (5.1).
@@ -46,6 +59,7 @@ angle-length method, always flip at the first vertex).
 from __future__ import annotations
 
 import heapq
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,7 +67,7 @@ import numpy as np
 from .angles import aligned_angles
 from .errors import InfeasibleError, TurningNumberError
 from .ideal import MorphSetup, prepare
-from .polygon import edge_vectors, external_angles
+from .polygon import edge_vectors, external_angles, turning_numbers
 from .tolerances import ANGLE_MARGIN, FLIP_FEASIBILITY_SAMPLES, STREAM_VALUES
 
 __all__ = [
@@ -67,12 +81,32 @@ __all__ = [
     "prepare_with_flips",
     "observed_flips",
     "describe_flips",
+    "FLIP_WINDOW",
+    "flip_places",
+    "flip_edges",
+    "HALF_TIME_MARGIN",
+    "off_half",
 ]
 
 #: Candidate vertex sets tried (cheapest first) when the cheapest is infeasible.
 MAX_PLANS = 200
 #: Vertices beyond the |d| cheapest that the other candidate sets may use.
 _SPARE = 4
+#: Standard deviation of the window (a Gaussian, as a fraction of the curves' mean
+#: length) over which the turn difference is smoothed to place the flips: several
+#: vertices of the default sampling wide, so that the per-vertex jitter averages out.
+FLIP_WINDOW = 1 / 128
+#: A flip vertex whose cusp would come within this of t = 1/2 is not taken for a place
+#: (a frame of every odd frame count; a vertex turning by the same amount the other way
+#: on both curves, e.g. a point of two straight runs, has its cusp there exactly).
+HALF_TIME_MARGIN = 1e-4
+#: Cells of the grid along the curve on which the smoothed turn difference is computed
+#: (its peaks are then refined between cells).
+_PLACE_GRID = 4096
+#: A place within this fraction of an edge's length of one of its ends is that vertex
+#: (a vertex put at a place is then the one nearest to it, even once it has moved the
+#: place a little: it is a point of the curve, with a turn of its own).
+_SNAP = 0.15
 
 
 @dataclass(frozen=True)
@@ -111,6 +145,14 @@ def flip_time(theta0_j: float, theta1p_j: float, sigma: int) -> float:
     0.5
     """
     return float((np.pi + sigma * theta0_j) / (sigma * (theta0_j - theta1p_j)))
+
+
+def off_half(theta0: np.ndarray, theta1: np.ndarray, sigma: int) -> np.ndarray:
+    """True where a flip at a vertex turning by ``theta0`` and ``theta1`` has its cusp at
+    least :data:`HALF_TIME_MARGIN` away from t = 1/2 (the cusp is at 1/2 exactly when
+    theta0 = -theta1)."""
+    t = (np.pi + sigma * theta0) / (sigma * (theta0 - theta1) + 2 * np.pi)
+    return np.abs(t - 0.5) >= HALF_TIME_MARGIN
 
 
 def max_direction_gap(phi: np.ndarray) -> np.ndarray:
@@ -159,6 +201,83 @@ def _feasible(setup: MorphSetup, phi_p: np.ndarray) -> bool:
         if not np.all(max_direction_gap(phi) < np.pi - ANGLE_MARGIN):
             return False
     return True
+
+
+def _mean_fraction(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
+    """Mean over both polygons of each vertex's normalised arc length (0 at vertex 0)."""
+    out = np.zeros(len(P0))
+    for P in (P0, P1):
+        e = np.hypot(*edge_vectors(P).T)
+        out += 0.5 * (np.cumsum(e) - e) / max(float(e.sum()), 1e-300)
+    return out
+
+
+def flip_places(P0, P1, count: int, sigma: int) -> np.ndarray:
+    """Where ``count`` flips of direction ``sigma`` go: mean normalised arc lengths in [0, 1).
+
+    The turn difference sigma (theta^1_j - theta^0_j) of every vertex, placed at the
+    vertex's mean arc length and smoothed by a Gaussian of :data:`FLIP_WINDOW` along
+    the curve (by FFT on :data:`_PLACE_GRID` cells), has its ``count`` highest peaks
+    there (refined by a parabola through each peak's cell and its neighbours; equal
+    peaks in order along the curve). A function of the curves: a denser sampling of
+    them gives the same places up to the sampling tolerance. Fewer peaks than
+    ``count``: as many places as there are peaks.
+
+    >>> s = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    >>> P0 = np.c_[np.cos(s) * (1.5 + np.cos(s)), np.sin(s) * (1.5 + np.cos(s))]
+    >>> P1 = np.c_[np.cos(s) * (0.5 + np.cos(s)), np.sin(s) * (0.5 + np.cos(s))]
+    >>> flip_places(P0, P1, 1, 1).round(3).tolist()  # half way round, where P1's loop is
+    [0.5]
+    """
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    G = _PLACE_GRID
+    turn = sigma * (external_angles(P1) - external_angles(P0))
+    g = _mean_fraction(P0, P1) * G
+    lo = np.floor(g).astype(np.int64)
+    frac = g - lo
+    mass = np.zeros(G)
+    np.add.at(mass, lo % G, turn * (1 - frac))  # each vertex's turn shared by its two cells
+    np.add.at(mass, (lo + 1) % G, turn * frac)
+    f = np.fft.rfftfreq(G)  # cycles per cell
+    D = np.fft.irfft(np.fft.rfft(mass) * np.exp(-2 * (np.pi * FLIP_WINDOW * G * f) ** 2), G)
+    left, right = np.roll(D, 1), np.roll(D, -1)
+    peak = np.flatnonzero((D > left) & (D >= right))
+    scale = max(float(np.abs(D).max()), 1e-300)
+    peak = peak[np.lexsort((peak, -np.round(D[peak] / scale, 9)))][:count]
+    curv = left[peak] - 2 * D[peak] + right[peak]
+    step = np.where(curv < 0, 0.5 * (left[peak] - right[peak]) / np.where(curv < 0, curv, -1.0), 0.0)
+    return np.mod((peak + np.clip(step, -0.5, 0.5)) / G, 1.0)
+
+
+def _place_on_edges(P0: np.ndarray, P1: np.ndarray, places: np.ndarray):
+    """(edge, fraction along it) of each place on the polygons' mean arc length."""
+    x = np.append(_mean_fraction(P0, P1), 1.0)
+    edge = np.clip(np.searchsorted(x, places, side="right") - 1, 0, len(P0) - 1)
+    t = (places - x[edge]) / np.maximum(x[edge + 1] - x[edge], 1e-300)
+    return edge, np.clip(t, 0.0, 1.0)
+
+
+def _nearest_vertices(P0: np.ndarray, P1: np.ndarray, places: np.ndarray) -> list[int]:
+    edge, t = _place_on_edges(P0, P1, places)
+    return [int(e if tt <= 0.5 else (e + 1) % len(P0)) for e, tt in zip(edge, t)]
+
+
+def flip_edges(P0, P1) -> tuple[np.ndarray, np.ndarray]:
+    """Where the flips of ``P0`` -> ``P1`` go (:func:`flip_places`), as ``(edge, t)``: the
+    edges (and the fraction along each) whose inside they fall in, leaving out places
+    within :data:`_SNAP` of a vertex (that vertex is the place). Empty when the turning
+    numbers agree or differ in sign. A sampler puts a vertex of both curves there
+    (io_svg does), so that the flip lands at its place whatever the sampling."""
+    P0 = np.asarray(P0, dtype=np.float64)
+    P1 = np.asarray(P1, dtype=np.float64)
+    tau0, tau1 = int(turning_numbers(P0)), int(turning_numbers(P1))
+    if tau0 == tau1 or tau0 * tau1 <= 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0)
+    sigma = 1 if tau1 > tau0 else -1
+    edge, t = _place_on_edges(P0, P1, flip_places(P0, P1, abs(tau1 - tau0), sigma))
+    inside = (t > _SNAP) & (t < 1 - _SNAP)
+    return edge[inside], t[inside]
 
 
 def flip_plans(costs: np.ndarray, count: int, limit: int = MAX_PLANS):
@@ -245,7 +364,11 @@ def prepare_with_flips(P0, P1) -> MorphSetup:
             f"{count} flips need {count} distinct vertices but the polygons have {setup.n}; "
             f"use more samples"
         )
-    for F in flip_plans(costs, count):
+    placed = np.array(sorted(set(_nearest_vertices(setup.P0, setup.P1,
+                                                   flip_places(setup.P0, setup.P1, count, sigma)))), dtype=np.int64)
+    good = len(placed) == count and bool(off_half(theta0[placed], theta1[placed], sigma).all())
+    plans = [placed] if good else []
+    for F in itertools.chain(plans, flip_plans(costs, count)):
         theta_p, phi_p, k = flipped_angles(setup, F)
         if _feasible(setup, phi_p):
             break

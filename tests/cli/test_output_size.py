@@ -9,8 +9,10 @@ bench/output_size.py (the README's "Output size" section), read from there.
 from __future__ import annotations
 
 import importlib.util
+import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -24,17 +26,28 @@ _spec.loader.exec_module(output_size)
 
 #: The default output is at most this share of the size before issue 13.
 MAX_SHARE = 1 / 3
-#: Smallest silhouette IoU of a frame against the same frame of a --samples 4000 morph.
+#: Smallest coverage IoU of a frame against the same frame of a --samples DENSE morph (the
+#: issue's criterion, stated on the pixels' coverage: a thresholded silhouette flips a whole
+#: column of pixels when a straight edge sits at pixel centres, however little it moves;
+#: bench/output_size.py and the README's "Output size" section).
 MIN_IOU = 0.995
+DENSE = ["--samples", "4000", "--precision", "8"]
 #: Frames and raster size of the fidelity check (the bench renders all 60 at 512 px).
 CHECK_FRAMES = 5
 CHECK_PX = 256
+#: The pairs checked: two plain ones and the hard ones, whose route (snake-plain: the
+#: crossing-free mode's diagonals) or thin straight edges (bars, a) could differ.
+FIDELITY_PAIRS = ["star-pentagon", "O", "snake-plain", "bars", "a"]
 
 
 def morph(out: Path, src: str, tgt: str, *options: str) -> None:
     result = CliRunner().invoke(main, ["morph", str(SAMPLES / src), str(SAMPLES / tgt), *options, "-q",
                                        "-o", str(out)])
     assert result.exit_code == 0, result.output
+
+
+def _pair(name):
+    return {n: (a, b, e) for n, a, b, e in output_size.PAIRS}[name]
 
 
 @pytest.mark.parametrize("name, src, tgt, extra", output_size.PAIRS, ids=[p[0] for p in output_size.PAIRS])
@@ -45,17 +58,44 @@ def test_default_output_is_at_most_a_third_of_before(tmp_path, name, src, tgt, e
     assert size <= MAX_SHARE * output_size.BEFORE[name], f"{name}: {size} bytes, before {output_size.BEFORE[name]}"
 
 
-@pytest.mark.parametrize("name", ["star-pentagon", "O"])
+@pytest.mark.parametrize("name", FIDELITY_PAIRS)
 def test_default_output_draws_what_dense_sampling_draws(tmp_path, name):
     pytest.importorskip("cairosvg", reason="needs the raster extra")
-    src, tgt, extra = {n: (a, b, e) for n, a, b, e in output_size.PAIRS}[name]
+    src, tgt, extra = _pair(name)
     lean, dense = tmp_path / "lean.svg", tmp_path / "dense.svg"
     morph(lean, src, tgt, *extra, "--frames", str(CHECK_FRAMES))
-    morph(dense, src, tgt, *extra, "--frames", str(CHECK_FRAMES), "--samples", "4000", "--precision", "8")
+    morph(dense, src, tgt, *extra, "--frames", str(CHECK_FRAMES), *DENSE)
     old_px, output_size.RASTER_PX = output_size.RASTER_PX, CHECK_PX
     try:
-        ious = output_size.frame_ious(lean.read_text(), dense.read_text())
+        ious = output_size.frame_ious(lean.read_text(), dense.read_text(), soft=True)
     finally:
         output_size.RASTER_PX = old_px
     assert len(ious) == CHECK_FRAMES
     assert min(ious) >= MIN_IOU, ious
+
+
+def test_crossing_free_route_does_not_depend_on_sampling(tmp_path):
+    """snake-plain (anchors): the crossing-free mode holds the thin body open by the same
+    automatic diagonals, at the same places along the curves, at the default sampling and
+    at --samples 4000 (it used to take a start shift there, giving up the anchors, and the
+    diagonals' order among the body's equally thin necks depended on the sampling)."""
+    from io_svg.inputs import prepare_inputs
+    from morphcore.auto_diagonals import COARSE
+
+    src, tgt, extra = _pair("snake-plain")
+    places = []
+    for samples in (None, 4000):
+        report = tmp_path / "report.json"
+        options = ["--samples", str(samples)] if samples else []
+        morph(tmp_path / "out.svg", src, tgt, *extra, "--frames", str(CHECK_FRAMES), *options,
+              "--report", str(report))
+        rep = json.loads(report.read_text())["pairs"][0]["crossings"]
+        assert rep["method"] == "diagonals" and rep["shift"] == 0, rep
+        P = prepare_inputs(SAMPLES / src, SAMPLES / tgt, samples=samples, correspondence="anchors").pairs[0].P0
+        e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
+        s = (np.cumsum(e) - e) / e.sum()  # arc-length fraction of every vertex
+        places.append(sorted(tuple(sorted((s[i], s[j]))) for i, j in rep["diagonals"]))
+    lean, dense = places
+    assert len(lean) == len(dense) > 0
+    # the same diagonals: ends within one candidate spacing along the curve
+    np.testing.assert_allclose(np.array(lean), np.array(dense), atol=1 / COARSE)
