@@ -36,8 +36,11 @@ DENSE = ["--samples", "4000", "--precision", "8"]
 CHECK_FRAMES = 5
 CHECK_PX = 256
 #: The pairs checked: two plain ones and the hard ones, whose route (snake-plain: the
-#: crossing-free mode's diagonals) or thin straight edges (bars, a) could differ.
-FIDELITY_PAIRS = ["star-pentagon", "O", "snake-plain", "bars", "a"]
+#: crossing-free mode's diagonals), flip (limacon) or thin straight edges (bars, a) could differ.
+FIDELITY_PAIRS = ["star-pentagon", "O", "snake-plain", "limacon", "bars", "a"]
+#: The limacon's flip lands this close (a fraction of the drawing's size) to where it lands
+#: at --samples 4000 (measured 0.0002; one default-sampling vertex away is 0.006).
+FLIP_PLACE_TOL = 0.001
 
 
 def morph(out: Path, src: str, tgt: str, *options: str) -> None:
@@ -99,3 +102,23 @@ def test_crossing_free_route_does_not_depend_on_sampling(tmp_path):
     assert len(lean) == len(dense) > 0
     # the same diagonals: ends within one candidate spacing along the curve
     np.testing.assert_allclose(np.array(lean), np.array(dense), atol=1 / COARSE)
+
+
+def test_flip_place_does_not_depend_on_sampling(tmp_path):
+    """limacon (--allow-flips): the flip lands at the same point of the source at the default
+    sampling and at --samples 4000 (it landed a vertex away, and every middle frame differed by
+    1 % of its area)."""
+    from io_svg.inputs import prepare_inputs
+
+    src, tgt, extra = _pair("limacon")
+    points = []
+    for samples in (None, 4000):
+        report = tmp_path / "report.json"
+        options = ["--samples", str(samples)] if samples else []
+        morph(tmp_path / "out.svg", src, tgt, *extra, "--frames", str(CHECK_FRAMES), *options,
+              "--report", str(report))
+        (flip,) = json.loads(report.read_text())["pairs"][0]["flips"]
+        P = prepare_inputs(SAMPLES / src, SAMPLES / tgt, samples=samples).pairs[0].P0
+        points.append(P[flip["vertex"]])
+    size = 180.0  # the limacon's viewBox
+    assert np.hypot(*(points[0] - points[1])) <= FLIP_PLACE_TOL * size, points
