@@ -17,7 +17,7 @@ ICONS = DATA / "icons"
 GLYPHS = DATA / "corpus" / "glyphs"
 TIMES = np.linspace(0, 1, 60)
 #: The undo -> redo shaft is never narrower than this fraction of its width at the ends
-#: (measured with the mode 0.87 with the default adaptive sampling, 0.94 at 400 uniform
+#: (measured with the mode 0.88 with the default adaptive sampling, 0.88 at 400 uniform
 #: samples; without it 0.02 and 0.008: the shaft closes at t = 1/2).
 UNDO_SHAFT_FRACTION = 0.8
 #: Corpus test: crossing frames fall at least this many times against --crossings allow,
@@ -101,8 +101,8 @@ def test_corpus_pairs_lose_their_crossings():
     frames = np.linspace(0, 1, 30)
     rows = []
     for a, b, kw in _corpus_pairs():
-        # The default (adaptive) sampling, as a user gets it: measured 170 -> 4 crossing
-        # frames, 2 pairs left (at 400 uniform samples 170 -> 17); docs/crossings.md
+        # The default (adaptive) sampling, as a user gets it: measured 170 -> 2 crossing
+        # frames, 1 pair left (at 400 uniform samples 170 -> 13); docs/crossings.md
         pair = prepare_inputs(a, b, **kw).pairs[0]
         m, rep = avoid_crossings(pair.P0, pair.P1, frames)
         assert m.certificates.all_regular, (a.name, b.name)
