@@ -77,24 +77,32 @@ def test_default_output_draws_what_dense_sampling_draws(tmp_path, name):
     assert min(ious) >= MIN_IOU, ious
 
 
+def _morphed_at(tmp_path, name: str, samples):
+    """The report's pair and the source polygon of sample pair ``name`` morphed with
+    ``samples`` (None: the default sampling), CHECK_FRAMES frames."""
+    from io_svg.inputs import prepare_inputs
+
+    src, tgt, extra = _pair(name)
+    report = tmp_path / "report.json"
+    options = ["--samples", str(samples)] if samples else []
+    morph(tmp_path / "out.svg", src, tgt, *extra, "--frames", str(CHECK_FRAMES), *options, "--report", str(report))
+    kw = {"correspondence": extra[extra.index("--correspondence") + 1]} if "--correspondence" in extra else {}
+    P0 = prepare_inputs(SAMPLES / src, SAMPLES / tgt, samples=samples, **kw).pairs[0].P0
+    return json.loads(report.read_text())["pairs"][0], P0
+
+
 def test_crossing_free_route_does_not_depend_on_sampling(tmp_path):
     """snake-plain (anchors): the crossing-free mode holds the thin body open by the same
     automatic diagonals, at the same places along the curves, at the default sampling and
     at --samples 4000 (it used to take a start shift there, giving up the anchors, and the
     diagonals' order among the body's equally thin necks depended on the sampling)."""
-    from io_svg.inputs import prepare_inputs
     from morphcore.auto_diagonals import COARSE
 
-    src, tgt, extra = _pair("snake-plain")
     places = []
     for samples in (None, 4000):
-        report = tmp_path / "report.json"
-        options = ["--samples", str(samples)] if samples else []
-        morph(tmp_path / "out.svg", src, tgt, *extra, "--frames", str(CHECK_FRAMES), *options,
-              "--report", str(report))
-        rep = json.loads(report.read_text())["pairs"][0]["crossings"]
+        pair, P = _morphed_at(tmp_path, "snake-plain", samples)
+        rep = pair["crossings"]
         assert rep["method"] == "diagonals" and rep["shift"] == 0, rep
-        P = prepare_inputs(SAMPLES / src, SAMPLES / tgt, samples=samples, correspondence="anchors").pairs[0].P0
         e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
         s = (np.cumsum(e) - e) / e.sum()  # arc-length fraction of every vertex
         places.append(sorted(tuple(sorted((s[i], s[j]))) for i, j in rep["diagonals"]))
@@ -108,17 +116,10 @@ def test_flip_place_does_not_depend_on_sampling(tmp_path):
     """limacon (--allow-flips): the flip lands at the same point of the source at the default
     sampling and at --samples 4000 (it landed a vertex away, and every middle frame differed by
     1 % of its area)."""
-    from io_svg.inputs import prepare_inputs
-
-    src, tgt, extra = _pair("limacon")
     points = []
     for samples in (None, 4000):
-        report = tmp_path / "report.json"
-        options = ["--samples", str(samples)] if samples else []
-        morph(tmp_path / "out.svg", src, tgt, *extra, "--frames", str(CHECK_FRAMES), *options,
-              "--report", str(report))
-        (flip,) = json.loads(report.read_text())["pairs"][0]["flips"]
-        P = prepare_inputs(SAMPLES / src, SAMPLES / tgt, samples=samples).pairs[0].P0
+        pair, P = _morphed_at(tmp_path, "limacon", samples)
+        (flip,) = pair["flips"]
         points.append(P[flip["vertex"]])
     size = 180.0  # the limacon's viewBox
     assert np.hypot(*(points[0] - points[1])) <= FLIP_PLACE_TOL * size, points
