@@ -9,7 +9,7 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from io_svg.numbers import compact_rows, compact_text
@@ -54,6 +54,7 @@ def read_back(frames_text: list[str], subpaths: list[np.ndarray], decimals: int)
             np.testing.assert_allclose(P, R, rtol=0, atol=READ_BACK_TOL * 10.0 ** -dec + sum_tol)
 
 
+@settings(deadline=None)  # up to ten rounds of the grid per frame; a loaded machine took 270 ms
 @given(frames=hnp.arrays(np.float64, st.tuples(st.integers(1, 4), st.integers(2, 9), st.just(2)),
                          elements=COORD),
        decimals=st.integers(0, 9))
@@ -61,6 +62,7 @@ def test_property_reads_back_as_the_rounded_vertices(frames, decimals):
     read_back(path_ds([frames], decimals), [frames], decimals)
 
 
+@settings(deadline=None)
 @given(a=hnp.arrays(np.float64, st.tuples(st.just(3), st.integers(2, 6), st.just(2)), elements=COORD),
        b=hnp.arrays(np.float64, st.tuples(st.just(3), st.integers(2, 6), st.just(2)), elements=COORD),
        decimals=st.integers(0, 6))
@@ -78,6 +80,18 @@ def test_property_arrays_and_one_number_at_a_time_agree(ints, decimals, data):
     prefix = np.array(data.draw(st.lists(st.sampled_from([0, 0, ord("m"), ord("l")]), min_size=N, max_size=N)))
     prefix[0] = ord("m")
     suffix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("z")]), min_size=N, max_size=N)))
+    assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
+
+
+@given(data=st.data(), decimals=st.integers(0, 4), rows=st.integers(1, 3), cols=st.integers(1, 12))
+def test_property_short_numbers_agree_with_one_number_at_a_time(data, decimals, rows, cols):
+    """Integer parts below 10^4 with at most 4 decimals (the one-word path of compact_rows)."""
+    top = 10 ** (4 + decimals) - 1
+    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-top, top), st.integers(-12, 12)),
+                                       min_size=rows * cols, max_size=rows * cols))).reshape(rows, cols)
+    prefix = np.array(data.draw(st.lists(st.sampled_from([0, 0, ord("M"), ord("l")]), min_size=cols,
+                                         max_size=cols)))
+    suffix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("z")]), min_size=cols, max_size=cols)))
     assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
 
 
