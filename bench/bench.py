@@ -421,9 +421,10 @@ def main(argv=None):
         count = 100 if quick else 1000
         from batchbench import JOB_OPTIONS
 
-        print(f"9. Batch: {count} pairs of one-contour icons (tests/data corpus and icons, seed 16; "
-              f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs one "
-              "regmorph batch -j2 (wall times; shared machine: quote the ratio)")
+        print(f"9. Batch: {count} pairs of filled one-contour icons (tests/data corpus and icons, seed 16; "
+              f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs "
+              "regmorph batch -j2, alternating in chunks of 100 pairs (one batch per chunk), so that both "
+              "see the same load of the shared machine")
         tab = batch_table(count, workers=2)
         print(tab)
         print(tab.note, end="\n\n")
@@ -469,8 +470,9 @@ def main(argv=None):
         from output_size import output_size_table  # issue 13's section
 
         print("14. Output size (issue 13): the default animated SVG of each bundled sample pair, bytes "
-              "before issue 13 and now; smallest silhouette IoU of a frame (60 frames at 512 px) against "
-              "--samples 4000 --precision 8, and against --precision 8 alone (rounding only)")
+              "before issue 13 and now; smallest coverage IoU of a frame (60 frames at 512 px; the criterion, "
+              ">= 0.995) and silhouette IoU against --samples 4000 --precision 8, and against --precision 8 "
+              "alone (rounding only)")
         print(output_size_table())
     print(f"total bench time {time.perf_counter() - started:.0f} s")
 
