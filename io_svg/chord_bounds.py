@@ -29,7 +29,7 @@ import numpy as np
 
 from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
 
-__all__ = ["chord_deviation", "hausdorff_bound", "sub_pieces"]
+__all__ = ["chord_deviation", "hausdorff_bound", "phase", "sub_pieces"]
 
 
 def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
@@ -41,6 +41,11 @@ def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
     """
     ka = np.floor(ga).astype(np.int64)
     kb = np.maximum(np.ceil(gb).astype(np.int64) - 1, ka)
+    if (kb == ka).all():  # every piece inside one segment
+        piece = np.arange(len(ga))
+        ta = np.clip(ga - ka, 0.0, 1.0)
+        tb = np.clip(gb - ka, 0.0, 1.0)
+        return piece, base + np.mod(ka, m), ta, tb
     counts = kb - ka + 1
     piece = np.repeat(np.arange(len(ga)), counts)
     first = np.repeat(np.cumsum(counts) - counts, counts)
@@ -58,9 +63,10 @@ def _cubic_restrict(P: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray
     The four blossoms B(ta, ta, ta), B(ta, ta, tb), B(ta, tb, tb), B(tb, tb, tb) are
     computed side by side as the columns of (k, 4) arrays.
     """
-    x = np.column_stack([ta, ta, ta, tb])
-    y = np.column_stack([ta, ta, tb, tb])
-    z = np.column_stack([ta, tb, tb, tb])
+    x, y, z = np.empty((3, len(ta), 4))
+    x[:, :3], x[:, 3] = ta[:, None], tb
+    y[:, :2], y[:, 2:] = ta[:, None], tb[:, None]
+    z[:, 0], z[:, 1:] = ta, tb[:, None]
     u = (1 - x, x)
     v = (1 - y, y)
     w = (1 - z, z)
@@ -68,8 +74,9 @@ def _cubic_restrict(P: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray
     # B(x, y, z) = sum over choices of the products; the control index counts the "t" factors
     for i in (0, 1):
         for j in (0, 1):
+            uv = u[i] * v[j]
             for k in (0, 1):
-                out = out + u[i] * v[j] * w[k] * P[:, i + j + k, None]
+                out = out + uv * w[k] * P[:, i + j + k, None]
     return out
 
 
@@ -100,10 +107,16 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
     gb = np.asarray(gb, dtype=np.float64)
     piece, seg, ta, tb = sub_pieces(S.m, ga, gb) if pieces is None else pieces
     c = chord[piece]
-    dev = np.full(len(piece), np.inf)
     arc = S.kind[seg] == KIND_ARC
+    if not arc.any():  # Bezier pieces only
+        C = restrict(G[seg], ta, tb)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ang = np.abs(phase(C / c[:, None]))
+        dev = np.where((C != 0).all(axis=1) & (c != 0), ang.max(axis=1), np.inf)
+        return _per_chord(dev, piece, len(ga))
+    dev = np.full(len(piece), np.inf)
     cub = ~arc
-    if np.any(cub):
+    if cub.any():
         C = restrict(G[seg[cub]], ta[cub], tb[cub])
         with np.errstate(invalid="ignore", divide="ignore"):
             ang = np.abs(np.angle(C / c[cub, None]))
@@ -115,8 +128,23 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
             d0 = np.angle(arc_direction(S, s, ta[arc]) / c[arc])
         d1 = d0 + arc_sweep(S, s, ta[arc], tb[arc])
         dev[arc] = np.where(c[arc] != 0, np.maximum(np.abs(d0), np.abs(d1)), np.inf)
-    D = np.zeros(len(ga))
-    np.maximum.at(D, piece, np.where(np.isfinite(dev), dev, np.inf))
+    return _per_chord(dev, piece, len(ga))
+
+
+def phase(z: np.ndarray) -> np.ndarray:
+    """np.angle(z) for complex arrays, without its Python wrapper."""
+    return np.arctan2(z.imag, z.real)
+
+
+def _per_chord(dev: np.ndarray, piece: np.ndarray, n: int) -> np.ndarray:
+    """D per chord: the largest deviation over its sub-pieces (inf where one is not
+    finite or D reaches pi/2)."""
+    dev = np.where(np.isfinite(dev), dev, np.inf)
+    if len(piece) == n:  # one sub-piece per chord (piece is arange(n))
+        D = np.maximum(0.0, dev)
+    else:
+        D = np.zeros(n)
+        np.maximum.at(D, piece, dev)
     return np.where(D < np.pi / 2, D, np.inf)
 
 
@@ -168,14 +196,23 @@ def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarr
     norm = np.abs(chord)
     with np.errstate(invalid="ignore", divide="ignore"):
         tent = norm / 2 * np.tan(np.minimum(D, np.pi / 2 - 1e-12))
-        dist = np.zeros(len(piece))
-        arc = np.flatnonzero(S.kind[seg] == KIND_ARC)
-        if arc.size:
+        arc = S.kind[seg] == KIND_ARC
+        if not arc.any():  # Bezier pieces only
+            C = _cubic_restrict(S.ctrl[seg], ta, tb)
+            off = np.abs(((C - start[piece, None]) * np.conj(c[:, None])).imag) / norm[piece, None]
+            dist = off.max(axis=1)
+        else:
+            dist = np.zeros(len(piece))
+            arc = np.flatnonzero(arc)
             dist[arc] = _arc_offset(S, seg[arc], ta[arc], tb[arc], start[piece[arc]], c[arc])
-        cub = np.flatnonzero(S.kind[seg] != KIND_ARC)
-        C = _cubic_restrict(S.ctrl[seg[cub]], ta[cub], tb[cub])
-        off = np.abs(((C - start[piece[cub], None]) * np.conj(c[cub, None])).imag) / norm[piece[cub], None]
-        dist[cub] = off.max(axis=1)
-    out = np.zeros(len(chord))
-    np.maximum.at(out, piece, np.where(np.isnan(dist), np.inf, dist))
+            cub = np.flatnonzero(S.kind[seg] != KIND_ARC)
+            C = _cubic_restrict(S.ctrl[seg[cub]], ta[cub], tb[cub])
+            off = np.abs(((C - start[piece[cub], None]) * np.conj(c[cub, None])).imag) / norm[piece[cub], None]
+            dist[cub] = off.max(axis=1)
+    dist = np.where(np.isnan(dist), np.inf, dist)
+    if len(piece) == len(chord):  # one sub-piece per chord
+        out = np.maximum(0.0, dist)
+    else:
+        out = np.zeros(len(chord))
+        np.maximum.at(out, piece, dist)
     return np.where(np.isfinite(D) & (norm > 0), np.minimum(out, tent), np.inf)

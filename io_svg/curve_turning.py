@@ -57,6 +57,8 @@ __all__ = [
     "segment_sweeps",
     "corner_turns",
     "curve_turning",
+    "curve_turnings",
+    "concatenated",
 ]
 
 #: A corner whose turn is within this many radians of +-pi is a cusp. It is wider
@@ -128,8 +130,12 @@ def segment_points(S: Segments, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Complex points of segments ``seg`` (indices into ``S``) at local parameters ``t``."""
     seg = np.asarray(seg)
     t = np.asarray(t, dtype=np.float64)
-    out = np.empty(seg.shape, dtype=np.complex128)
     cub = S.kind[seg] == KIND_CUBIC
+    if cub.all():  # Beziers only
+        P = S.ctrl[seg]
+        v = 1.0 - t
+        return (v ** 3) * P[..., 0] + 3 * v * v * t * P[..., 1] + 3 * v * t * t * P[..., 2] + t ** 3 * P[..., 3]
+    out = np.empty(seg.shape, dtype=np.complex128)
     if np.any(cub):
         P = S.ctrl[seg[cub]]
         u = t[cub]
@@ -176,8 +182,9 @@ def direction_hodograph(S: Segments) -> np.ndarray:
 def restrict(G: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
     """(k, 3) control points of the quadratic Beziers ``G`` restricted to [ta, tb]: the
     blossoms B(ta, ta), B(ta, tb), B(tb, tb), side by side as the columns of (k, 3) arrays."""
-    x = np.column_stack([ta, ta, tb])
-    y = np.column_stack([ta, tb, tb])
+    x, y = np.empty((2, len(ta), 3))
+    x[:, :2], x[:, 2] = ta[:, None], tb
+    y[:, 0], y[:, 1:] = ta, tb[:, None]
     return (1 - x) * (1 - y) * G[:, 0, None] + ((1 - x) * y + x * (1 - y)) * G[:, 1, None] + x * y * G[:, 2, None]
 
 
@@ -348,3 +355,40 @@ def curve_turning(path, G: np.ndarray | None = None, ends: tuple[np.ndarray, np.
     sweeps = segment_sweeps(S, G)
     tau = int(turns_to_turning_number(np.concatenate([sweeps, turns])))
     return CurveTurning(tau, sweeps, turns)
+
+
+def concatenated(parts: list[Segments]) -> Segments:
+    """The segments of several paths laid end to end (one table for batched work)."""
+    return Segments(np.concatenate([s.kind for s in parts]), np.concatenate([s.ctrl for s in parts]),
+                    np.concatenate([s.arc for s in parts]), np.concatenate([s.arc_delta for s in parts]))
+
+
+def curve_turnings(parts: list[Segments]):
+    """:func:`curve_turning` of many closed paths at once, with their direction hodographs
+    and :func:`end_directions`: per path ``(CurveTurning, G, (start, end))``, the same
+    numbers as one call each (every step works segment by segment; the sums are per path).
+
+    Returns None when one of them is not regular: :func:`curve_turning` of each says which.
+    """
+    S = concatenated(parts)
+    m = np.array([p.m for p in parts], dtype=np.int64)
+    ends = np.cumsum(m)
+    G = direction_hodograph(S)
+    try:
+        start, end = end_directions(S, G)
+    except NotRegularError:
+        return None
+    prev = np.arange(S.m) - 1  # the segment before each joint, in its own path
+    prev[ends - m] = ends - 1
+    turns = np.angle(start / end[prev])
+    if (np.abs(turns) >= np.pi - CUSP_MARGIN).any():
+        return None
+    try:
+        sweeps = segment_sweeps(S, G)
+    except NotRegularError:
+        return None
+    out = []
+    for a, b in zip(ends - m, ends):
+        tau = int(turns_to_turning_number(np.concatenate([sweeps[a:b], turns[a:b]])))
+        out.append((CurveTurning(tau, sweeps[a:b], turns[a:b]), G[a:b], (start[a:b], end[a:b])))
+    return out

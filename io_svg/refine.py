@@ -22,10 +22,15 @@ rounds or beyond MAX_SAMPLED_VERTICES vertices.
 
 Every edge of every curve of every group lives in one set of arrays: an edge
 is its group, (ua, ub) and, per curve of its group, the global parameters and
-points of its two ends; a round evaluates the new vertices and bounds the new
-edges of all groups in a fixed number of numpy operations. Only split edges are
-bounded again (the bounds depend on an edge's own ends), the corner checks are
-redone every round. The result is, bit for bit, that of refining each group
+points of its two ends; the new vertices and edges of all groups are evaluated
+in a fixed number of numpy operations. Only split edges are bounded again (the
+bounds depend on an edge's own ends), the corner checks are redone every round.
+Edges are nodes of binary trees (a split edge's halves are its children), and
+the evaluation runs ahead of the rounds: when few edges are to be split, the
+subtrees of several levels below them are evaluated at once (each numpy call
+costs about as much for a few values as for hundreds), and the rounds that
+follow split what they need from them, in the same order as one level at a
+time. The result is, bit for bit, that of refining each group
 alone with the curves' own methods (:meth:`io_svg.sample.Curve.global_params`,
 :meth:`~io_svg.sample.Curve.at`): the same formulas on the same numbers; the
 interpolations are numpy.interp's arithmetic on tables of several curves laid
@@ -42,10 +47,15 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
-from .chord_bounds import chord_deviation, hausdorff_bound, sub_pieces
-from .curve_turning import Segments, segment_points
+from .chord_bounds import chord_deviation, hausdorff_bound, phase, sub_pieces
+from .curve_turning import concatenated, segment_points
 
-__all__ = ["refine_groups"]
+__all__ = ["CurveSet", "refine_groups"]
+
+#: Rounds whose edges are evaluated at once, ahead of the rounds that split them: up to
+#: this many levels of every edge to split, while they number at most LOOKAHEAD_VALUES.
+LOOKAHEAD_LEVELS = 4
+LOOKAHEAD_VALUES = 256
 
 
 @dataclass(frozen=True)
@@ -94,16 +104,22 @@ def _interp(T: _Tables, group: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.where(j < lo, T.f[lo], np.where(j >= hi - 1, T.f[hi - 1], out))
 
 
-class _Curves:
-    """Every curve of a batch: segments, hodographs, tangents, corner turns and
-    arc-length tables laid end to end."""
+class CurveSet:
+    """Every curve of a batch (:class:`io_svg.sample.Curve` objects): segments,
+    hodographs, tangents, corner turns and arc-length tables laid end to end; curve
+    ``index[id(c)]`` of the batch is ``c``."""
 
     def __init__(self, curves) -> None:
+        self.index: dict[int, int] = {}
+        unique = []
+        for c in curves:
+            if id(c) not in self.index:
+                self.index[id(c)] = len(unique)
+                unique.append(c)
+        curves = unique
         self.m = np.array([c.m for c in curves], dtype=np.int64)
         self.base = np.cumsum(self.m) - self.m
-        S = [c.segments for c in curves]
-        self.S = Segments(np.concatenate([s.kind for s in S]), np.concatenate([s.ctrl for s in S]),
-                          np.concatenate([s.arc for s in S]), np.concatenate([s.arc_delta for s in S]))
+        self.S = concatenated([c.segments for c in curves])
         self.hodograph = np.concatenate([c.hodograph for c in curves])
         ends = [c.tangents() for c in curves]
         self.start = np.concatenate([a for a, _ in ends])
@@ -119,6 +135,10 @@ class _Curves:
         gr = np.rint(g)
         g = np.where(np.abs(g - gr) < JOINT_SNAP_TOL, gr, g)
         return g + laps * self.m[cid]
+
+    def points(self, cid: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """:meth:`io_svg.sample.Curve.points` of curves ``cid`` at ``s`` (complex)."""
+        return self.at(cid, self.global_params(cid, np.mod(s, 1.0)))
 
     def at(self, cid: np.ndarray, g: np.ndarray) -> np.ndarray:
         """:meth:`io_svg.sample.Curve.at` of curves ``cid`` at ``g``."""
@@ -137,7 +157,7 @@ class _Curves:
         return joint[corner], j[corner]
 
 
-def refine_groups(groups) -> list:
+def refine_groups(groups, curves: CurveSet | None = None) -> list:
     """Refine every group; per group the sorted parameters u, or the error that refuses it.
 
     Parameters
@@ -145,6 +165,8 @@ def refine_groups(groups) -> list:
     groups : list of (tracks, u)
         ``tracks``: the group's :class:`io_svg.sample.Track` objects (the same number in
         every group); ``u``: its initial parameters, sorted, in [0, 1).
+    curves : CurveSet, optional
+        Holding every track's curve (made from them when not given).
 
     Returns
     -------
@@ -154,14 +176,8 @@ def refine_groups(groups) -> list:
     """
     K = len(groups[0][0])
     tracks = [tr for trs, _ in groups for tr in trs]
-    index: dict[int, int] = {}
-    curves = []
-    for tr in tracks:
-        if id(tr.curve) not in index:
-            index[id(tr.curve)] = len(curves)
-            curves.append(tr.curve)
-    C = _Curves(curves)
-    t_cid = np.array([index[id(tr.curve)] for tr in tracks], dtype=np.int64)
+    C = CurveSet([tr.curve for tr in tracks]) if curves is None else curves
+    t_cid = np.array([C.index[id(tr.curve)] for tr in tracks], dtype=np.int64)
     t_off = np.array([tr.off for tr in tracks])
     t_eps = np.array([tr.eps for tr in tracks])
     knots = _tables([(tr.ku, tr.kr) for tr in tracks])
@@ -173,8 +189,7 @@ def refine_groups(groups) -> list:
     def vertices(grp: np.ndarray, u: np.ndarray):
         """(len(u), K) track ids, global parameters and points of the groups' curves at ``u``."""
         tid = grp[:, None] * K + kk
-        uu = np.broadcast_to(u[:, None], tid.shape)
-        s = t_off[tid] + (uu if plain else _interp(knots, tid, uu))
+        s = t_off[tid] + (u[:, None] if plain else _interp(knots, tid, u[:, None]))
         cid = t_cid[tid]
         g = C.global_params(cid, s)
         return tid, g, C.at(cid, g)
@@ -198,8 +213,11 @@ def refine_groups(groups) -> list:
             bad[near] = H > eps[near]
         return D.reshape(-1, K), bad.reshape(-1, K)
 
-    # The edges of every group: (E,) group, ua, ub; (E, K), per curve of the group: ga, gb,
-    # za, zb (ends), chord, D and ebad (misses a bound). First the initial polygons:
+    # Edges are nodes of binary trees (a split edge's halves are its children): (N,) group,
+    # ua, ub, child (the first half; the second half follows it; -1 while not evaluated),
+    # whether it may be split (longer than MIN_PIECE); (N, K), per curve of the group: ga,
+    # gb, za, zb (ends), chord, D, ebad (misses a bound). The polygons are the nodes in
+    # ``front``. First the initial polygons:
     sizes = np.array([len(u) for _, u in groups], dtype=np.int64)
     u = np.concatenate([np.asarray(u, dtype=np.float64) for _, u in groups])
     grp = np.repeat(np.arange(len(groups)), sizes)
@@ -214,6 +232,9 @@ def refine_groups(groups) -> list:
     gb[last] = g[first] + C.m[t_cid[tid[last]]]
     chord = zb - za
     D, ebad = bounds(grp, ga, gb, za, chord)
+    splittable = (ub - ua) > MIN_PIECE
+    child = np.full(len(u), -1)
+    front = np.arange(len(u))
     prev = np.arange(len(u)) - 1  # the edge into each vertex
     prev[first] = last
     # corners: vertex v (track k) has edge v out and edge prev[v] in
@@ -221,97 +242,171 @@ def refine_groups(groups) -> list:
     cv_out, cv_k = np.divmod(v, K)
     cv_in = prev[cv_out]
     cv_j = j
+    # corners at midpoints not split yet: the node whose midpoint it is, its track, its joint
+    pc_node, pc_k, pc_j = np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.int64)
+
+    def expand(X: np.ndarray, L: int) -> None:
+        """Evaluate the subtrees of depth L under nodes ``X``: every vertex at once, then
+        every edge at once; the rounds then take what they split from them."""
+        nonlocal ua, ub, grp, ga, gb, za, zb, chord, D, ebad, splittable, child, pc_node, pc_k, pc_j
+        n, w = len(X), 2 ** L
+        U = np.empty((n, w + 1))
+        U[:, 0], U[:, w] = ua[X], ub[X]
+        h = w // 2
+        while h:  # each midpoint from the two ends of its edge, as a round computes it
+            U[:, h::2 * h] = (U[:, 0:w:2 * h] + U[:, 2 * h::2 * h]) / 2
+            h //= 2
+        gX = grp[X]
+        tid_m, gm, zm = vertices(np.repeat(gX, w - 1), U[:, 1:w].ravel())
+        Gv = np.empty((n, w + 1, K))
+        Zv = np.empty((n, w + 1, K), dtype=np.complex128)
+        Gv[:, 0], Gv[:, w], Gv[:, 1:w] = ga[X], gb[X], gm.reshape(n, w - 1, K)
+        Zv[:, 0], Zv[:, w], Zv[:, 1:w] = za[X], zb[X], zm.reshape(n, w - 1, K)
+        base = len(ua)
+        starts, sizes_d = [], []
+        for d in range(1, L + 1):  # level d: 2**d edges per subtree, node-major
+            starts.append(base)
+            sizes_d.append(n << d)
+            base += n << d
+        lv = lambda A, d: A[:, 0:w:w >> d].reshape((n << d,) + A.shape[2:])  # noqa: E731
+        rv = lambda A, d: A[:, w >> d::w >> d].reshape((n << d,) + A.shape[2:])  # noqa: E731
+        levels = range(1, L + 1)
+        n_ua = np.concatenate([lv(U, d) for d in levels])
+        n_ub = np.concatenate([rv(U, d) for d in levels])
+        n_ga = np.concatenate([lv(Gv, d) for d in levels])
+        n_gb = np.concatenate([rv(Gv, d) for d in levels])
+        n_za = np.concatenate([lv(Zv, d) for d in levels])
+        n_zb = np.concatenate([rv(Zv, d) for d in levels])
+        n_grp = np.concatenate([np.repeat(gX, 1 << d) for d in levels])
+        n_chord = n_zb - n_za
+        n_D, n_bad = bounds(n_grp, n_ga, n_gb, n_za, n_chord)
+        total = sum(sizes_d)
+        n_child = np.full(total, -1)
+        for d in range(1, L):
+            o = starts[d - 1] - len(ua)
+            n_child[o:o + sizes_d[d - 1]] = starts[d] + 2 * np.arange(sizes_d[d - 1])
+        child[X] = starts[0] + 2 * np.arange(n)
+        # corners among the new vertices: position p of subtree x is the midpoint of the
+        # node at level d(p) (p's lowest set bit is 2**(L - 1 - d)), number (p - h) / 2h there
+        v, j = C.corners(t_cid[tid_m].ravel(), gm.ravel())
+        if v.size:
+            q, k = np.divmod(v, K)
+            x, p = np.divmod(q, w - 1)
+            p = p + 1
+            low = p & -p
+            d = L - 1 - np.log2(low).astype(np.int64)
+            start = np.array([0] + starts)[d]
+            node = np.where(d == 0, X[x], start + (x << d) + (p - low) // (2 * low))
+            pc_node, pc_k, pc_j = (np.concatenate([pc_node, node]), np.concatenate([pc_k, k]),
+                                   np.concatenate([pc_j, j]))
+        ua, ub = np.concatenate([ua, n_ua]), np.concatenate([ub, n_ub])
+        grp = np.concatenate([grp, n_grp])
+        ga, gb = np.concatenate([ga, n_ga]), np.concatenate([gb, n_gb])
+        za, zb = np.concatenate([za, n_za]), np.concatenate([zb, n_zb])
+        chord = np.concatenate([chord, n_chord])
+        D, ebad = np.concatenate([D, n_D]), np.concatenate([ebad, n_bad])
+        splittable = np.concatenate([splittable, (n_ub - n_ua) > MIN_PIECE])
+        child = np.concatenate([child, n_child])
 
     out: list = [None] * len(groups)
     live = np.ones(len(groups), dtype=bool)
+    corner_constants = None
     for _ in range(REFINE_ROUNDS):
-        bad = ebad.any(axis=1)
+        bad = ebad[front].any(axis=1)
         if cv_j.size:
-            bad |= _corner_faults(C, cv_j, chord[cv_in, cv_k], chord[cv_out, cv_k], D[cv_in, cv_k],
-                                  D[cv_out, cv_k], cv_in, cv_out, len(ua))
-        bad &= (ub - ua) > MIN_PIECE
-        bad &= live[grp]
-        counts = np.bincount(grp[bad], minlength=len(groups))
+            if corner_constants is None:
+                corner_constants = _corner_constants(C, cv_j)
+            mark = np.zeros(len(ua), dtype=bool)
+            _corner_faults(corner_constants, chord[cv_in, cv_k], chord[cv_out, cv_k], D[cv_in, cv_k],
+                           D[cv_out, cv_k], cv_in, cv_out, mark)
+            bad |= mark[front]
+        bad &= splittable[front]
+        fgrp = grp[front]
+        bad &= live[fgrp]
+        counts = np.bincount(fgrp[bad], minlength=len(groups))
         live &= counts > 0  # the others are done
         if not live.any():
             break
-        edges = np.bincount(grp, minlength=len(groups))
+        edges = np.bincount(fgrp, minlength=len(groups))
         for gi in np.flatnonzero(live & (edges + counts > MAX_SAMPLED_VERTICES)):
             live[gi] = False
             out[gi] = LimitError(f"sampling within the tolerance needs more than {MAX_SAMPLED_VERTICES} "
                                  f"vertices; give a coarser tolerance or --samples")
-            bad &= grp != gi
-        at = np.flatnonzero(bad)
+            bad &= fgrp != gi
+        at = front[bad]
         if not at.size:
             continue
-        # split: the first half keeps the edge's index, the second half is appended
-        um = (ua[at] + ub[at]) / 2
-        tid_m, gm, zm = vertices(grp[at], um)
-        E, new = len(ua), len(ua) + np.arange(at.size)
-        ua = np.concatenate([ua, um])
-        ub = np.concatenate([ub, ub[at]])
-        ub[at] = um
-        grp = np.concatenate([grp, grp[at]])
-        ga = np.concatenate([ga, gm])
-        gb = np.concatenate([gb, gb[at]])
-        gb[at] = gm
-        za = np.concatenate([za, zm])
-        zb = np.concatenate([zb, zb[at]])
-        zb[at] = zm
-        chord = zb - za
-        renum = np.arange(E)
-        renum[at] = new
-        cv_in = renum[cv_in]
-        v, j = C.corners(t_cid[tid_m].ravel(), gm.ravel())
-        if v.size:  # a midpoint on a corner (rounding): the two halves are its edges
-            w, k = np.divmod(v, K)
-            cv_in, cv_out = np.concatenate([cv_in, at[w]]), np.concatenate([cv_out, new[w]])
-            cv_k, cv_j = np.concatenate([cv_k, k]), np.concatenate([cv_j, j])
-        changed = np.concatenate([at, new])
-        d, b = bounds(grp[changed], ga[changed], gb[changed], za[changed], chord[changed])
-        D = np.concatenate([D, d[at.size:]])
-        D[at] = d[:at.size]
-        ebad = np.concatenate([ebad, b[at.size:]])
-        ebad[at] = b[:at.size]
+        need = at[child[at] < 0]
+        if need.size:
+            expand(need, _depth(need.size * K))
+        left = child[at]
+        front = np.concatenate([front[~bad], left, left + 1])
+        split = np.zeros(len(ua), dtype=bool)
+        split[at] = True
+        o = split[cv_out]
+        cv_out[o] = child[cv_out[o]]  # the first half starts where its edge did
+        i = split[cv_in]
+        cv_in[i] = child[cv_in[i]] + 1  # the second half ends where its edge did
+        if pc_node.size:
+            hit = split[pc_node]
+            if hit.any():  # a midpoint on a corner (rounding): the two halves are its edges
+                c = child[pc_node[hit]]
+                cv_in, cv_out = np.concatenate([cv_in, c]), np.concatenate([cv_out, c + 1])
+                cv_k, cv_j = np.concatenate([cv_k, pc_k[hit]]), np.concatenate([cv_j, pc_j[hit]])
+                corner_constants = None
+                pc_node, pc_k, pc_j = pc_node[~hit], pc_k[~hit], pc_j[~hit]
     else:
         for gi in np.flatnonzero(live):
             out[gi] = InputError(f"the curve could not be sampled in {REFINE_ROUNDS} rounds of refinement "
                                  f"(a corner or a bend too sharp to resolve); smooth it")
-    order = np.lexsort((ua, grp))
-    ends = np.cumsum(np.bincount(grp, minlength=len(groups)))
-    for gi, part in enumerate(np.split(ua[order], ends[:-1])):
+    fgrp = grp[front]
+    order = np.lexsort((ua[front], fgrp))
+    ends = np.cumsum(np.bincount(fgrp, minlength=len(groups)))
+    for gi, part in enumerate(np.split(ua[front][order], ends[:-1])):
         if out[gi] is None:
             out[gi] = part
     return out
 
 
-def _corner_faults(C: _Curves, j, chord_in, chord_out, D_in, D_out, e_in, e_out, E: int) -> np.ndarray:
-    """(E,) edges to split next to corners whose polygon turn lost its sign or its margin.
+def _depth(n: int) -> int:
+    """Levels to evaluate at once below ``n`` edge-curves to split: more when they are few
+    (each numpy call costs the same for a few values as for hundreds)."""
+    return int(np.clip(np.log2(LOOKAHEAD_VALUES / max(n, 1)), 1, LOOKAHEAD_LEVELS))
 
-    At corner theta (joint ``j``) the polygon turns by theta + d_in + d_out exactly,
-    d_in the angle from the incoming chord to the arriving tangent and d_out from the
-    leaving tangent to the outgoing chord (both below pi/2 when D is bounded). It must
-    keep the corner's sign and stay away from +-pi: at least CORNER_SHARE of |theta|
-    and of pi - |theta| are kept. The side that strays more is split (both when they
-    stray alike; the outgoing one when a bound is missing).
-    """
+
+def _corner_constants(C: CurveSet, j: np.ndarray):
+    """Per corner (joint ``j``): its turn theta, the arriving and the leaving tangent, and
+    the share of |theta| and of pi - |theta| the polygon must keep (:func:`_corner_faults`)."""
     theta = C.turns[j]
     prev = j - 1  # the segment arriving at joint j: the curve's last one for its joint 0
     first = np.searchsorted(C.base, j, side="right") - 1
     prev = np.where(j == C.base[first], j + C.m[first] - 1, prev)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        d_in = np.angle(C.end[prev] / chord_in)
-        d_out = np.angle(chord_out / C.start[j])
-    turn = theta + d_in + d_out
     keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
+    return theta, C.end[prev], C.start[j], keep
+
+
+def _corner_faults(constants, chord_in, chord_out, D_in, D_out, e_in, e_out, bad: np.ndarray) -> None:
+    """Marks in ``bad`` the edges to split next to corners whose polygon turn lost its sign
+    or its margin.
+
+    At corner theta the polygon turns by theta + d_in + d_out exactly, d_in the angle
+    from the incoming chord to the arriving tangent and d_out from the leaving tangent to
+    the outgoing chord (both below pi/2 when D is bounded). It must keep the corner's
+    sign and stay away from +-pi: at least CORNER_SHARE of |theta| and of pi - |theta|
+    are kept. The side that strays more is split (both when they stray alike; the
+    outgoing one when a bound is missing). ``constants``: :func:`_corner_constants`.
+    """
+    theta, arriving, leaving, keep = constants
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d_in = phase(arriving / chord_in)
+        d_out = phase(chord_out / leaving)
+    turn = theta + d_in + d_out
     lost = ~(np.sign(turn) == np.sign(theta)) | ~(np.abs(turn) >= keep) | ~(np.abs(turn) <= np.pi - keep)
     lost |= ~np.isfinite(D_out) | ~np.isfinite(D_in)
     side_in = np.abs(d_in) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
     side_out = np.abs(d_out) >= 0.5 * (np.abs(d_in) + np.abs(d_out))
-    bad = np.zeros(E, dtype=bool)
     bad[e_out[lost & (side_out | ~side_in)]] = True
     bad[e_in[lost & side_in]] = True
-    return bad
 
 
 def raise_first(results) -> list:

@@ -35,9 +35,9 @@ from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphEr
 from morphcore.polygon import edge_angles, turning_numbers
 from morphcore.tolerances import ARC_TABLE_POINTS, CORNER_TOL, JOINT_SNAP_TOL, MAX_SAMPLES, MERGE_TOL
 
-from .curve_turning import (CurveTurning, curve_turning, direction_hodograph, end_directions, segment_arrays,
-                            segment_points)
-from .refine import raise_first, refine_groups
+from .curve_turning import (CurveTurning, curve_turning, curve_turnings, direction_hodograph, end_directions,
+                            segment_arrays, segment_points)
+from .refine import CurveSet, raise_first, refine_groups
 
 __all__ = [
     "DEFAULT_SAMPLES",
@@ -377,31 +377,73 @@ def sample_pair(
 
 
 def sample_pairs(jobs: list[dict]) -> list:
-    """:func:`sample_pair` of many pairs at once: one refinement for all of them
-    (:func:`io_svg.refine.refine_groups`), the same polygons as one call each.
+    """:func:`sample_pair` of many pairs at once: the curves' exact turning numbers, one
+    refinement (:func:`io_svg.refine.refine_groups`) and the polygons' points for all of
+    them together, the same polygons as one call each.
 
     ``jobs`` are dicts of :func:`sample_pair`'s arguments (``path0``, ``path1`` and
     any keywords). Returns per job its :class:`Sampled`, or the RegmorphError that
     :func:`sample_pair` would raise for it.
     """
+    curves = _curves(jobs)
     plans = []
     for job in jobs:
         try:
-            plans.append(_plan(**job))
+            plans.append(_plan(**job, curves=curves))
         except RegmorphError as exc:
             plans.append(exc)
     live = [p for p in plans if isinstance(p, _Plan)]
-    refined = iter(refine_groups([(p.tracks, p.u) for p in live]) if live else [])
+    if not live:
+        return plans
+    C = CurveSet([tr.curve for p in live for tr in p.tracks])
+    refined = refine_groups([(p.tracks, p.u) for p in live], C)
+    done = [(p, u) for p, u in zip(live, refined) if not isinstance(u, RegmorphError)]
+    polygons = iter(_polygons(C, done))
+    results = iter(refined)
     out = []
     for p in plans:
         if isinstance(p, _Plan):
-            u = next(refined)
-            try:
-                p = u if isinstance(u, RegmorphError) else _finish(p, u)
-            except RegmorphError as exc:
-                p = exc
+            u = next(results)
+            if not isinstance(u, RegmorphError):
+                try:
+                    u = _finish(p, u, next(polygons))
+                except RegmorphError as exc:
+                    u = exc
+            p = u
         out.append(p)
     return out
+
+
+def _curves(jobs: list[dict]) -> dict:
+    """Curve of every path of the jobs (by id), with their exact turning numbers computed
+    together (:func:`io_svg.curve_turning.curve_turnings`). A path that is no curve is left
+    out, and so are the turning numbers when one curve is not regular: :func:`_plan` meets
+    the problem again and reports it in its turn."""
+    out: dict[int, Curve] = {}
+    for job in jobs:
+        for p in (job["path0"], job["path1"]):
+            if id(p) not in out:
+                try:
+                    out[id(p)] = Curve(p)
+                except RegmorphError:
+                    pass
+    found = curve_turnings([c.segments for c in out.values()]) if out else None
+    for c, (turning, G, ends) in zip(out.values(), found or []):
+        c._turning, c._G, c._ends = turning, G, ends
+    return out
+
+
+def _polygons(C, done) -> list:
+    """The (P0, P1) of every refined plan: points at s(u) of both tracks, all at once."""
+    if not done:
+        return []
+    tracks = [(tr, u) for p, u in done for tr in p.tracks]
+    s = np.concatenate([tr.s(u) for tr, u in tracks])
+    sizes = [len(u) for _, u in tracks]
+    cid = np.repeat(np.array([C.index[id(tr.curve)] for tr, _ in tracks], dtype=np.int64), sizes)
+    z = C.points(cid, s)
+    P = np.split(np.column_stack([z.real, z.imag]), np.cumsum(sizes)[:-1])
+    return [(P[2 * k], P[2 * k + 1]) for k in range(len(done))]
 
 
 @dataclass
@@ -416,20 +458,22 @@ class _Plan:
     notes: list[str]
 
 
-def _finish(plan: _Plan, u: np.ndarray) -> Sampled:
-    """The polygons at the refined parameters ``u``."""
-    P0, P1 = (tr.curve.points(tr.s(u)) for tr in plan.tracks)
+def _finish(plan: _Plan, u: np.ndarray, polygons=None) -> Sampled:
+    """The polygons at the refined parameters ``u`` (``polygons``, when computed already)."""
+    P0, P1 = (tr.curve.points(tr.s(u)) for tr in plan.tracks) if polygons is None else polygons
     _check_kept(plan.tracks, (P0, P1))
     return Sampled(P0, P1, u, plan.shift, plan.reversed, plan.k, plan.notes)
 
 
 def _plan(path0, path1, *, samples=None, tolerance=None, sizes=None, correspondence="arclength", align="angle",
-          anchors0=None, anchors1=None, label="target") -> _Plan:
-    """Everything :func:`sample_pair` does before the refinement."""
+          anchors0=None, anchors1=None, label="target", curves=None) -> _Plan:
+    """Everything :func:`sample_pair` does before the refinement; ``curves``: Curve objects
+    of the paths by id (:func:`_curves`), where made already."""
     N = base_samples(samples, align)
     notes: list[str] = []
-    c0 = Curve(path0)
-    c1 = c0 if path1 is path0 else Curve(path1)  # a part born or dying: itself twice
+    curves = {} if curves is None else curves
+    c0 = curves.get(id(path0)) or Curve(path0)
+    c1 = c0 if path1 is path0 else curves.get(id(path1)) or Curve(path1)  # a part born or dying: itself twice
     tau0, tau1 = exact_turning(c0, "source"), exact_turning(c1, label)
     rev = False
     if tau0 * tau1 < 0:
