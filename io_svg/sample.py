@@ -31,6 +31,7 @@ import numpy as np
 from svgpathtools import Path
 
 from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
+from morphcore.distinct import distinct
 from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphError
 from morphcore.polygon import edge_angles, turning_numbers
 from morphcore.tolerances import ARC_TABLE_POINTS, CORNER_TOL, JOINT_SNAP_TOL, MAX_SAMPLES, MERGE_TOL
@@ -216,7 +217,7 @@ def _merge(u: np.ndarray, priority: np.ndarray, tol: float = MERGE_TOL) -> np.nd
     order = np.lexsort((u, priority))  # by priority, then by value
     kept: list[float] = []
     kept_arr = np.empty(0)
-    for level in sorted(set(priority.tolist())):  # not np.unique: it imports numpy.ma (0.1 s)
+    for level in distinct(priority).tolist():
         cand = np.sort(u[priority == level])
         if kept_arr.size:
             idx = np.searchsorted(kept_arr, cand)

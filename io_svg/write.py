@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from morphcore.distinct import distinct
+from morphcore.distinct import distinct, median
 
 from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
@@ -222,7 +222,7 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
     lo = A.min(axis=0) - 2 * reach
     span = A.max(axis=0) + 2 * reach - lo
     length = np.hypot(*(B - A).T)
-    h = max(_median(length), reach, float(span.max()) * 1e-9)
+    h = max(median(length), reach, float(span.max()) * 1e-9)
     while True:
         nx, ny = (np.floor(span / h) + 3).astype(np.int64)
         cell = np.floor((A - lo) / h).astype(np.int64)
@@ -254,15 +254,6 @@ def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
     out = np.zeros(k, dtype=bool)
     out[frame[pv[close]]] = True
     return out
-
-
-def _median(x: np.ndarray) -> float:
-    """``np.median`` of a 1-D array, the same value, without the numpy.ma import np.median makes."""
-    k = x.size // 2
-    if x.size % 2:
-        return float(np.partition(x, k)[k])
-    part = np.partition(x, [k - 1, k])
-    return float((part[k - 1] + part[k]) / 2)
 
 
 def _moves(arrays, frames, D: int):

@@ -40,6 +40,7 @@ import numpy as np
 
 from .distinct import distinct
 from .errors import RegmorphError
+from .polygon import mean_arc_fractions
 
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "THIN_TIE", "spread_by_arc",
            "candidate_diagonals", "auto_diagonals"]
@@ -116,7 +117,7 @@ def _spread(P0: np.ndarray, P1: np.ndarray, k: int):
     exactly (the same fraction of the same edge on both: corresponding points) with
     its arc length from vertex 0. Returns ``(idx, (Q0, arc0, L0), (Q1, arc1, L1))``."""
     n = len(P0)
-    s = 0.5 * (_arc_fraction(P0) + _arc_fraction(P1))
+    s = mean_arc_fractions(P0, P1)
     want = np.arange(k) / k
     edge = np.clip(np.searchsorted(s, want, side="right") - 1, 0, n - 1)
     nxt = np.where(edge + 1 < n, s[np.minimum(edge + 1, n - 1)], 1.0)
@@ -134,18 +135,11 @@ def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
     n = len(P0)
     if n <= k:
         return np.arange(n)
-    s = 0.5 * (_arc_fraction(P0) + _arc_fraction(P1))
+    s = mean_arc_fractions(P0, P1)
     want = np.arange(k) / k
     right = np.clip(np.searchsorted(s, want), 1, n - 1)
     nearer = np.where(want - s[right - 1] <= s[right] - want, right - 1, right)
     return distinct(nearer)
-
-
-def _arc_fraction(P: np.ndarray) -> np.ndarray:
-    """Normalised arc length at each vertex (0 at vertex 0)."""
-    e = np.hypot(*(np.roll(P, -1, axis=0) - P).T)
-    s = np.cumsum(e) - e
-    return s / max(float(e.sum()), 1e-300)
 
 
 def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS

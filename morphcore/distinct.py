@@ -1,4 +1,4 @@
-"""Sorted distinct values of an array: ``np.unique`` without its start-up cost.
+"""Sorted distinct values and the median of an array: ``np.unique`` and ``np.median`` without their start-up cost.
 
 numpy's ``unique`` (and ``median``) import ``numpy.ma`` on their first call,
 about 25 ms of a ``regmorph morph`` process that uses no masked array; a
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["distinct", "distinct_rows"]
+__all__ = ["distinct", "distinct_rows", "median"]
 
 
 def distinct(values) -> np.ndarray:
@@ -43,3 +43,17 @@ def distinct_rows(rows) -> np.ndarray:
     keep[0] = True
     np.any(a[1:] != a[:-1], axis=1, out=keep[1:])
     return a[keep]
+
+
+def median(x) -> float:
+    """``np.median`` of a 1-D array, the same value, without the numpy.ma import np.median makes.
+
+    >>> median(np.array([3.0, 1.0, 2.0, 10.0]))
+    2.5
+    """
+    x = np.asarray(x)
+    k = x.size // 2
+    if x.size % 2:
+        return float(np.partition(x, k)[k])
+    part = np.partition(x, [k - 1, k])
+    return float((part[k - 1] + part[k]) / 2)

@@ -67,7 +67,7 @@ import numpy as np
 from .angles import aligned_angles
 from .errors import InfeasibleError, TurningNumberError
 from .ideal import MorphSetup, prepare
-from .polygon import edge_vectors, external_angles, turning_numbers
+from .polygon import edge_vectors, external_angles, mean_arc_fractions, turning_numbers
 from .tolerances import ANGLE_MARGIN, FLIP_FEASIBILITY_SAMPLES, STREAM_VALUES
 
 __all__ = [
@@ -203,15 +203,6 @@ def _feasible(setup: MorphSetup, phi_p: np.ndarray) -> bool:
     return True
 
 
-def _mean_fraction(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
-    """Mean over both polygons of each vertex's normalised arc length (0 at vertex 0)."""
-    out = np.zeros(len(P0))
-    for P in (P0, P1):
-        e = np.hypot(*edge_vectors(P).T)
-        out += 0.5 * (np.cumsum(e) - e) / max(float(e.sum()), 1e-300)
-    return out
-
-
 def flip_places(P0, P1, count: int, sigma: int) -> np.ndarray:
     """Where ``count`` flips of direction ``sigma`` go: mean normalised arc lengths in [0, 1).
 
@@ -233,7 +224,7 @@ def flip_places(P0, P1, count: int, sigma: int) -> np.ndarray:
     P1 = np.asarray(P1, dtype=np.float64)
     G = _PLACE_GRID
     turn = sigma * (external_angles(P1) - external_angles(P0))
-    g = _mean_fraction(P0, P1) * G
+    g = mean_arc_fractions(P0, P1) * G
     lo = np.floor(g).astype(np.int64)
     frac = g - lo
     mass = np.zeros(G)
@@ -252,7 +243,7 @@ def flip_places(P0, P1, count: int, sigma: int) -> np.ndarray:
 
 def _place_on_edges(P0: np.ndarray, P1: np.ndarray, places: np.ndarray):
     """(edge, fraction along it) of each place on the polygons' mean arc length."""
-    x = np.append(_mean_fraction(P0, P1), 1.0)
+    x = np.append(mean_arc_fractions(P0, P1), 1.0)
     edge = np.clip(np.searchsorted(x, places, side="right") - 1, 0, len(P0) - 1)
     t = (places - x[edge]) / np.maximum(x[edge + 1] - x[edge], 1e-300)
     return edge, np.clip(t, 0.0, 1.0)

@@ -17,6 +17,8 @@ __all__ = [
     "as_polygon",
     "edge_vectors",
     "edge_lengths",
+    "arc_fractions",
+    "mean_arc_fractions",
     "external_angles",
     "turning_number",
     "turning_numbers",
@@ -50,6 +52,22 @@ def edge_lengths(P: np.ndarray) -> np.ndarray:
     """Lengths of the edges, shape ``(..., n)``."""
     E = edge_vectors(P)
     return np.hypot(E[..., 0], E[..., 1])
+
+
+def arc_fractions(P: np.ndarray) -> np.ndarray:
+    """Normalised arc length at each vertex of one polygon (0 at vertex 0), shape ``(n,)``.
+
+    >>> arc_fractions(np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float)).tolist()
+    [0.0, 0.3333333333333333, 0.5, 0.8333333333333334]
+    """
+    e = edge_lengths(P)
+    return (np.cumsum(e) - e) / max(float(e.sum()), 1e-300)
+
+
+def mean_arc_fractions(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
+    """The mean of two corresponding polygons' :func:`arc_fractions`: the common
+    parameter along both curves at each vertex."""
+    return 0.5 * (arc_fractions(P0) + arc_fractions(P1))
 
 
 def external_angles(P: np.ndarray) -> np.ndarray:

@@ -121,7 +121,8 @@ def test_diagonal_ends_spread_by_arc_length_not_index():
     round end and a single edge along each long side. The candidate ends of the automatic
     diagonals are spread along the curve, so both long sides get some (by index, all 48
     would sit on the round end)."""
-    from morphcore.auto_diagonals import _arc_fraction, spread_by_arc
+    from morphcore.auto_diagonals import spread_by_arc
+    from morphcore.polygon import arc_fractions as _arc_fraction
 
     a = np.linspace(-np.pi / 2, np.pi / 2, 200)
     cap = np.c_[10 + 0.5 * np.cos(a), 0.5 * np.sin(a)]  # the round end, counter-clockwise

@@ -1,5 +1,5 @@
 """The start-up-free stand-ins give exactly what they stand in for: morphcore.distinct for
-np.unique, io_svg.write._median for np.median, morphcore.nesting._room's direct distances
+np.unique, morphcore.distinct.median for np.median, morphcore.nesting._room's direct distances
 for scipy's k-d tree (the written files depend on them bit for bit)."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from io_svg.write import _median
+from morphcore.distinct import median as _median
 from morphcore import nesting
 from morphcore.distinct import distinct, distinct_rows
 
