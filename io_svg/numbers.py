@@ -12,7 +12,10 @@ animation's integers at once by array operations: each number is the digits of
   that starts with a point (``.5.25`` is 0.5 then 0.25 to every SVG parser);
   elsewhere one space; command letters (``m``, ``l``, ``z``...) need none.
 
-The digits come four at a time from a table of "0000" ... "9999"; each number
+Most numbers of a path are small relative moves: with at most four decimals every
+|k| below 10^4 takes its whole text (and whether it has or starts with a point) from
+one table built once per number of decimals. The other digits come four at a time
+from a table of "0000" ... "9999"; each number
 is laid out in a fixed-width row of bytes (prefix, separator, sign, digits,
 point, digits, suffix) whose unused bytes are NUL, and one ``bytes.translate``
 per row deletes them. :func:`compact_text` is the same text one number at a
@@ -122,7 +125,7 @@ _SHORT_DECIMALS = 8
 _SHORT_WHOLE = 10_000
 _TABLE_DECIMALS = 4
 #: Numbers per block of rows written together.
-_BLOCK_VALUES = 1 << 15
+_BLOCK_VALUES = 1 << 17
 
 
 @functools.lru_cache(maxsize=1)
@@ -160,45 +163,78 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
     integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word (the
     suffix before it, its prefix, sign or separator, then up to five characters;
     columns with a longer number get a second word for up to eight more), all rows
-    at once, and one ``bytes.translate`` deletes the NUL padding of the whole block."""
+    at once, and one ``bytes.translate`` deletes the NUL padding of the whole block.
+
+    With at most :data:`_TABLE_DECIMALS` decimals, every |k| below :data:`_SMALL` (the
+    relative moves, mostly) takes its text word and its flags from one table
+    (:func:`_small_table`): two gathers instead of the arithmetic of :func:`_texts`,
+    which only the others go through."""
     R, N = a.shape
-    t0, t1, length, il = _texts(m, decimals)
-    has_point = length > il
     neg = a < 0
+    if decimals <= _TABLE_DECIMALS:
+        words, flags = _small_table(decimals)
+        w0 = np.take(words, m, mode="clip")  # |k| >= _SMALL: the last entry, replaced below
+        info = np.take(flags, m, mode="clip")
+        big = np.flatnonzero(m >= _SMALL)
+        if big.size:
+            bt0, bt1, blen, bil = _texts(m.reshape(-1)[big], decimals)
+            w0.reshape(-1)[big] = bt0 << np.uint64(24)
+            info.reshape(-1)[big] = _flag_bits(blen, bil)
+        length = info & np.uint8(15)
+        has_point = (info >> np.uint8(4)) & np.uint8(1)
+        starts_point = info >> np.uint8(5)
+        wide_at = big[blen > 5] if big.size else big  # flat positions of numbers past five characters
+        wide = np.zeros(N, dtype=bool)
+        wide[wide_at % N] = True
+    else:
+        t0, t1, length, il = _texts(m, decimals)
+        has_point = (length > il).view(np.uint8)
+        starts_point = (il == 0).view(np.uint8) & has_point
+        w0 = t0 << np.uint64(24)
+        wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
     pre = np.asarray(prefix, dtype=np.uint64)
     # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
-    sep = (il == 0) & has_point
-    sep[:, 1:] &= has_point[:, :-1]
-    sep[:, 0] = False
-    sep |= neg
-    sep |= (pre != 0)
-    sep = ~sep
+    nosep = starts_point
+    nosep[:, 1:] &= has_point[:, :-1]
+    nosep[:, 0] = 0
+    nosep |= neg.view(np.uint8)
+    nosep |= (pre != 0).view(np.uint8)
     # Word: suffix of the number before, prefix, "-" or " ", then the text from byte 3.
     marks = np.zeros(N, dtype=np.uint64)
     marks[1:] = np.asarray(suffix, dtype=np.uint64)[:-1]
     marks_len = (marks != 0).astype(np.int64) + (pre != 0)
     marks |= pre << np.uint64(8)
-    code = sep.view(np.uint8) * np.uint8(2)
-    code += neg.view(np.uint8)
-    w0 = _HEADS[code]
+    code = nosep ^ np.uint8(1)  # the separator
+    code <<= np.uint8(1)
+    code |= neg.view(np.uint8)
+    w0 |= _HEADS[code]
     w0 |= marks
-    w0 |= t0 << np.uint64(24)
-    row_len = (length.sum(axis=1).astype(np.int64) + np.count_nonzero(code, axis=1) + int(marks_len.sum())).tolist()
-    wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
-    if wide.all():
-        out = np.empty((R, N, 2), dtype=np.uint64)
-        out[:, :, 0] = w0
-        np.left_shift(t1, np.uint64(24), out=out[:, :, 1])
-        out[:, :, 1] |= t0 >> np.uint64(40)
-    elif wide.any():
-        words = wide.astype(np.intp) + 1
-        at = np.cumsum(words) - words
-        out = np.zeros((R, int(at[-1] + words[-1])), dtype=np.uint64)
-        out[:, at] = w0
+    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(code, axis=1)
+               + int(marks_len.sum())).tolist()
+    if wide.any():
         cols = np.flatnonzero(wide)
-        rest = t1[:, cols] << np.uint64(24)
-        rest |= t0[:, cols] >> np.uint64(40)
-        out[:, at[cols] + 1] = rest
+        if decimals <= _TABLE_DECIMALS:  # second words: zero but for the long numbers
+            rest = np.zeros((R, cols.size), dtype=np.uint64)
+            long_ = blen > 5
+            col_at = np.full(N, -1, dtype=np.intp)
+            col_at[cols] = np.arange(cols.size)
+            r_, c_ = np.divmod(wide_at, N)
+            rest[r_, col_at[c_]] = (bt1[long_] << np.uint64(24)) | (bt0[long_] >> np.uint64(40))
+        else:
+            rest = t1[:, cols] << np.uint64(24)
+            rest |= t0[:, cols] >> np.uint64(40)
+        if cols.size == N:
+            out = np.empty((R, N, 2), dtype=np.uint64)
+            out[:, :, 0] = w0
+            out[:, :, 1] = rest
+        else:  # the runs of columns between wide ones, each wide one followed by its second word
+            out = np.empty((R, N + cols.size), dtype=np.uint64)
+            lo = 0
+            for i, c in enumerate(cols.tolist()):
+                out[:, lo + i:c + 1 + i] = w0[:, lo:c + 1]
+                out[:, c + 1 + i] = rest[:, i]
+                lo = c + 1
+            out[:, lo + cols.size:] = w0[:, lo:]
     else:
         out = w0
     flat = out.tobytes().translate(None, b"\0").decode("ascii")
@@ -208,6 +244,29 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
         rows.append(flat[at:at + n] + end)
         at += n
     return rows
+
+
+#: |k| below this take their text from :func:`_small_table` (at most five characters with
+#: at most :data:`_TABLE_DECIMALS` decimals).
+_SMALL = 10_000
+
+
+def _flag_bits(length: np.ndarray, il: np.ndarray) -> np.ndarray:
+    """Per number: its length (bits 0-3), whether it has a point (bit 4), whether it starts
+    with one (bit 5), as uint8."""
+    has_point = length > il
+    bits = length.astype(np.uint8)
+    bits |= has_point.view(np.uint8) << np.uint8(4)
+    bits |= ((il == 0) & has_point).view(np.uint8) << np.uint8(5)
+    return bits
+
+
+@functools.lru_cache(maxsize=8)
+def _small_table(decimals: int):
+    """The words (text from byte 3, as in :func:`_short_rows`) and flags (:func:`_flag_bits`)
+    of every |k| below :data:`_SMALL`, from :func:`_texts` itself."""
+    t0, _, length, il = _texts(np.arange(_SMALL, dtype=np.int64), decimals)
+    return t0 << np.uint64(24), _flag_bits(length, il)
 
 
 def _texts(m: np.ndarray, decimals: int):

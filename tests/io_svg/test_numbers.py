@@ -97,6 +97,19 @@ def test_property_short_numbers_agree_with_one_number_at_a_time(data, decimals, 
     assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
 
 
+@given(data=st.data(), decimals=st.integers(0, 4), rows=st.integers(1, 4), cols=st.integers(1, 40))
+def test_property_table_and_long_numbers_side_by_side_agree(data, decimals, rows, cols):
+    """Numbers below 10^4 (the moves: their text from one table) next to longer ones (the
+    absolute coordinates: their own words, some columns two) in one block."""
+    edge = st.integers(9_990, 10_010).map(lambda k: k * data.draw(st.sampled_from([1, -1])))
+    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-60, 60), edge, st.integers(-10 ** 9, 10 ** 9)),
+                                       min_size=rows * cols, max_size=rows * cols))).reshape(rows, cols)
+    prefix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("L"), ord("l")]), min_size=cols,
+                                         max_size=cols)))
+    suffix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("z")]), min_size=cols, max_size=cols)))
+    assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
+
+
 @given(k=st.integers(-(10 ** 12), 10 ** 12), decimals=st.integers(0, 4))
 def test_property_each_number_is_the_long_form_without_needless_zeros(k, decimals):
     text = compact_text([k], decimals, [ord("m")], [0])[1:]
