@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["clearance_bounds"]
+__all__ = ["clearance_bounds", "block_clearance"]
 
 #: Total turning of a chain accepted by kind 2 (below pi, with room for rounding).
 _TURN_LIMIT = math.pi - 1e-6
@@ -64,16 +64,32 @@ def clearance_bounds(arrays) -> tuple[np.ndarray, np.ndarray]:
     """``(safe, unsafe)`` per frame of the closed polygons ``arrays`` (each ``(T, n_i, 2)``,
     finite), as the module notes define them. Frames the bounds cannot help with get
     ``safe = 0`` and ``unsafe = inf``."""
+    safe, unsafe, _, _ = block_clearance(arrays)
+    return safe, unsafe
+
+
+def block_clearance(arrays):
+    """``(safe, unsafe, block_safe, block_sizes)``: :func:`clearance_bounds` and, per frame and
+    block of consecutive vertices (``block_sizes`` vertices each, in the order of the
+    vertices of ``arrays`` one polygon after another), the least of the bounds of
+    the three kinds over every (vertex, edge) pair whose vertex or edge (edge k
+    from vertex k) is in the block. ``safe`` is the least over the blocks.
+
+    A pair of a vertex and an edge not ending at it, one of them in a block
+    whose ``block_safe`` is at least r, is at least r apart: an exact test for
+    r needs only the vertices and edges of the other blocks. When the bounds
+    cannot help, ``block_safe`` is 0 (one block per polygon)."""
     T = arrays[0].shape[0]
     sizes = [F.shape[1] for F in arrays]
     N = sum(sizes)
     safe = np.zeros(T)
     unsafe = np.full(T, np.inf)
+    none = (safe, unsafe, np.zeros((T, len(sizes))), np.asarray(sizes))
     if T == 0 or N == 0:
-        return safe, unsafe
+        return none
     lay = _blocks(tuple(sizes))
     if lay.far[0].size > _MAX_PAIRS_PER_VERTEX * N:
-        return safe, unsafe
+        return none
     if len(arrays) > 1:
         x = np.concatenate([F[:, :, 0] for F in arrays], axis=1)
         y = np.concatenate([F[:, :, 1] for F in arrays], axis=1)
@@ -81,13 +97,13 @@ def clearance_bounds(arrays) -> tuple[np.ndarray, np.ndarray]:
         x, y = np.ascontiguousarray(arrays[0][:, :, 0]), np.ascontiguousarray(arrays[0][:, :, 1])
     big = max(float(np.abs(x).max()), float(np.abs(y).max()))
     if not big < _MAX_COORDINATE:
-        return safe, unsafe
+        return none
     with np.errstate(all="ignore"):  # a zero or subnormal edge: inf and nan, which bound nothing
         return _bounds(x, y, lay, sizes, big)
 
 
 def _bounds(x, y, lay, sizes, big):
-    """:func:`clearance_bounds` of the vertex planes ``x``, ``y`` (T, N)."""
+    """:func:`block_clearance` of the vertex planes ``x``, ``y`` (T, N)."""
     offs = lay.offs
     ex, ey = _shifted_minus(x, offs), _shifted_minus(y, offs)  # edge k = p_{k+1} - p_k
     L2 = ex * ex
@@ -105,7 +121,13 @@ def _bounds(x, y, lay, sizes, big):
     cross = ex * eyn
     cross -= ey * exn
     np.abs(cross, out=cross)
-    bound = np.where(acute, np.minimum(L, Ln), cross / np.maximum(L, Ln)).min(axis=1)
+    local = np.where(acute, np.minimum(L, Ln), cross / np.maximum(L, Ln))  # per corner k + 1
+    bound = local.min(axis=1)
+    # Its pairs (vertex k, edge k + 1; vertex k + 2, edge k) touch the blocks of k, k + 1 and k + 2.
+    local = np.minimum(local, _shifted(local, lay.offs, -1))
+    local = np.minimum(local, _shifted(local, lay.offs, -1))
+    per_block = np.minimum.reduceat(local, lay.starts, axis=1)
+    del local
     # 2. Chains of two blocks: each edge direction within w / 2 of one direction u,
     # w the chain's turning, or else monotone along the blocks' chords.
     if lay.union_first.size:
@@ -119,12 +141,21 @@ def _bounds(x, y, lay, sizes, big):
             f = redo if redo.size < x.shape[0] else slice(None)
             chain[f] = np.maximum(chain[f], _chord_bounds(x[f], y[f], ex[f], ey[f], lay))
         bound = np.minimum(bound, chain.min(axis=1))
+        inf = np.full((chain.shape[0], 1), np.inf)
+        chain = np.concatenate([chain, inf], axis=1)  # column -1: no chain
+        per_block = np.minimum(per_block, np.minimum(chain[:, lay.chain_as_first], chain[:, lay.chain_as_second]))
+        del chain
     # 3. Far blocks: the gap between their bounding octagons.
     if lay.far[0].size:
-        bound = np.minimum(bound, _octagon_gaps(x, y, lay))
+        gaps = _octagon_gaps(x, y, lay)
+        bound = np.minimum(bound, gaps.min(axis=1))
+        ends = np.minimum.reduceat(np.concatenate([gaps, gaps], axis=1)[:, lay.far_order], lay.far_starts, axis=1)
+        per_block[:, lay.far_blocks] = np.minimum(per_block[:, lay.far_blocks], ends)
     bound[np.isnan(bound)] = 0.0
+    per_block[np.isnan(per_block)] = 0.0
     safe = np.maximum(bound * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
-    return safe, unsafe
+    block_safe = np.maximum(per_block * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
+    return safe, unsafe, block_safe, lay.block_sizes
 
 
 def _turn_bounds(turn, pair_length, lay) -> np.ndarray:
@@ -179,12 +210,16 @@ def _chord_bounds(x, y, ex, ey, lay) -> np.ndarray:
     return out
 
 
-def _shifted(a: np.ndarray, offs) -> np.ndarray:
-    """``a`` at the next vertex of each polygon (cyclic), as a new array."""
+def _shifted(a: np.ndarray, offs, step: int = 1) -> np.ndarray:
+    """``a`` at the next vertex of each polygon (cyclic; ``step = -1``: the one before), as a new array."""
     out = np.empty_like(a)
     for lo, hi in zip(offs[:-1], offs[1:]):
-        out[:, lo:hi - 1] = a[:, lo + 1:hi]
-        out[:, hi - 1] = a[:, lo]
+        if step == 1:
+            out[:, lo:hi - 1] = a[:, lo + 1:hi]
+            out[:, hi - 1] = a[:, lo]
+        else:
+            out[:, lo + 1:hi] = a[:, lo:hi - 1]
+            out[:, lo] = a[:, hi - 1]
     return out
 
 
@@ -211,6 +246,9 @@ class _Layout:
     chain_as_first: np.ndarray  # per block: the chain it starts, or -1
     chain_as_second: np.ndarray  # per block: the chain it ends, or -1
     far: tuple  # block pairs (b, c) neither in one chain nor the same block
+    far_order: np.ndarray  # the columns of (far pairs as b, as c) sorted by their block
+    far_starts: np.ndarray  # where each block of far_blocks starts in that order
+    far_blocks: np.ndarray  # the blocks in some far pair
 
 
 @functools.lru_cache(maxsize=32)
@@ -250,11 +288,24 @@ def _blocks(sizes: tuple[int, ...]) -> _Layout:
     gap = np.abs(local[p] - local[q])
     gap = np.minimum(gap, nb[p] - gap)
     far = (poly[p] != poly[q]) | (gap >= 2)
-    return _Layout(offs, starts, after, lasts, ends - starts, a, b, as_first, as_second, (p[far], q[far]))
+    p, q = p[far], q[far]
+    side = np.concatenate([p, q])
+    order = np.argsort(side, kind="stable")
+    present, first = _runs(side[order])
+    return _Layout(offs, starts, after, lasts, ends - starts, a, b, as_first, as_second, (p, q),
+                   order, first, present)
+
+
+def _runs(sorted_values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct values of a sorted array and where each begins."""
+    if not sorted_values.size:
+        return sorted_values, np.zeros(0, dtype=np.intp)
+    begins = np.flatnonzero(np.concatenate([[True], sorted_values[1:] != sorted_values[:-1]]))
+    return sorted_values[begins], begins
 
 
 def _octagon_gaps(x, y, lay) -> np.ndarray:
-    """Least gap, per frame, between the bounding octagons of the far block pairs.
+    """The gap, per frame and far block pair, between the pair's bounding octagons.
 
     Each block's octagon covers its vertices and the vertex after its last one
     (so its edges too)."""
@@ -268,4 +319,4 @@ def _octagon_gaps(x, y, lay) -> np.ndarray:
         if scale != 1.0:
             g *= scale
         best = g if best is None else np.maximum(best, g)
-    return best.min(axis=1)
+    return best

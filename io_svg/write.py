@@ -174,85 +174,132 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     edge along the way: the rounded frame has the same crossings, the same
     nesting and no new zero-length edge or fold. A frame where some vertex is
     nearer gets one more decimal until it is safe (at most
-    :data:`MAX_EXTRA_DECIMALS`). Most frames are decided at once for every step by
-    bounds on their clearance (:func:`io_svg.clearance.clearance_bounds`); the
-    others by one grid of their edges (:func:`_near`), the frames side by side.
+    :data:`MAX_EXTRA_DECIMALS`).
+
+    Most frames are decided at once for every step by bounds on their clearance
+    (:func:`io_svg.clearance.block_clearance`). Each other frame is decided from
+    the step the bounds leave open on by its least vertex-edge gap (``g``): it
+    is near for 2r exactly when ``g < (2r)**2``, ``g`` found by one grid
+    (:func:`_least_gaps`) of the vertices and edges of the blocks the bounds do
+    not clear, every such frame side by side, the same exact test for every step.
     """
     T = arrays[0].shape[0]
     dec = np.full(T, decimals, dtype=np.int64)
     total = sum(F.shape[1] for F in arrays)
     if T * total > MAX_CHECKED_VERTICES:
         return dec + UNCHECKED_EXTRA
-    from .clearance import clearance_bounds
+    from .clearance import block_clearance
 
-    safe, unsafe = clearance_bounds(arrays)
+    safe, unsafe, block_safe, block_sizes = block_clearance(arrays)
+    reach = [math.sqrt(2) * 10.0 ** -(decimals + extra) for extra in range(MAX_EXTRA_DECIMALS + 1)]  # 2r
     todo = np.arange(T)
-    for extra in range(MAX_EXTRA_DECIMALS + 1):
-        reach = math.sqrt(2) * 10.0 ** -(decimals + extra)  # 2r
-        # Most frames are decided by the bounds (io_svg.clearance); the rest by the grid.
-        near = unsafe[todo] < reach * reach
-        open_ = np.flatnonzero(~near & ~(safe[todo] >= reach))
-        if open_.size:
-            near[open_] = _near(arrays, todo[open_], reach)
+    opened, since = [], []  # frames the bounds leave open, and the step from which
+    for extra, r in enumerate(reach):
+        near = unsafe[todo] < r * r
+        open_ = ~near & ~(safe[todo] >= r)
+        if open_.any():
+            opened.append(todo[open_])
+            since.append(np.full(int(open_.sum()), extra))
         todo = todo[near]
         if not todo.size or extra == MAX_EXTRA_DECIMALS:
             break
         dec[todo] += 1
+    if opened:
+        frames, since = np.concatenate(opened), np.concatenate(since)
+        order = np.argsort(frames)
+        frames, since = frames[order], since[order]
+        r_open = np.asarray(reach)[since]
+        keep = block_safe[frames] < r_open[:, None]  # the blocks whose pairs the bounds do not clear
+        gaps = _least_gaps(arrays, frames, float(r_open.max()), np.repeat(keep, block_sizes, axis=1))
+        # One more decimal for each step from `since` on (all but the last) at which the frame is near.
+        steps = np.asarray(reach[:-1])
+        dec[frames] += ((gaps[:, None] < steps * steps) & (np.arange(len(steps)) >= since[:, None])).sum(axis=1)
     return dec
 
 
 def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
-    """Mask over ``frames``: some vertex is within ``reach`` of an edge that does not end at it.
+    """Mask over ``frames``: some vertex is within ``reach`` of an edge that does not end at it."""
+    return _least_gaps(arrays, frames, reach) < reach * reach
 
-    A uniform grid (cells about an edge long): each vertex in its cell, each
-    edge in the cells its box (grown by ``reach``) covers; the pairs that share
-    a cell get the exact point-segment distance. All in arrays, O(vertices +
-    covered cells).
+
+def _least_gaps(arrays, frames: np.ndarray, reach: float, keep: np.ndarray | None = None) -> np.ndarray:
+    """(k,) per frame of ``frames``: the least squared distance from a vertex to an edge not
+    ending at it, among those within ``reach`` (inf if there is none).
+
+    ``keep`` (k, N) limits the vertices and the edges (edge i from vertex i) to the
+    ones it marks. A uniform grid (cells about an edge long): each vertex in its
+    cell, each edge in the cells its box (grown by ``reach``) covers; the pairs
+    that share a cell get the exact point-segment distance. All in arrays,
+    O(vertices + covered cells) and a sort of the vertices.
     """
     k = frames.size
+    out = np.full(k, np.inf)
     if not k:
-        return np.zeros(0, dtype=bool)
-    V = np.concatenate([F[frames] for F in arrays], axis=1)  # (k, N, 2), polygons one after another
+        return out
+    V = np.concatenate([F[frames] for F in arrays], axis=1) if len(arrays) > 1 else arrays[0][frames]
     N = V.shape[1]
     offs = np.cumsum([0] + [F.shape[1] for F in arrays])
     nxt = np.concatenate([np.roll(np.arange(a, b), -1) for a, b in zip(offs[:-1], offs[1:])])
-    A = V.reshape(-1, 2)
-    B = V[:, nxt].reshape(-1, 2)
-    frame = np.repeat(np.arange(k), N)
-    lo = A.min(axis=0) - 2 * reach
-    span = A.max(axis=0) + 2 * reach - lo
-    length = np.hypot(*(B - A).T)
-    h = max(median(length), reach, float(span.max()) * 1e-9)
+    if keep is None:
+        sel = np.arange(k * N)
+    else:
+        sel = np.flatnonzero(keep)
+        if not sel.size:
+            return out
+    frame = sel // N
+    own = sel - frame * N  # the vertex (and edge) index in its frame
+    A = V.reshape(-1, 2)[sel]
+    B = V[frame, nxt[own]]
+    Ax, Ay, Bx, By = A[:, 0], A[:, 1], B[:, 0], B[:, 1]
+    lox, loy = Ax.min() - 2 * reach, Ay.min() - 2 * reach
+    span = max(Ax.max() + 2 * reach - lox, Ay.max() + 2 * reach - loy)
+    h = max(median(np.hypot(Bx - Ax, By - Ay)), reach, span * 1e-9)
+    lo = (np.minimum(Ax, Bx) - reach - lox, np.minimum(Ay, By) - reach - loy)
+    hi = (np.maximum(Ax, Bx) + reach - lox, np.maximum(Ay, By) + reach - loy)
+    M = sel.size
     while True:
-        nx, ny = (np.floor(span / h) + 3).astype(np.int64)
-        cell = np.floor((A - lo) / h).astype(np.int64)
-        e0 = np.floor((np.minimum(A, B) - reach - lo) / h).astype(np.int64)
-        e1 = np.floor((np.maximum(A, B) + reach - lo) / h).astype(np.int64)
-        w = e1 - e0 + 1
-        covered = w[:, 0] * w[:, 1]
-        if covered.sum() <= 64 * A.shape[0] + 1024:
+        ny = int(math.floor((Ay.max() + 2 * reach - loy) / h)) + 3
+        nx = int(math.floor((Ax.max() + 2 * reach - lox) / h)) + 3
+        e0x, e0y = np.floor(lo[0] / h).astype(np.int64), np.floor(lo[1] / h).astype(np.int64)
+        wx = np.floor(hi[0] / h).astype(np.int64) - e0x + 1
+        wy = np.floor(hi[1] / h).astype(np.int64) - e0y + 1
+        covered = wx * wy
+        cells = int(covered.sum())
+        if cells <= 64 * M + 1024:
             break
         h *= 2  # long edges cover too many cells: coarser cells
-    vkey = (frame * nx + cell[:, 0]) * ny + cell[:, 1]
-    eid = np.repeat(np.arange(A.shape[0]), covered)
-    local = np.arange(eid.size) - np.repeat(np.cumsum(covered) - covered, covered)
-    ekey = (frame[eid] * nx + e0[eid, 0] + local % w[eid, 0]) * ny + e0[eid, 1] + local // w[eid, 0]
-    order = np.argsort(vkey, kind="stable")
-    first = np.searchsorted(vkey[order], ekey, side="left")
-    count = np.searchsorted(vkey[order], ekey, side="right") - first
-    pe = np.repeat(eid, count)
-    pv = order[np.repeat(first, count) + np.arange(pe.size) - np.repeat(np.cumsum(count) - count, count)]
-    second = (pe // N) * N + nxt[pe % N]
-    keep = (pv != pe) & (pv != second)
-    pv, pe, second = pv[keep], pe[keep], second[keep]
+    vkey = (frame * nx + np.floor((Ax - lox) / h).astype(np.int64)) * ny + np.floor((Ay - loy) / h).astype(np.int64)
+    eid = np.repeat(np.arange(M), covered)  # edge of each covered cell, in order
+    local = np.arange(cells) - np.repeat(np.cumsum(covered) - covered, covered)
+    ekey = np.repeat((frame * nx + e0x) * ny + e0y, covered)
+    wide = covered[eid] > 1
+    w = wx[eid[wide]]
+    ekey[wide] += (local[wide] % w) * ny + local[wide] // w
+    # The vertices by cell, in a hash table of their keys (a pair needs equal keys, checked).
+    size = 1 << max(4, (4 * M).bit_length())
+    hv = vkey & (size - 1)
+    order = np.argsort(hv, kind="stable")
+    count = np.bincount(hv, minlength=size)
+    first = np.cumsum(count) - count
+    he = ekey & (size - 1)
+    hits = count[he]
+    cell = np.repeat(np.arange(cells), hits)
+    pv = order[np.repeat(first[he] - np.cumsum(hits) + hits, hits) + np.arange(cell.size)]
+    pe = eid[cell]
+    ok = vkey[pv] == ekey[cell]
+    ov, oe = own[pv], own[pe]
+    ok &= (ov != oe) & (ov != nxt[oe])
+    pv, pe = pv[ok], pe[ok]
     a, d, p = A[pe], B[pe] - A[pe], A[pv]
     dd = np.einsum("ij,ij->i", d, d)
     with np.errstate(invalid="ignore", divide="ignore"):
         t = np.clip(np.where(dd > 0, np.einsum("ij,ij->i", p - a, d) / dd, 0.0), 0.0, 1.0)
     gap = p - a - t[:, None] * d
-    close = np.einsum("ij,ij->i", gap, gap) < reach * reach
-    out = np.zeros(k, dtype=bool)
-    out[frame[pv[close]]] = True
+    gap2 = np.einsum("ij,ij->i", gap, gap)
+    if gap2.size:  # pairs in the order of their edges, so of their frames
+        f = frame[pe]
+        starts = np.flatnonzero(np.concatenate([[True], f[1:] != f[:-1]]))
+        out[f[starts]] = np.minimum.reduceat(gap2, starts)
     return out
 
 

@@ -95,3 +95,49 @@ def test_smooth_frames_are_decided_by_the_bounds():
     assert (safe[:5] >= reach).all()
     assert unsafe[5] < reach * reach
     assert write.safe_decimals([F], 3).tolist() == [3, 3, 3, 3, 3, 5]
+
+
+def brute_least_gaps(polys: list[np.ndarray]) -> float:
+    """The least squared vertex-edge gap of one frame, every pair computed as the grid computes it."""
+    V = np.concatenate(polys)
+    offs = np.cumsum([0] + [len(P) for P in polys])
+    nxt = np.concatenate([np.roll(np.arange(a, b), -1) for a, b in zip(offs[:-1], offs[1:])])
+    pv, pe = (g.ravel() for g in np.meshgrid(np.arange(len(V)), np.arange(len(V)), indexing="ij"))
+    keep = (pv != pe) & (pv != nxt[pe])
+    pv, pe = pv[keep], pe[keep]
+    a, d, p = V[pe], V[nxt[pe]] - V[pe], V[pv]
+    dd = np.einsum("ij,ij->i", d, d)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.clip(np.where(dd > 0, np.einsum("ij,ij->i", p - a, d) / dd, 0.0), 0.0, 1.0)
+    gap = p - a - t[:, None] * d
+    return float(np.einsum("ij,ij->i", gap, gap).min())
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 10 ** 6), n=st.integers(3, 120), corners=st.integers(0, 8),
+       scale=st.sampled_from([1e-3, 1e-2, 0.1]))
+def test_property_least_gaps_are_the_exact_least_gaps_within_reach(seed, n, corners, scale):
+    """Every pair nearer than reach is found, with the very value brute force gives; with the
+    blocks the bounds leave open only, too."""
+    from io_svg.clearance import block_clearance
+
+    rng = np.random.default_rng(seed)
+    T = 5
+    arrays = [curve(rng, n, T, corners)]
+    if rng.random() < 0.5:
+        arrays.append(curve(rng, int(rng.integers(3, 30)), T, 0) * rng.uniform(0.05, 1.2))
+    extent = float(np.ptp(np.concatenate([F.reshape(-1, 2) for F in arrays]), axis=0).max())
+    reach = scale * extent
+    frames = np.arange(T)
+    got = write._least_gaps(arrays, frames, reach)
+    _, _, block_safe, sizes = block_clearance(arrays)
+    keep = np.repeat(block_safe < reach, sizes, axis=1)
+    got_open = write._least_gaps(arrays, frames, reach, keep)
+    for f in range(T):
+        exact = brute_least_gaps([F[f] for F in arrays])
+        if exact < reach * reach:
+            assert got[f] == exact
+            assert got_open[f] == exact
+        else:
+            assert got[f] >= reach * reach
+            assert got_open[f] >= reach * reach
