@@ -12,13 +12,13 @@ animation's integers at once by array operations: each number is the digits of
   that starts with a point (``.5.25`` is 0.5 then 0.25 to every SVG parser);
   elsewhere one space; command letters (``m``, ``l``, ``z``...) need none.
 
-Most numbers of a path are small relative moves: with at most four decimals every
-|k| below 10^4 takes its whole text (and whether it has or starts with a point) from
-one table built once per number of decimals. The other digits come four at a time
-from a table of "0000" ... "9999"; each number
-is laid out in a fixed-width row of bytes (prefix, separator, sign, digits,
-point, digits, suffix) whose unused bytes are NUL, and one ``bytes.translate``
-per row deletes them. :func:`compact_text` is the same text one number at a
+Most numbers of a path are small relative moves: in big jobs every |k| below 10^5
+takes its whole text (and whether it has or starts with a point) from one table
+built once per number of decimals. The other digits come four at a time from a
+table of "0000" ... "9999". Each number is laid out in one 8-byte word (sign or
+separator, then its characters; marks before them in the few columns with a
+command letter; a second word in the columns with a longer number) whose unused
+bytes are NUL, and one ``bytes.translate`` per block of rows deletes them. :func:`compact_text` is the same text one number at a
 time (for integers beyond the exact range of the arrays).
 """
 
@@ -160,69 +160,73 @@ _BYTE_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(9)], dtype=np.uint64)
 
 def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> list[str]:
     """:func:`compact_rows` for numbers of at most :data:`_SHORT_DECIMALS` decimals and an
-    integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word (the
-    suffix before it, its prefix, sign or separator, then up to five characters;
-    columns with a longer number get a second word for up to eight more), all rows
-    at once, and one ``bytes.translate`` deletes the NUL padding of the whole block.
+    integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word, all rows at
+    once, and one ``bytes.translate`` deletes the NUL padding of the whole block.
 
-    With at most :data:`_TABLE_DECIMALS` decimals, every |k| below :data:`_SMALL` (the
-    relative moves, mostly) takes its text word and its flags from one table
-    (:func:`_small_table`): two gathers instead of the arithmetic of :func:`_texts`,
-    which only the others go through."""
+    A number's word is its sign or separator, then up to seven characters; in the
+    columns with marks (the suffix of the number before, or a prefix) the suffix, the
+    prefix, the sign or separator, then up to five. Columns with a longer number get
+    a second word for up to eight more.
+
+    With at most :data:`_TABLE_MAX_DECIMALS` decimals and enough numbers, every |k|
+    below :data:`_SMALL` (the relative moves, mostly) takes its text and flags from
+    one table (:func:`_small_table`): two gathers instead of the arithmetic of
+    :func:`_texts`, which only the others go through."""
     R, N = a.shape
     neg = a < 0
-    if decimals <= _TABLE_DECIMALS:
+    pre = np.asarray(prefix, dtype=np.uint64)
+    marks = np.zeros(N, dtype=np.uint64)  # the suffix of the number before, then the prefix
+    marks[1:] = np.asarray(suffix, dtype=np.uint64)[:-1]
+    marked = (marks != 0) | (pre != 0)
+    marks_len = int(np.count_nonzero(marks)) + int(np.count_nonzero(pre))
+    marks |= pre << np.uint64(8)
+    shift = np.where(marked, np.uint64(24), np.uint64(8))  # where the text starts, per column
+    room = np.where(marked, 5, 7).astype(np.uint8)  # its characters in the first word
+    if decimals <= _TABLE_MAX_DECIMALS and a.size >= _TABLE_MIN_VALUES:
         words, flags = _small_table(decimals)
-        w0 = np.take(words, m, mode="clip")  # |k| >= _SMALL: the last entry, replaced below
+        t0 = np.take(words, m, mode="clip")  # |k| >= _SMALL: the last entry, replaced below
         info = np.take(flags, m, mode="clip")
-        big = np.flatnonzero(m >= _SMALL)
+        big = np.flatnonzero(m >= words.size)
         if big.size:
             bt0, bt1, blen, bil = _texts(m.reshape(-1)[big], decimals)
-            w0.reshape(-1)[big] = bt0 << np.uint64(24)
+            t0.reshape(-1)[big] = bt0
             info.reshape(-1)[big] = _flag_bits(blen, bil)
         length = info & np.uint8(15)
         has_point = (info >> np.uint8(4)) & np.uint8(1)
         starts_point = info >> np.uint8(5)
-        wide_at = big[blen > 5] if big.size else big  # flat positions of numbers past five characters
-        wide = np.zeros(N, dtype=bool)
-        wide[wide_at % N] = True
+        t1 = None  # zero but for the big ones (the table's texts fit one word)
     else:
         t0, t1, length, il = _texts(m, decimals)
         has_point = (length > il).view(np.uint8)
         starts_point = (il == 0).view(np.uint8) & has_point
-        w0 = t0 << np.uint64(24)
-        wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
-    pre = np.asarray(prefix, dtype=np.uint64)
+        length = length.astype(np.uint8)
+    wide = (length > room).any(axis=0)  # columns with a number longer than its first word holds
+    w0 = t0 << shift
     # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
     nosep = starts_point
     nosep[:, 1:] &= has_point[:, :-1]
     nosep[:, 0] = 0
     nosep |= neg.view(np.uint8)
     nosep |= (pre != 0).view(np.uint8)
-    # Word: suffix of the number before, prefix, "-" or " ", then the text from byte 3.
-    marks = np.zeros(N, dtype=np.uint64)
-    marks[1:] = np.asarray(suffix, dtype=np.uint64)[:-1]
-    marks_len = (marks != 0).astype(np.int64) + (pre != 0)
-    marks |= pre << np.uint64(8)
     code = nosep ^ np.uint8(1)  # the separator
     code <<= np.uint8(1)
     code |= neg.view(np.uint8)
-    w0 |= _HEADS[code]
+    w0 |= _HEAD_BYTES[code] << (shift - np.uint64(8))
     w0 |= marks
-    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(code, axis=1)
-               + int(marks_len.sum())).tolist()
+    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(code, axis=1) + marks_len).tolist()
     if wide.any():
         cols = np.flatnonzero(wide)
-        if decimals <= _TABLE_DECIMALS:  # second words: zero but for the long numbers
-            rest = np.zeros((R, cols.size), dtype=np.uint64)
-            long_ = blen > 5
-            col_at = np.full(N, -1, dtype=np.intp)
-            col_at[cols] = np.arange(cols.size)
-            r_, c_ = np.divmod(wide_at, N)
-            rest[r_, col_at[c_]] = (bt1[long_] << np.uint64(24)) | (bt0[long_] >> np.uint64(40))
+        sc = shift[cols]
+        rest = t0[:, cols] >> (np.uint64(64) - sc)
+        if t1 is None:
+            if big.size:
+                col_at = np.full(N, -1, dtype=np.intp)
+                col_at[cols] = np.arange(cols.size)
+                r_, c_ = np.divmod(big, N)
+                inside = col_at[c_] >= 0
+                rest[r_[inside], col_at[c_[inside]]] |= bt1[inside] << sc[col_at[c_[inside]]]
         else:
-            rest = t1[:, cols] << np.uint64(24)
-            rest |= t0[:, cols] >> np.uint64(40)
+            rest |= t1[:, cols] << sc
         if cols.size == N:
             out = np.empty((R, N, 2), dtype=np.uint64)
             out[:, :, 0] = w0
@@ -246,9 +250,12 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
     return rows
 
 
-#: |k| below this take their text from :func:`_small_table` (at most five characters with
-#: at most :data:`_TABLE_DECIMALS` decimals).
-_SMALL = 10_000
+#: |k| below this take their text from :func:`_small_table` (at most seven characters with
+#: at most :data:`_TABLE_MAX_DECIMALS` decimals), when a block has at least
+#: :data:`_TABLE_MIN_VALUES` numbers (smaller jobs do not pay for the table).
+_SMALL = 100_000
+_TABLE_MAX_DECIMALS = 6
+_TABLE_MIN_VALUES = 1 << 15
 
 
 def _flag_bits(length: np.ndarray, il: np.ndarray) -> np.ndarray:
@@ -263,10 +270,10 @@ def _flag_bits(length: np.ndarray, il: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=8)
 def _small_table(decimals: int):
-    """The words (text from byte 3, as in :func:`_short_rows`) and flags (:func:`_flag_bits`)
-    of every |k| below :data:`_SMALL`, from :func:`_texts` itself."""
-    t0, _, length, il = _texts(np.arange(_SMALL, dtype=np.int64), decimals)
-    return t0 << np.uint64(24), _flag_bits(length, il)
+    """The text words (as :func:`_texts` has them) and flags (:func:`_flag_bits`)
+    of every |k| below :data:`_SMALL` (and below 10^4 in whole units), from :func:`_texts` itself."""
+    t0, _, length, il = _texts(np.arange(min(_SMALL, _SHORT_WHOLE * 10 ** decimals), dtype=np.int64), decimals)
+    return t0, _flag_bits(length, il)
 
 
 def _texts(m: np.ndarray, decimals: int):
@@ -305,8 +312,9 @@ def _texts(m: np.ndarray, decimals: int):
     return t0, digits >> (np.uint64(64) - start), il + point + kept, il
 
 
-#: The word's byte 2 for code 2 sep + neg: nothing, "-" (a minus sign needs no separator), " ".
-_HEADS = np.array([0, 45 << 16, 32 << 16, 45 << 16], dtype=np.uint64)
+#: The sign or separator byte for code 2 sep + neg: nothing, "-" (a minus sign needs no
+#: separator), " ".
+_HEAD_BYTES = np.array([0, 45, 32, 45], dtype=np.uint64)
 
 
 def rounded_ints(values, decimals: int) -> np.ndarray:

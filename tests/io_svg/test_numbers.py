@@ -5,6 +5,7 @@ rounded vertices."""
 from __future__ import annotations
 
 import re
+from unittest import mock
 from fractions import Fraction
 
 import numpy as np
@@ -12,6 +13,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
+from io_svg import numbers
 from io_svg.numbers import compact_rows, compact_text
 from io_svg.pathdata import parse_path_data
 from io_svg.write import RELATIVE_RUN, path_d, path_ds, safe_decimals
@@ -97,17 +99,23 @@ def test_property_short_numbers_agree_with_one_number_at_a_time(data, decimals, 
     assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
 
 
-@given(data=st.data(), decimals=st.integers(0, 4), rows=st.integers(1, 4), cols=st.integers(1, 40))
+@given(data=st.data(), decimals=st.integers(0, 8), rows=st.integers(1, 4), cols=st.integers(1, 40))
 def test_property_table_and_long_numbers_side_by_side_agree(data, decimals, rows, cols):
-    """Numbers below 10^4 (the moves: their text from one table) next to longer ones (the
+    """Numbers below 10^5 (the moves: their text from one table) next to longer ones (the
     absolute coordinates: their own words, some columns two) in one block."""
-    edge = st.integers(9_990, 10_010).map(lambda k: k * data.draw(st.sampled_from([1, -1])))
-    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-60, 60), edge, st.integers(-10 ** 9, 10 ** 9)),
+    top = 10 ** (4 + decimals) - 1  # integer parts below 10^4: the word path
+    edges = [e for e in (10_000, 100_000) if e < top]  # where the table ends
+    edge = st.sampled_from(edges).flatmap(lambda e: st.integers(e - 9, e + 9)) if edges else st.just(top)
+    edge = edge.map(lambda k: k * data.draw(st.sampled_from([1, -1])))
+    ints = np.array(data.draw(st.lists(st.one_of(st.integers(-60, 60), edge, st.integers(-top, top)),
                                        min_size=rows * cols, max_size=rows * cols))).reshape(rows, cols)
     prefix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("L"), ord("l")]), min_size=cols,
                                          max_size=cols)))
     suffix = np.array(data.draw(st.lists(st.sampled_from([0, 0, 0, ord("z")]), min_size=cols, max_size=cols)))
-    assert compact_rows(ints, decimals, prefix, suffix) == [compact_text(r, decimals, prefix, suffix) for r in ints]
+    expected = [compact_text(r, decimals, prefix, suffix) for r in ints]
+    assert compact_rows(ints, decimals, prefix, suffix) == expected
+    with mock.patch.object(numbers, "_TABLE_MIN_VALUES", 0):  # the table, however few the numbers
+        assert compact_rows(ints, decimals, prefix, suffix) == expected
 
 
 @given(k=st.integers(-(10 ** 12), 10 ** 12), decimals=st.integers(0, 4))
