@@ -47,9 +47,10 @@ __all__ = ["batch", "Job", "read_jobs", "run_job"]
 #: Seconds the workers get to clean up after an interrupt before SIGTERM.
 INTERRUPT_GRACE_S = 10.0
 #: Modules every job needs, imported before the workers fork (each then pays nothing).
+#: Not scipy.spatial (about 0.45 s, most of a batch's start-up): a compound job
+#: imports it where it needs it (once per worker), a one-contour job never does.
 PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
-           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline",
-           "scipy.spatial")  # compound jobs: morphcore.nesting._room uses its k-d tree once loaded
+           "io_svg.inputs", "io_svg.write", "io_svg.atomic", "morphcore.pipeline")
 
 
 @dataclass
