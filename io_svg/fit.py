@@ -111,6 +111,8 @@ def _check_placed(shape1, M: np.ndarray, mode: str) -> None:
     from morphcore.errors import LimitError
     from morphcore.polygon import COORDINATE_LIMIT
 
+    if _clearly_placed(shape1, M, COORDINATE_LIMIT):
+        return
     x, y, w, h = drawing_bounds(shape1)
     with np.errstate(all="ignore"):
         corners = M @ np.array([[x, x + w], [y, y + h], [1.0, 1.0]])
@@ -121,6 +123,35 @@ def _check_placed(shape1, M: np.ndarray, mode: str) -> None:
                          f"units across; regmorph needs sizes and coordinates between "
                          f"{1 / COORDINATE_LIMIT:g} and {COORDINATE_LIMIT:g}: check the viewBox, "
                          f"or use --fit bbox", source=shape1.source)
+
+
+def _clearly_placed(shape1, M: np.ndarray, limit: float) -> bool:
+    """True when :func:`_check_placed` passes for sure, from two boxes cheaper than the
+    exact one: the box of the segments' control points (and of each arc's whole
+    ellipse), which holds the drawing, and the box of their end points, which
+    the drawing's holds. False: the exact test decides."""
+    outer, ends = [], []
+    for path in shape1.subpaths:
+        for seg in path:
+            if isinstance(seg, Arc):
+                r = max(abs(seg.radius.real), abs(seg.radius.imag))
+                outer += [seg.center - r - r * 1j, seg.center + r + r * 1j]
+                ends += [seg.start, seg.end]
+            else:
+                points = seg.bpoints()
+                outer += points
+                ends += (points[0], points[-1])
+    if not ends:
+        return False
+    with np.errstate(all="ignore"):
+        z, e = np.array(outer), np.array(ends)
+        s, t = float(M[0, 0]), complex(M[0, 2], M[1, 2])
+        corners = z * s + t
+        big = max(float(np.abs(corners.real).max()), float(np.abs(corners.imag).max()))
+        size = s * max(float(np.ptp(e.real)), float(np.ptp(e.imag)))
+    diagonal = M[0, 1] == 0 and M[1, 0] == 0 and M[1, 1] == M[0, 0] and M[2, 0] == 0 and M[2, 1] == 0 \
+        and M[2, 2] == 1  # a uniform scale and a translation, as _meet makes
+    return bool(np.all(np.isfinite(M)) and diagonal and big <= limit and size >= 1 / limit)
 
 
 def _map_segment(seg, s: float, t: complex):
