@@ -147,10 +147,9 @@ def _bounds(x, y, lay, sizes, big):
         del chain
     # 3. Far blocks: the gap between their bounding octagons.
     if lay.far[0].size:
-        gaps = _octagon_gaps(x, y, lay)
-        bound = np.minimum(bound, gaps.min(axis=1))
-        ends = np.minimum.reduceat(np.concatenate([gaps, gaps], axis=1)[:, lay.far_order], lay.far_starts, axis=1)
-        per_block[:, lay.far_blocks] = np.minimum(per_block[:, lay.far_blocks], ends)
+        ends = _octagon_gaps(x, y, lay)  # per block: the least gap to a block far from it
+        bound = np.minimum(bound, ends.min(axis=1))
+        per_block = np.minimum(per_block, ends)
     bound[np.isnan(bound)] = 0.0
     per_block[np.isnan(per_block)] = 0.0
     safe = np.maximum(bound * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
@@ -246,9 +245,6 @@ class _Layout:
     chain_as_first: np.ndarray  # per block: the chain it starts, or -1
     chain_as_second: np.ndarray  # per block: the chain it ends, or -1
     far: tuple  # block pairs (b, c) neither in one chain nor the same block
-    far_order: np.ndarray  # the columns of (far pairs as b, as c) sorted by their block
-    far_starts: np.ndarray  # where each block of far_blocks starts in that order
-    far_blocks: np.ndarray  # the blocks in some far pair
 
 
 @functools.lru_cache(maxsize=32)
@@ -289,34 +285,42 @@ def _blocks(sizes: tuple[int, ...]) -> _Layout:
     gap = np.minimum(gap, nb[p] - gap)
     far = (poly[p] != poly[q]) | (gap >= 2)
     p, q = p[far], q[far]
-    side = np.concatenate([p, q])
-    order = np.argsort(side, kind="stable")
-    present, first = _runs(side[order])
-    return _Layout(offs, starts, after, lasts, ends - starts, a, b, as_first, as_second, (p, q),
-                   order, first, present)
-
-
-def _runs(sorted_values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct values of a sorted array and where each begins."""
-    if not sorted_values.size:
-        return sorted_values, np.zeros(0, dtype=np.intp)
-    begins = np.flatnonzero(np.concatenate([[True], sorted_values[1:] != sorted_values[:-1]]))
-    return sorted_values[begins], begins
+    return _Layout(offs, starts, after, lasts, ends - starts, a, b, as_first, as_second, (p, q))
 
 
 def _octagon_gaps(x, y, lay) -> np.ndarray:
-    """The gap, per frame and far block pair, between the pair's bounding octagons.
+    """Per frame and block: the least gap between its bounding octagon and that of a block
+    far from it (inf for a block with none).
 
     Each block's octagon covers its vertices and the vertex after its last one
-    (so its edges too)."""
+    (so its edges too). The gaps of all block pairs of a frame are one square
+    array, max over the four directions of lo_c - hi_b and of its transpose
+    (no gathers of pairs), the pairs that are not far masked out; frames a few at
+    a time, so that the squares stay small."""
+    T = x.shape[0]
+    B = lay.starts.size
     b, c = lay.far
-    best = None
-    for plane, scale in ((x, 1.0), (y, 1.0), (x + y, math.sqrt(0.5)), (x - y, math.sqrt(0.5))):
-        tail = plane[:, lay.after]
-        lo = np.minimum(np.minimum.reduceat(plane, lay.starts, axis=1), tail)
-        hi = np.maximum(np.maximum.reduceat(plane, lay.starts, axis=1), tail)
-        g = np.maximum(lo[:, c] - hi[:, b], lo[:, b] - hi[:, c])
-        if scale != 1.0:
-            g *= scale
-        best = g if best is None else np.maximum(best, g)
-    return best
+    near = np.full((B, B), np.inf)  # added to the gaps: the pairs that are not far never count
+    near[b, c] = 0.0
+    near[c, b] = 0.0
+    out = np.empty((T, B))
+    step = max(1, _SQUARE_VALUES // (B * B))
+    for lo in range(0, T, step):
+        xs, ys = x[lo:lo + step], y[lo:lo + step]
+        top = None
+        for plane, scale in ((xs, 1.0), (ys, 1.0), (xs + ys, math.sqrt(0.5)), (xs - ys, math.sqrt(0.5))):
+            tail = plane[:, lay.after]
+            low = np.minimum(np.minimum.reduceat(plane, lay.starts, axis=1), tail)
+            high = np.maximum(np.maximum.reduceat(plane, lay.starts, axis=1), tail)
+            g = low[:, None, :] - high[:, :, None]  # [b, c]: lo_c - hi_b
+            if scale != 1.0:
+                g *= scale
+            top = g if top is None else np.maximum(top, g, out=top)
+        gaps = np.maximum(top, top.transpose(0, 2, 1))
+        gaps += near  # finite gaps (coordinates below _MAX_COORDINATE): inf where not far
+        out[lo:lo + step] = gaps.min(axis=2)
+    return out
+
+
+#: Entries of the square arrays of :func:`_octagon_gaps` (frames x blocks x blocks) at a time.
+_SQUARE_VALUES = 1 << 17
