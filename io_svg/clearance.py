@@ -98,8 +98,17 @@ def block_clearance(arrays):
     big = max(float(np.abs(x).max()), float(np.abs(y).max()))
     if not big < _MAX_COORDINATE:
         return none
+    step = max(1, _CHUNK_VALUES // N)  # frames at a time: the temporaries stay in cache
     with np.errstate(all="ignore"):  # a zero or subnormal edge: inf and nan, which bound nothing
-        return _bounds(x, y, lay, sizes, big)
+        if T <= step:
+            return _bounds(x, y, lay, sizes, big)
+        parts = [_bounds(x[lo:lo + step], y[lo:lo + step], lay, sizes, big) for lo in range(0, T, step)]
+    return (np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]),
+            np.concatenate([p[2] for p in parts]), parts[0][3])
+
+
+#: Vertices (frames x vertices) that :func:`_bounds` works on at a time.
+_CHUNK_VALUES = 1 << 15
 
 
 def _bounds(x, y, lay, sizes, big):

@@ -71,8 +71,9 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     if decimals <= _SHORT_DECIMALS and top < _SHORT_WHOLE * 10 ** decimals:
         a, m = a.reshape(R, N), m.reshape(R, N)
         step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay in cache
+        table = R * N >= _TABLE_MIN_VALUES  # enough numbers to pay for the table of moves
         return [text for lo in range(0, R, step)
-                for text in _short_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix)]
+                for text in _short_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix, table)]
     scale = int(_POW10[decimals])
     ndig = max(decimals + 1, len(str(top)))
     groups = -(-ndig // 4)
@@ -158,7 +159,7 @@ _GROUPS = _DIGITS4_U64 | (np.array([len(f"{i:04d}".rstrip("0")) for i in range(1
 _BYTE_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(9)], dtype=np.uint64)
 
 
-def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> list[str]:
+def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix, table: bool = True) -> list[str]:
     """:func:`compact_rows` for numbers of at most :data:`_SHORT_DECIMALS` decimals and an
     integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word, all rows at
     once, and one ``bytes.translate`` deletes the NUL padding of the whole block.
@@ -168,7 +169,7 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
     prefix, the sign or separator, then up to five. Columns with a longer number get
     a second word for up to eight more.
 
-    With at most :data:`_TABLE_MAX_DECIMALS` decimals and enough numbers, every |k|
+    With at most :data:`_TABLE_MAX_DECIMALS` decimals and ``table`` (enough numbers), every |k|
     below :data:`_SMALL` (the relative moves, mostly) takes its text and flags from
     one table (:func:`_small_table`): two gathers instead of the arithmetic of
     :func:`_texts`, which only the others go through."""
@@ -182,7 +183,7 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
     marks |= pre << np.uint64(8)
     shift = np.where(marked, np.uint64(24), np.uint64(8))  # where the text starts, per column
     room = np.where(marked, 5, 7).astype(np.uint8)  # its characters in the first word
-    if decimals <= _TABLE_MAX_DECIMALS and a.size >= _TABLE_MIN_VALUES:
+    if decimals <= _TABLE_MAX_DECIMALS and table:
         words, flags = _small_table(decimals)
         t0 = np.take(words, m, mode="clip")  # |k| >= _SMALL: the last entry, replaced below
         info = np.take(flags, m, mode="clip")
@@ -251,7 +252,7 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
 
 
 #: |k| below this take their text from :func:`_small_table` (at most seven characters with
-#: at most :data:`_TABLE_MAX_DECIMALS` decimals), when a block has at least
+#: at most :data:`_TABLE_MAX_DECIMALS` decimals), when a job has at least
 #: :data:`_TABLE_MIN_VALUES` numbers (smaller jobs do not pay for the table).
 _SMALL = 100_000
 _TABLE_MAX_DECIMALS = 6
