@@ -4,11 +4,12 @@ against the grid alone (io_svg.write._near): the same decimals for every frame."
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from io_svg import write
+from io_svg import clearance, write
 from io_svg.clearance import clearance_bounds
 
 
@@ -141,3 +142,19 @@ def test_property_least_gaps_are_the_exact_least_gaps_within_reach(seed, n, corn
         else:
             assert got[f] >= reach * reach
             assert got_open[f] >= reach * reach
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 10 ** 6), n=st.integers(3, 200), corners=st.integers(0, 8))
+def test_property_bounds_of_frames_a_few_at_a_time_are_those_of_all_at_once(seed, n, corners):
+    """block_clearance works on a few frames at a time (their temporaries stay in cache):
+    the same numbers, bit for bit, as on every frame at once."""
+    rng = np.random.default_rng(seed)
+    arrays = [curve(rng, n, 7, corners)]
+    if rng.random() < 0.5:
+        arrays.append(curve(rng, 9, 7, 0) * 0.3)
+    whole = clearance.block_clearance(arrays)
+    with mock.patch.object(clearance, "_CHUNK_VALUES", 2 * sum(F.shape[1] for F in arrays)):  # 2 frames
+        parts = clearance.block_clearance(arrays)
+    for a, b in zip(whole, parts):
+        np.testing.assert_array_equal(a, b)
