@@ -29,7 +29,7 @@ import numpy as np
 
 from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
 
-__all__ = ["chord_deviation", "hausdorff_bound", "phase", "sub_pieces"]
+__all__ = ["chord_deviation", "hausdorff_bound", "phase", "sub_pieces", "tent_bound"]
 
 
 def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
@@ -179,6 +179,13 @@ def _arc_offset(S: Segments, seg, ta, tb, a, c) -> np.ndarray:
     return out
 
 
+def tent_bound(norm: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """(|c| / 2) tan D for chords of length ``norm``: the Hausdorff bound from D alone
+    (:func:`hausdorff_bound` is at most this, for D < pi/2 and norm > 0)."""
+    with np.errstate(invalid="ignore"):
+        return norm / 2 * np.tan(np.minimum(D, np.pi / 2 - 1e-12))
+
+
 def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarray, chord: np.ndarray,
                     D: np.ndarray, pieces=None) -> np.ndarray:
     """How far each chord and its piece of curve can be apart (Hausdorff), for D < pi/2.
@@ -195,7 +202,7 @@ def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarr
     c = chord[piece]
     norm = np.abs(chord)
     with np.errstate(invalid="ignore", divide="ignore"):
-        tent = norm / 2 * np.tan(np.minimum(D, np.pi / 2 - 1e-12))
+        tent = tent_bound(norm, D)
         arc = S.kind[seg] == KIND_ARC
         if not arc.any():  # Bezier pieces only
             C = _cubic_restrict(S.ctrl[seg], ta, tb)

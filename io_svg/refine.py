@@ -47,7 +47,7 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
-from .chord_bounds import chord_deviation, hausdorff_bound, phase, sub_pieces
+from .chord_bounds import chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
 from .curve_turning import concatenated, segment_points
 
 __all__ = ["CurveSet", "refine_groups"]
@@ -203,6 +203,10 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
         bad = D > MAX_CHORD_ANGLE
         test = ~bad & np.isfinite(eps)  # the others fail already
+        # H <= (|c| / 2) tan D (chord_bounds.tent_bound): where that is within the tolerance
+        # already (most short edges), the edge passes without the control points' distances.
+        norm = np.abs(chord)
+        test &= ~((tent_bound(norm, D) <= eps) & (norm > 0))
         if test.any():
             near = np.flatnonzero(test)
             piece, seg, ta, tb = pieces

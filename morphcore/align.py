@@ -56,6 +56,18 @@ def shift_cost(phi0, phi1, tau1: int, shift: int, k: int, w=None) -> float:
     return float(np.sum(w * (psi + 2 * np.pi * k - phi0) ** 2))
 
 
+def _shifted_costs(phi0: np.ndarray, phi1: np.ndarray, tau1: int, shifts: np.ndarray, ks: np.ndarray,
+                   w: np.ndarray) -> np.ndarray:
+    """:func:`shift_cost` of every shift ``shifts[i]`` with every k of row ``ks[i]``, as one
+    (len(shifts), ks.shape[1]) array: the same operations on the same numbers, row by row."""
+    n = len(phi0)
+    idx = np.arange(n) + shifts[:, None]
+    wraps = idx // n
+    psi = phi1[idx % n] + 2 * np.pi * tau1 * wraps
+    terms = w * (psi[:, None, :] + (2 * np.pi * ks)[:, :, None] - phi0) ** 2
+    return np.sum(terms, axis=-1)
+
+
 def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
     """The angle cost of every shift delta (with its best real k, rounded), by FFT:
     ``(cost (n,), k (n,))``, O(n log n). Accurate to FFT rounding; re-score the
@@ -74,9 +86,11 @@ def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
     g0, h0 = g.mean(), h.mean()
     g, h = g - g0, h - h0
     W = w.sum()
-    A = _corr(w, g * g)  # sum_j w_j g_m^2
-    B = _corr(w * h, g)  # sum_j w_j h_j g_m
-    C = _corr(w, g)  # sum_j w_j g_m
+    # The three correlations (see _corr) with their four distinct transforms in one call:
+    # A = sum_j w_j g_m^2, B = sum_j w_j h_j g_m, C = sum_j w_j g_m.
+    F = np.fft.rfft(np.stack([w, w * h, g * g, g]))
+    Fw, Fwh = np.conj(F[0]), np.conj(F[1])
+    A, B, C = np.fft.irfft(np.stack([Fw * F[2], Fwh * F[3], Fw * F[3]]), n)
     Swh, Swhh = float(np.sum(w * h)), float(np.sum(w * h * h))
     D = C - Swh  # sum_j w_j (g_m - h_j)
     # beta = (c/n) delta + 2 pi k + (g0 - h0); best real beta = -D / W; k rounds it.
@@ -125,17 +139,19 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
     w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
     cost, k = shift_costs(phi0, phi1, tau1, w)
     order = np.argsort(cost)[: min(_RESCORE, n)]
+    # The FFT's best few re-scored exactly, each with k and its neighbours (rounding of an
+    # FFT-noisy optimum can be off by one), all in one array operation (_shifted_costs).
+    kk = k[order].astype(np.int64)
+    ks = kk[:, None] + np.array([0, -1, 1])
+    exact = _shifted_costs(phi0, phi1, tau1, order, ks, w).tolist()
     best = None
-    for d in order:
-        kk = int(k[d])
-        exact = shift_cost(phi0, phi1, tau1, int(d), kk, w)
-        # k's neighbours too: rounding of an FFT-noisy optimum can be off by one.
-        for k2 in (kk - 1, kk + 1):
-            e2 = shift_cost(phi0, phi1, tau1, int(d), k2, w)
-            if e2 < exact:
-                exact, kk = e2, k2
-        if best is None or exact < best[2]:
-            best = (int(d), kk, exact)
+    for i, d in enumerate(order.tolist()):
+        e, kbest = exact[i][0], int(ks[i, 0])
+        for col in (1, 2):
+            if exact[i][col] < e:
+                e, kbest = exact[i][col], int(ks[i, col])
+        if best is None or e < best[2]:
+            best = (d, kbest, e)
     return best  # type: ignore[return-value]
 
 
