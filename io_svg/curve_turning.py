@@ -46,6 +46,7 @@ from morphcore.polygon import turns_to_turning_number
 __all__ = [
     "CUSP_MARGIN",
     "DEGENERATE_TOL",
+    "CUSP_SPEED",
     "KIND_CUBIC",
     "KIND_ARC",
     "Segments",
@@ -69,6 +70,15 @@ CUSP_MARGIN = 1e-6
 #: A hodograph control point shorter than this fraction of the segment's longest
 #: one is zero (a control point on its end point, up to rounding).
 DEGENERATE_TOL = 1e-12
+#: Inside a Bezier, a piece of its direction hodograph whose directions still span pi/2 or
+#: more (:func:`_in_quarter_plane`) while all its control points are shorter than this fraction
+#: of the segment's longest is a cusp: the tangent turns round where the curve nearly stops
+#: (a collinear cubic that ends where it starts reverses twice). The turn is exact, but it
+#: happens within an arc length of about this fraction squared of the segment's, which no
+#: polygon can follow.
+CUSP_SPEED = 1e-3
+#: Largest spread of directions of a hodograph piece whose sweep is taken as it is.
+_SPREAD = np.pi / 2 - 1e-3
 #: Subdivision depth after which a piece whose hull still holds the origin is a
 #: cusp inside its segment (2**-52: the resolution of t in float64).
 _MAX_DEPTH = 52
@@ -236,12 +246,16 @@ def end_directions(S: Segments, G: np.ndarray | None = None) -> tuple[np.ndarray
     return start / np.abs(start), end / np.abs(end)
 
 
-def _in_half_plane(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For control triples ``C`` (k, 3): whether their hull misses the origin, and the
-    principal angle from C0 to C2 (the piece's sweep when it does).
+def _in_quarter_plane(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For control triples ``C`` (k, 3): whether their directions span less than
+    :data:`_SPREAD` (a little under pi/2), and the principal angle from C0 to C2 (the
+    piece's sweep when they do).
 
-    The hull misses the origin exactly when the three directions fit in an open
-    half-plane: measured from C0, their principal angles then span less than pi.
+    Measured from C0, the three principal angles then lie in an interval shorter than
+    pi/2: the hull misses the origin (the piece's directions fit in an open half-plane,
+    so its sweep is that angle), and no direction inside the piece is pi/2 from another
+    (no turn is hidden in it; a turn of pi at one point cannot pass as two of pi/2 by
+    rounding).
     """
     nonzero = np.all(C != 0, axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -249,7 +263,7 @@ def _in_half_plane(C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         a2 = np.angle(C[:, 2] / C[:, 0])
     lo = np.minimum(0.0, np.minimum(a1, a2))
     hi = np.maximum(0.0, np.maximum(a1, a2))
-    return nonzero & (hi - lo < np.pi), a2
+    return nonzero & (hi - lo < _SPREAD), a2
 
 
 def segment_sweeps(S: Segments, G: np.ndarray | None = None) -> np.ndarray:
@@ -267,12 +281,18 @@ def segment_sweeps(S: Segments, G: np.ndarray | None = None) -> np.ndarray:
         sweep[arc] = arc_sweep(S, arc, np.zeros(arc.size), np.ones(arc.size))
     G = direction_hodograph(S) if G is None else G
     seg = np.flatnonzero(S.kind == KIND_CUBIC)
+    slow = CUSP_SPEED * np.abs(G).max(axis=1)  # per segment
     ta = np.zeros(seg.size)
     tb = np.ones(seg.size)
     for _ in range(_MAX_DEPTH + 1):
         if not seg.size:
             return sweep
-        ok, ang = _in_half_plane(restrict(G[seg], ta, tb))
+        C = restrict(G[seg], ta, tb)
+        ok, ang = _in_quarter_plane(C)
+        cusp = np.flatnonzero(~ok & (np.abs(C).max(axis=1) < slow[seg]))
+        if cusp.size:
+            seg, ta, tb = seg[cusp], ta[cusp], tb[cusp]
+            break
         np.add.at(sweep, seg[ok], ang[ok])
         seg, ta, tb = seg[~ok], ta[~ok], tb[~ok]
         mid = (ta + tb) / 2

@@ -186,19 +186,58 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
                 for tr in tracks)
     kk = np.arange(K)
 
+    # A track equal to an earlier one of its group (a part that is born or dies is sampled
+    # with itself) is evaluated once: its cells copy those of the earlier track (``t_rep``).
+    t_rep = _representatives(groups, K)
+    t_dup = t_rep != np.arange(len(tracks))
+    dups = bool(t_dup.any())
+
+    def cells(tid: np.ndarray):
+        """Flat indices of the cells of (n, K) track ids ``tid`` that are evaluated, of those
+        that copy, and of the cell each of them copies."""
+        t = tid.ravel()
+        d = t_dup[t]
+        copy = np.flatnonzero(d)
+        return np.flatnonzero(~d), copy, copy + (t_rep[t[copy]] - t[copy])
+
     def vertices(grp: np.ndarray, u: np.ndarray):
         """(len(u), K) track ids, global parameters and points of the groups' curves at ``u``."""
         tid = grp[:, None] * K + kk
-        s = t_off[tid] + (u[:, None] if plain else _interp(knots, tid, u[:, None]))
-        cid = t_cid[tid]
-        g = C.global_params(cid, s)
-        return tid, g, C.at(cid, g)
+        if not dups:
+            s = t_off[tid] + (u[:, None] if plain else _interp(knots, tid, u[:, None]))
+            cid = t_cid[tid]
+            g = C.global_params(cid, s)
+            return tid, g, C.at(cid, g)
+        own, copy, src = cells(tid)
+        t = tid.ravel()[own]
+        uo = u[own // K]
+        s = t_off[t] + (uo if plain else _interp(knots, t, uo))
+        cid = t_cid[t]
+        g = np.empty(tid.size)
+        z = np.empty(tid.size, dtype=np.complex128)
+        g[own] = go = C.global_params(cid, s)
+        z[own] = C.at(cid, go)
+        g[copy], z[copy] = g[src], z[src]
+        return tid, g.reshape(tid.shape), z.reshape(tid.shape)
 
     def bounds(grp, ga, gb, za, chord):
         """D and the bound failures of edges (arrays (k, K))."""
-        cid = t_cid[grp[:, None] * K + kk].ravel()
-        eps = t_eps[grp[:, None] * K + kk].ravel()
-        ga, gb, za, chord = ga.ravel(), gb.ravel(), za.ravel(), chord.ravel()
+        tid = grp[:, None] * K + kk
+        if not dups:
+            D, bad = edge_bounds(t_cid[tid].ravel(), t_eps[tid].ravel(), ga.ravel(), gb.ravel(), za.ravel(),
+                                 chord.ravel())
+            return D.reshape(-1, K), bad.reshape(-1, K)
+        own, copy, src = cells(tid)
+        t = tid.ravel()[own]
+        D = np.empty(tid.size)
+        bad = np.empty(tid.size, dtype=bool)
+        D[own], bad[own] = edge_bounds(t_cid[t], t_eps[t], ga.ravel()[own], gb.ravel()[own], za.ravel()[own],
+                                       chord.ravel()[own])
+        D[copy], bad[copy] = D[src], bad[src]
+        return D.reshape(-1, K), bad.reshape(-1, K)
+
+    def edge_bounds(cid, eps, ga, gb, za, chord):
+        """D and the bound failures of edge-curves (flat arrays)."""
         pieces = sub_pieces(C.m[cid], ga, gb, C.base[cid])
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
         bad = D > MAX_CHORD_ANGLE
@@ -215,7 +254,15 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
             H = hausdorff_bound(C.S, ga[near], gb[near], za[near], chord[near], D[near],
                                 pieces=(renum[piece[keep]], seg[keep], ta[keep], tb[keep]))
             bad[near] = H > eps[near]
-        return D.reshape(-1, K), bad.reshape(-1, K)
+        return D, bad
+
+    def corners(tid: np.ndarray, g: np.ndarray):
+        """C.corners of the cells, leaving out those that copy another track's (the same corners)."""
+        v, j = C.corners(t_cid[tid].ravel(), g.ravel())
+        if dups and v.size:
+            keep = ~t_dup[tid.ravel()[v]]
+            v, j = v[keep], j[keep]
+        return v, j
 
     # Edges are nodes of binary trees (a split edge's halves are its children): (N,) group,
     # ua, ub, child (the first half; the second half follows it; -1 while not evaluated),
@@ -242,7 +289,7 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
     prev = np.arange(len(u)) - 1  # the edge into each vertex
     prev[first] = last
     # corners: vertex v (track k) has edge v out and edge prev[v] in
-    v, j = C.corners(t_cid[tid].ravel(), g.ravel())
+    v, j = corners(tid, g)
     cv_out, cv_k = np.divmod(v, K)
     cv_in = prev[cv_out]
     cv_j = j
@@ -292,7 +339,7 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
         child[X] = starts[0] + 2 * np.arange(n)
         # corners among the new vertices: position p of subtree x is the midpoint of the
         # node at level d(p) (p's lowest set bit is 2**(L - 1 - d)), number (p - h) / 2h there
-        v, j = C.corners(t_cid[tid_m].ravel(), gm.ravel())
+        v, j = corners(tid_m, gm)
         if v.size:
             q, k = np.divmod(v, K)
             x, p = np.divmod(q, w - 1)
@@ -370,6 +417,21 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
         if out[gi] is None:
             out[gi] = part
     return out
+
+
+def _representatives(groups, K: int) -> np.ndarray:
+    """Per track (group-major), the first track of its group that equals it (the same curve,
+    start offset, tolerance and knots), else itself."""
+    rep = np.arange(len(groups) * K)
+    for gi, (trs, _) in enumerate(groups):
+        for k in range(1, K):
+            for k0 in range(k):
+                a, b = trs[k], trs[k0]
+                if (a.curve is b.curve and a.off == b.off and a.eps == b.eps and np.array_equal(a.ku, b.ku)
+                        and np.array_equal(a.kr, b.kr)):
+                    rep[gi * K + k] = rep[gi * K + k0]
+                    break
+    return rep
 
 
 def _depth(n: int) -> int:

@@ -25,19 +25,20 @@ corner of either curve (joints where the tangent turns by more than
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 from dataclasses import dataclass
 
 import numpy as np
 from svgpathtools import Path
 
-from morphcore.align import best_cyclic_shift, best_cyclic_shift_position
+from morphcore.align import best_cyclic_shift_position, best_cyclic_shifts
 from morphcore.distinct import distinct
 from morphcore.errors import InputError, LimitError, NotRegularError, RegmorphError
 from morphcore.polygon import edge_angles, turning_numbers
 from morphcore.tolerances import ARC_TABLE_POINTS, CORNER_TOL, JOINT_SNAP_TOL, MAX_SAMPLES, MERGE_TOL
 
-from .curve_turning import (CurveTurning, curve_turning, curve_turnings, direction_hodograph, end_directions,
-                            segment_arrays, segment_points)
+from .curve_turning import (CurveTurning, Segments, concatenated, curve_turning, curve_turnings,
+                            direction_hodograph, end_directions, segment_arrays, segment_points)
 from .refine import CurveSet, raise_first, refine_groups
 
 __all__ = [
@@ -77,8 +78,8 @@ class Curve:
         Closed; segments are Line, QuadraticBezier, CubicBezier or Arc.
     """
 
-    def __init__(self, path: Path) -> None:
-        S = segment_arrays(path)
+    def __init__(self, path: Path, *, _segments: Segments | None = None, _table: np.ndarray | None = None) -> None:
+        S = segment_arrays(path) if _segments is None else _segments
         m = S.m
         self.segments = S
         self.m = m
@@ -86,12 +87,12 @@ class Curve:
         self._turning: CurveTurning | None = None
         self._G: np.ndarray | None = None
         self._ends: tuple[np.ndarray, np.ndarray] | None = None
-        K = int(max(8, min(ARC_TABLE_POINTS, 2_000_000 // m)))
+        K = _table_points(m)
         t = np.linspace(0.0, 1.0, K + 1)
         seg = np.repeat(np.arange(m), K)
         tt = np.tile(t[:-1], m)
         G = np.append(seg + tt, float(m))  # global parameter of every table point
-        Z = self.eval(seg, tt)
+        Z = self.eval(seg, tt) if _table is None else _table
         Z = np.append(Z, Z[0])  # closed: g = m is the start again
         d = np.abs(np.diff(Z))
         F = np.concatenate([[0.0], np.cumsum(d)])
@@ -104,6 +105,28 @@ class Curve:
         self.seg_s = np.append(self.joint_s, 1.0)
         pts = np.concatenate([S.ctrl.reshape(-1), self.table_points])
         self.size = float(max(np.ptp(pts.real), np.ptp(pts.imag)))
+
+    @staticmethod
+    def many(paths) -> list:
+        """``Curve(p)`` of every path, the arc-length tables' points evaluated in one call
+        (the same numbers); a path that is no curve gives its RegmorphError instead."""
+        segs: list = []
+        for p in paths:
+            try:
+                segs.append(segment_arrays(p))
+            except RegmorphError as exc:
+                segs.append(exc)
+        ok = [S for S in segs if isinstance(S, Segments)]
+        tables = iter(_table_points_of(ok))
+        out = []
+        for p, S in zip(paths, segs):
+            if isinstance(S, Segments):
+                try:
+                    S = Curve(p, _segments=S, _table=next(tables))
+                except RegmorphError as exc:
+                    S = exc
+            out.append(S)
+        return out
 
     @property
     def turning(self) -> CurveTurning:
@@ -185,6 +208,25 @@ class Curve:
         return (best / self.length) % 1.0
 
 
+def _table_points(m: int) -> int:
+    """Arc-length table points per segment of a curve of ``m`` segments."""
+    return int(max(8, min(ARC_TABLE_POINTS, 2_000_000 // m)))
+
+
+def _table_points_of(parts: list[Segments]) -> list[np.ndarray]:
+    """The points of the arc-length tables of :class:`Curve` for every curve's segments, in
+    one :func:`io_svg.curve_turning.segment_points` call (it works point by point)."""
+    if not parts:
+        return []
+    K = np.array([_table_points(S.m) for S in parts])
+    m = np.array([S.m for S in parts])
+    rows = [np.tile(np.linspace(0.0, 1.0, k + 1)[:-1], S.m) for k, S in zip(K.tolist(), parts)]
+    tt = np.concatenate(rows)
+    seg = np.repeat(np.arange(int(m.sum())), np.repeat(K, m))
+    Z = segment_points(concatenated(parts), seg, tt)
+    return np.split(Z, np.cumsum(m * K)[:-1])
+
+
 def uniform_polygon(curve: Curve, n: int, offset: float = 0.0) -> np.ndarray:
     """``n`` points at uniform arc length starting at normalised arc length ``offset``."""
     return curve.points(offset + np.arange(n) / n)
@@ -212,10 +254,10 @@ class Sampled:
 def _merge(u: np.ndarray, priority: np.ndarray, tol: float = MERGE_TOL) -> np.ndarray:
     """Sorted unique parameters in [0, 1), dropping values within ``tol`` (cyclically)
     of a kept value; values with the lower priority number win."""
+    if u.size <= _SMALL_MERGE:
+        return np.array(_merge_small(u.tolist(), priority.tolist(), tol))
     u = np.mod(u, 1.0)
     u = np.where(u > 1.0 - tol, 0.0, u) if u.size else u
-    order = np.lexsort((u, priority))  # by priority, then by value
-    kept: list[float] = []
     kept_arr = np.empty(0)
     for level in distinct(priority).tolist():
         cand = np.sort(u[priority == level])
@@ -234,8 +276,43 @@ def _merge(u: np.ndarray, priority: np.ndarray, tol: float = MERGE_TOL) -> np.nd
             if cand.size > 1 and cand[-1] - cand[0] > 1 - tol:
                 cand = cand[:-1]
         kept_arr = np.sort(np.concatenate([kept_arr, cand]))
-    del order, kept
     return kept_arr
+
+
+#: Up to this many parameters, :func:`_merge` works on Python floats (a few corners and
+#: knots: numpy's per-call cost would be most of the time).
+_SMALL_MERGE = 64
+
+
+def _merge_small(u: list, priority: list, tol: float) -> list:
+    """:func:`_merge` on Python floats: the same operations on the same numbers."""
+    u = [x % 1.0 for x in u]
+    top = 1.0 - tol
+    u = [0.0 if x > top else x for x in u]
+    kept: list[float] = []
+    for level in sorted(set(priority)):
+        cand = sorted(x for x, p in zip(u, priority) if p == level)
+        if kept:
+            first, last, n = kept[0], kept[-1], len(kept)
+            keep = []
+            for c in cand:
+                i = bisect_left(kept, c)
+                left, right = kept[min(max(i - 1, 0), n - 1)], kept[min(i, n - 1)]
+                dist = min(abs(c - left), abs(c - right))
+                dist = min(dist, min(abs(c - first + 1), abs(last - c + 1)))
+                if dist > tol:
+                    keep.append(c)
+            cand = keep
+        if cand:
+            thin = [cand[0]]
+            for a, b in zip(cand, cand[1:]):
+                if b - a > tol:
+                    thin.append(b)
+            cand = thin
+            if len(cand) > 1 and cand[-1] - cand[0] > 1 - tol:
+                cand = cand[:-1]
+        kept = sorted(kept + cand)
+    return kept
 
 
 @dataclass
@@ -280,10 +357,11 @@ def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
     return _merge(u, prio.astype(np.int64))
 
 
-def _check_kept(tracks: list[Track], polygons) -> None:
-    """The polygons' turning numbers are the curves' (refine guarantees it; this says so)."""
-    for tr, P in zip(tracks, polygons):
-        tau = int(turning_numbers(P))
+def _check_kept(tracks: list[Track], polygons, taus=None) -> None:
+    """The polygons' turning numbers (``taus``, when counted already) are the curves' (refine
+    guarantees it; this says so)."""
+    for i, (tr, P) in enumerate(zip(tracks, polygons)):
+        tau = int(turning_numbers(P)) if taus is None else int(taus[i])
         if tau != tr.curve.turning.turning_number:  # pragma: no cover - a bug, never bad input
             raise RegmorphError(f"sampling changed a turning number from {tr.curve.turning.turning_number} "
                                 f"to {tau}; please report this with the file")
@@ -387,16 +465,20 @@ def sample_pairs(jobs: list[dict]) -> list:
     :func:`sample_pair` would raise for it.
     """
     curves = _curves(jobs)
-    plans = []
+    setups = []
     for job in jobs:
         try:
-            plans.append(_plan(**job, curves=curves))
+            setups.append(_setup(**job, curves=curves))
         except RegmorphError as exc:
-            plans.append(exc)
+            setups.append(exc)
+    made = [c for x in setups if isinstance(x, _Plan) for c in (x.tracks[0].curve, x.tracks[1].curve)]
+    made += [c for x in setups if isinstance(x, _Align) for c in (x.c0, x.c1)]
+    if not made:
+        return setups
+    C = CurveSet(made)
+    aligned = iter(_aligned([x for x in setups if isinstance(x, _Align)], C))
+    plans = [next(aligned) if isinstance(x, _Align) else x for x in setups]
     live = [p for p in plans if isinstance(p, _Plan)]
-    if not live:
-        return plans
-    C = CurveSet([tr.curve for p in live for tr in p.tracks])
     refined = refine_groups([(p.tracks, p.u) for p in live], C)
     done = [(p, u) for p, u in zip(live, refined) if not isinstance(u, RegmorphError)]
     polygons = iter(_polygons(C, done))
@@ -420,14 +502,9 @@ def _curves(jobs: list[dict]) -> dict:
     together (:func:`io_svg.curve_turning.curve_turnings`). A path that is no curve is left
     out, and so are the turning numbers when one curve is not regular: :func:`_plan` meets
     the problem again and reports it in its turn."""
-    out: dict[int, Curve] = {}
-    for job in jobs:
-        for p in (job["path0"], job["path1"]):
-            if id(p) not in out:
-                try:
-                    out[id(p)] = Curve(p)
-                except RegmorphError:
-                    pass
+    paths = {id(p): p for job in jobs for p in (job["path0"], job["path1"])}
+    out: dict[int, Curve] = {k: c for k, c in zip(paths, Curve.many(list(paths.values())))
+                             if isinstance(c, Curve)}
     found = curve_turnings([c.segments for c in out.values()]) if out else None
     for c, (turning, G, ends) in zip(out.values(), found or []):
         c._turning, c._G, c._ends = turning, G, ends
@@ -435,16 +512,36 @@ def _curves(jobs: list[dict]) -> dict:
 
 
 def _polygons(C, done) -> list:
-    """The (P0, P1) of every refined plan: points at s(u) of both tracks, all at once."""
+    """The (P0, P1) of every refined plan: points at s(u) of both tracks, all at once; and
+    the turning numbers of both polygons (:func:`_turning_numbers`)."""
     if not done:
         return []
     tracks = [(tr, u) for p, u in done for tr in p.tracks]
     s = np.concatenate([tr.s(u) for tr, u in tracks])
-    sizes = [len(u) for _, u in tracks]
+    sizes = np.array([len(u) for _, u in tracks], dtype=np.int64)
     cid = np.repeat(np.array([C.index[id(tr.curve)] for tr, _ in tracks], dtype=np.int64), sizes)
     z = C.points(cid, s)
-    P = np.split(np.column_stack([z.real, z.imag]), np.cumsum(sizes)[:-1])
-    return [(P[2 * k], P[2 * k + 1]) for k in range(len(done))]
+    XY = np.column_stack([z.real, z.imag])
+    taus = _turning_numbers(XY, sizes).tolist()
+    P = np.split(XY, np.cumsum(sizes)[:-1])
+    return [((P[2 * k], P[2 * k + 1]), (taus[2 * k], taus[2 * k + 1])) for k in range(len(done))]
+
+
+def _turning_numbers(XY: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Turning numbers of polygons laid end to end (``sizes`` vertices each): the turns of
+    :func:`morphcore.polygon.external_angles`, summed per polygon and rounded."""
+    if sizes.min() < 3:
+        return np.array([int(turning_numbers(P)) for P in np.split(XY, np.cumsum(sizes)[:-1])])
+    ends = np.cumsum(sizes)
+    starts = ends - sizes
+    nxt = np.arange(1, len(XY) + 1)
+    nxt[ends - 1] = starts
+    E = XY[nxt] - XY
+    prv = np.arange(-1, len(XY) - 1)
+    prv[starts] = ends - 1
+    Ep = E[prv]
+    theta = np.arctan2(Ep[:, 0] * E[:, 1] - Ep[:, 1] * E[:, 0], Ep[:, 0] * E[:, 0] + Ep[:, 1] * E[:, 1])
+    return np.rint(np.add.reduceat(theta, starts) / (2 * np.pi)).astype(np.int64)
 
 
 @dataclass
@@ -460,16 +557,44 @@ class _Plan:
 
 
 def _finish(plan: _Plan, u: np.ndarray, polygons=None) -> Sampled:
-    """The polygons at the refined parameters ``u`` (``polygons``, when computed already)."""
-    P0, P1 = (tr.curve.points(tr.s(u)) for tr in plan.tracks) if polygons is None else polygons
-    _check_kept(plan.tracks, (P0, P1))
+    """The polygons at the refined parameters ``u`` (``polygons``: with their turning
+    numbers, :func:`_polygons`, when computed already)."""
+    if polygons is None:
+        P0, P1 = (tr.curve.points(tr.s(u)) for tr in plan.tracks)
+        taus = None
+    else:
+        (P0, P1), taus = polygons
+    _check_kept(plan.tracks, (P0, P1), taus)
     return Sampled(P0, P1, u, plan.shift, plan.reversed, plan.k, plan.notes)
 
 
-def _plan(path0, path1, *, samples=None, tolerance=None, sizes=None, correspondence="arclength", align="angle",
-          anchors0=None, anchors1=None, label="target", curves=None) -> _Plan:
-    """Everything :func:`sample_pair` does before the refinement; ``curves``: Curve objects
-    of the paths by id (:func:`_curves`), where made already."""
+def _plan(path0, path1, **kwargs) -> _Plan:
+    """Everything :func:`sample_pair` does before the refinement (keywords as it takes, and
+    ``curves``: Curve objects of the paths by id, :func:`_curves`, where made already)."""
+    setup = _setup(path0, path1, **kwargs)
+    return _aligned([setup])[0] if isinstance(setup, _Align) else setup
+
+
+@dataclass
+class _Align:
+    """A pair of the arclength correspondence whose start point is still to be found
+    (``align`` "angle" or "position"): what :func:`_aligned` needs to finish its plan."""
+
+    c0: Curve
+    c1: Curve
+    tau1: int
+    align: str
+    N: int
+    eps0: float
+    eps1: float
+    rev: bool
+    notes: list[str]
+
+
+def _setup(path0, path1, *, samples=None, tolerance=None, sizes=None, correspondence="arclength", align="angle",
+           anchors0=None, anchors1=None, label="target", curves=None):
+    """A pair's :class:`_Plan`, or its :class:`_Align` when its start point is still to be
+    found; ``curves``: Curve objects of the paths by id (:func:`_curves`), where made already."""
     N = base_samples(samples, align)
     notes: list[str] = []
     curves = {} if curves is None else curves
@@ -485,18 +610,10 @@ def _plan(path0, path1, *, samples=None, tolerance=None, sizes=None, corresponde
         notes.append(f"{label} is drawn in the opposite direction to the source; reversed it to match")
     eps0, eps1 = _tolerances((c0, c1), samples, tolerance, sizes)
     if correspondence == "arclength":
-        shift, k = 0.0, 0
-        n_pre = ALIGN_SAMPLES
         if align != "none":
-            Q0, Q1 = uniform_polygon(c0, n_pre), uniform_polygon(c1, n_pre)
-        if align == "angle":
-            d, k, _ = best_cyclic_shift(edge_angles(Q0), edge_angles(Q1), tau1)
-            shift = d / n_pre
-        elif align == "position":
-            d, _ = best_cyclic_shift_position(Q0, Q1)
-            shift = d / n_pre
-        tracks = _tracks(c0, c1, [0.0], [0.0], [0.0], 0.0, shift, eps0, eps1)
-        return _Plan(tracks, initial_parameters(tracks, N), shift, rev, int(k), notes)
+            return _Align(c0, c1, int(tau1), align, N, eps0, eps1, rev, notes)
+        tracks = _tracks(c0, c1, [0.0], [0.0], [0.0], 0.0, 0.0, eps0, eps1)
+        return _Plan(tracks, initial_parameters(tracks, N), 0.0, rev, 0, notes)
     if correspondence == "nodes":
         if c0.m != c1.m:
             raise InputError(
@@ -515,6 +632,36 @@ def _plan(path0, path1, *, samples=None, tolerance=None, sizes=None, corresponde
     raise InputError(
         f"{correspondence!r} is not a valid correspondence option, must be one of arclength, nodes, anchors"
     )
+
+
+def _aligned(pending: list[_Align], C: CurveSet | None = None) -> list[_Plan]:
+    """The plans of pairs whose start point is to be found, all at once: ALIGN_SAMPLES uniform
+    points of every curve in one evaluation (``C``: a CurveSet holding them, else made), the
+    angle searches in one :func:`morphcore.align.best_cyclic_shifts`. The same numbers as
+    :func:`uniform_polygon` and :func:`morphcore.align.best_cyclic_shift` pair by pair."""
+    if not pending:
+        return []
+    n_pre = ALIGN_SAMPLES
+    C = CurveSet([c for a in pending for c in (a.c0, a.c1)]) if C is None else C
+    cid = np.array([C.index[id(c)] for a in pending for c in (a.c0, a.c1)], dtype=np.int64)
+    z = C.points(np.repeat(cid, n_pre), np.tile(np.arange(n_pre) / n_pre, len(cid)))
+    Q = np.stack([z.real, z.imag], axis=-1).reshape(len(pending), 2, n_pre, 2)
+    shifts: list[tuple[float, int]] = [(0.0, 0)] * len(pending)
+    angle = [i for i, a in enumerate(pending) if a.align == "angle"]
+    if angle:
+        phi = edge_angles(Q[angle])  # (p, 2, n)
+        found = best_cyclic_shifts(phi[:, 0], phi[:, 1], [pending[i].tau1 for i in angle])
+        for i, (d, k, _) in zip(angle, found):
+            shifts[i] = (d / n_pre, k)
+    for i, a in enumerate(pending):
+        if a.align == "position":
+            d, _ = best_cyclic_shift_position(Q[i, 0], Q[i, 1])
+            shifts[i] = (d / n_pre, 0)
+    plans = []
+    for a, (shift, k) in zip(pending, shifts):
+        tracks = _tracks(a.c0, a.c1, [0.0], [0.0], [0.0], 0.0, shift, a.eps0, a.eps1)
+        plans.append(_Plan(tracks, initial_parameters(tracks, a.N), shift, a.rev, int(k), a.notes))
+    return plans
 
 
 def _anchor_knots(c0: Curve, c1: Curve, a0: list, a1: list, label: str):

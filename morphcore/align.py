@@ -28,8 +28,8 @@ import numpy as np
 from .errors import InputError
 from .polygon import edge_angles, turning_numbers
 
-__all__ = ["ALIGNMENTS", "best_cyclic_shift", "best_cyclic_shift_position", "shift_cost", "shift_costs",
-           "start_shift"]
+__all__ = ["ALIGNMENTS", "best_cyclic_shift", "best_cyclic_shifts", "best_cyclic_shift_position", "shift_cost",
+           "shift_costs", "start_shift"]
 
 #: The ways to choose the target's start point (``--align``).
 ALIGNMENTS = ("angle", "position", "none")
@@ -153,6 +153,59 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
         if best is None or e < best[2]:
             best = (d, kbest, e)
     return best  # type: ignore[return-value]
+
+
+def best_cyclic_shifts(phi0: np.ndarray, phi1: np.ndarray, tau1) -> list[tuple[int, int, float]]:
+    """:func:`best_cyclic_shift` (unit weights) of every row of ``phi0`` and ``phi1`` (both
+    (p, n)) with the target turning numbers ``tau1`` (p,), in a fixed number of array
+    operations: the same operations on the same numbers, row by row, so the same results."""
+    phi0 = np.asarray(phi0, dtype=np.float64)
+    phi1 = np.asarray(phi1, dtype=np.float64)
+    p, n = phi0.shape
+    if phi1.shape != phi0.shape or n == 0:
+        raise InputError(f"phi0 and phi1 should have the same shape (p, n > 0), not {phi0.shape} and {phi1.shape}")
+    tau1 = [int(t) for t in tau1]
+    w = np.ones(n)
+    c = np.array([2 * np.pi * t for t in tau1])[:, None]
+    j = np.arange(n)
+    g = phi1 - (c / n) * j
+    h = phi0 - (c / n) * j
+    g0, h0 = g.mean(axis=1, keepdims=True), h.mean(axis=1, keepdims=True)
+    g, h = g - g0, h - h0
+    W = w.sum()
+    F = np.fft.rfft(np.concatenate([np.broadcast_to(w, (p, n)), w * h, g * g, g]))
+    Fw, Fwh, Fgg, Fg = np.conj(F[:p]), np.conj(F[p:2 * p]), F[2 * p:3 * p], F[3 * p:]
+    R = np.fft.irfft(np.concatenate([Fw * Fgg, Fwh * Fg, Fw * Fg]), n)
+    A, B, C = R[:p], R[p:2 * p], R[2 * p:]
+    Swh, Swhh = np.sum(w * h, axis=1, keepdims=True), np.sum(w * h * h, axis=1, keepdims=True)
+    D = C - Swh
+    delta = np.arange(n)
+    base = (c / n) * delta + (g0 - h0)
+    k = np.rint((-D / W - base) / (2 * np.pi))
+    beta = base + 2 * np.pi * k
+    cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
+    order = np.argsort(cost, axis=1)[:, : min(_RESCORE, n)]
+    kk = np.take_along_axis(k, order, axis=1).astype(np.int64)
+    ks = kk[:, :, None] + np.array([0, -1, 1])
+    # _shifted_costs of every row at once
+    idx = np.arange(n) + order[:, :, None]
+    wraps = idx // n
+    psi = np.take_along_axis(phi1[:, None, :], idx % n, axis=2) + (np.array([2 * np.pi * t for t in tau1])
+                                                                    [:, None, None] * wraps)
+    terms = w * (psi[:, :, None, :] + (2 * np.pi * ks)[:, :, :, None] - phi0[:, None, None, :]) ** 2
+    exact = np.sum(terms, axis=-1).tolist()
+    out = []
+    for r in range(p):
+        best = None
+        for i, d in enumerate(order[r].tolist()):
+            e, kbest = exact[r][i][0], int(ks[r, i, 0])
+            for col in (1, 2):
+                if exact[r][i][col] < e:
+                    e, kbest = exact[r][i][col], int(ks[r, i, col])
+            if best is None or e < best[2]:
+                best = (d, kbest, e)
+        out.append(best)
+    return out
 
 
 def best_cyclic_shift_position(P0, P1) -> tuple[int, float]:

@@ -57,11 +57,30 @@ def test_cubic_sweep_beyond_pi():
         ("M0 0 H10 V5 H20 H10 V10 H0 Z", r"cusp at the start of segment 3 \(20, 5\): segment 2 arrives there "
                                          r"in the opposite direction \(turn within 1e-06 rad of pi\)"),
         ("M0 0 C1 1 0 1 1 0 Z", r"segment 0 has a cusp at \(0.5, 0.75\): its direction reverses inside"),
+        # a cubic that ends where it starts, its control points in line up to rounding: out
+        # and back twice, its hodograph missing zero by 1e-15 (the sampler cannot follow
+        # such a turn: it used to report that sampling had changed the turning number)
+        ("M5 5 C5 4 5.000000000000001 6 5 5 L0 10 L0 0 Z",
+         r"segment 0 has a cusp at \(5, 4.71132\): its direction reverses inside"),
     ],
 )
 def test_cusps_are_named(d, match):
     with pytest.raises(NotRegularError, match=match):
         curve_turning(parse_path(d))
+
+
+def test_cubic_that_ends_where_it_starts_is_sampled_with_its_corners():
+    # a loop: segment 0 starts and ends at (5, 5), where both of its corners are
+    path = parse_path("M5 5 C8 2 8 8 5 5 L0 10 L0 0 Z")
+    c = Curve(path)
+    assert c.turning.turning_number == 1
+    corner = np.abs(c.turning.turns) > CORNER_TOL
+    for samples in (None, 3, 50):
+        smp = sample_pair(path, path, samples=samples, align="none")
+        theta = external_angles(smp.P0)
+        assert round(theta.sum() / (2 * np.pi)) == 1
+        at = [int(np.flatnonzero(smp.s == s)[0]) for s in c.joint_s[corner]]
+        np.testing.assert_array_equal(np.sign(theta[at]), np.sign(c.turning.turns[corner]))
 
 
 def test_near_cusp_corner_is_not_a_cusp():

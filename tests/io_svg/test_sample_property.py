@@ -4,6 +4,8 @@ Random closed piecewise-cubic curves whose corners include near-cusps (turns wit
 1e-3 of pi) are sampled with the adaptive default and with a fixed count; the polygon
 must have the curve's exact turning number, the sign of every corner's turn, and lie
 within the tolerance of the curve (Hausdorff, checked against a dense evaluation).
+Joints may coincide: a cubic then starts where it ends (a loop, or, with its control
+points in line, a back-and-forth whose turns round are cusps: not regular, skipped).
 """
 
 import numpy as np
@@ -19,8 +21,6 @@ from tests.profiles import examples
 
 #: Points per segment of the dense evaluation that stands in for the curve.
 DENSE = 400
-#: Smallest angle (radians, on the circle of radius 5..10) between two joints of a random curve.
-MIN_JOINT_GAP = 1e-3
 #: Slack on the Hausdorff check for the dense evaluation's own spacing (fraction of eps).
 DENSE_SLACK = 0.02
 
@@ -30,13 +30,13 @@ def _curve(draw) -> Path:
     near-cusps: the curve leaves in almost the direction it arrived from."""
     k = draw(st.integers(3, 7))
     ang = np.sort(draw(st.lists(st.floats(0, 2 * np.pi), min_size=k, max_size=k, unique=True)))
-    # Joints apart: two joints at (nearly) one point (angles 0 and 2 pi, or 0 and 2e-16)
-    # make a cubic that starts where it ends; there the sampler can leave a turn within
-    # 1e-9 of pi (a known edge case, found by this test, not yet handled), which is not
-    # the near-cusp corner this property is about.
-    assume(np.diff(np.r_[ang, ang[0] + 2 * np.pi]).min() > MIN_JOINT_GAP)
     rad = np.array(draw(st.lists(st.floats(5, 10), min_size=k, max_size=k)))
     J = rad * np.exp(1j * ang)
+    # Coincident joints: angles 0 and 2 pi (or 0 and 2e-16) put two joints at nearly one
+    # point; here segment j starts exactly where it ends.
+    if draw(st.booleans()):
+        j = draw(st.integers(0, k - 1))
+        J[(j + 1) % k] = J[j]
     arrive = []  # unit direction in which segment i-1 arrives at joint i
     leave = []
     for _i in range(k):
@@ -83,14 +83,15 @@ def test_sampling_keeps_turning_number_corner_signs_and_tolerance(data):
     is_corner = np.abs(turns) > CORNER_TOL
     near_cusp = np.abs(turns) > np.pi - 1e-3
     assume(near_cusp.any())
-    corners = c.points(c.joint_s[is_corner])
     eps = DEFAULT_TOLERANCE * c.size
     Z = _dense(path)
     for samples in (None, data.draw(st.integers(3, 200))):
-        P = sample_pair(path, path, samples=samples, align="none").P0
+        smp = sample_pair(path, path, samples=samples, align="none")
+        P = smp.P0
         theta = external_angles(P)
         assert int(np.rint(theta.sum() / (2 * np.pi))) == tau
-        at = [int(np.flatnonzero(np.all(P == q, axis=1))[0]) for q in corners]
+        # each corner's vertex by its parameter (coincident joints share a point)
+        at = [int(np.flatnonzero(smp.s == s)[0]) for s in c.joint_s[is_corner]]
         np.testing.assert_array_equal(np.sign(theta[at]), np.sign(turns[is_corner]))
         assert np.all(np.abs(theta) < np.pi - 1e-9)
         if samples is None:
