@@ -43,7 +43,7 @@ from .errors import RegmorphError
 from .polygon import mean_arc_fractions
 
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "THIN_TIE", "spread_by_arc",
-           "candidate_diagonals", "auto_diagonals"]
+           "candidate_diagonals", "auto_diagonals", "DiagonalSearch"]
 
 #: Candidate endpoints per polygon (spread along the curves: 48 left the spiral of
 #: Simple Icons dreamstime -> marvelapp with 22 crossing frames of 30, 96 with 2).
@@ -67,21 +67,101 @@ RELAXED = (1.0, 0.08)
 THIN_TIE = 0.05
 
 
+#: Shewchuk's bound for orient2d in floating point: when |det| exceeds this times
+#: |left| + |right| (its two products), the sign of the computed det is the exact one.
+_CCW_BOUND = (3.0 + 16.0 * 2.0 ** -53) * 2.0 ** -53
+#: Below this |left| + |right| a product may have underflowed: the bound does not hold.
+_TINY = 1e-290
+
+
+def _orientation(ax, ay, bx, by, px, py) -> tuple[np.ndarray, np.ndarray]:
+    """Sign of (a - p) x (b - p), and whether floating point certifies it (then it is
+    the exact sign; an uncertified one is decided exactly by GEOS)."""
+    left = (ax - px) * (by - py)
+    right = (ay - py) * (bx - px)
+    det = left - right
+    size = np.abs(left) + np.abs(right)
+    return np.sign(det), (np.abs(det) > _CCW_BOUND * size) & (size > _TINY)
+
+
+def _meeting(P: np.ndarray, i: np.ndarray, j: np.ndarray, e: np.ndarray, exact):
+    """Which chords P_i P_j meet edge e of P (closed segments: touching counts), exactly,
+    for the pairs whose e is not one of the four edges at the chord's ends.
+
+    Orientation signs that floating point certifies (:func:`_orientation`) decide
+    most pairs in numpy: the edge's ends strictly on one side of the chord's line,
+    or the chord's on one side of the edge's, apart; all four certified and opposite
+    in both, crossing. The rest (touching, collinear, nearly so) go to
+    ``exact(rows)``, GEOS's predicate, so every answer is GEOS's. Returns the rows
+    looked at (the pairs that are not end edges and not apart on the first test)
+    and their answers."""
+    n = len(P)
+    X, Y = P[:, 0], P[:, 1]
+    f = np.where(e + 1 < n, e + 1, 0)
+    px, py, qx, qy = X[i], Y[i], X[j], Y[j]
+    rx, ry, sx, sy = X[e], Y[e], X[f], Y[f]
+    o1, s1 = _orientation(px, py, qx, qy, rx, ry)
+    o2, s2 = _orientation(px, py, qx, qy, sx, sy)
+    rows = np.flatnonzero(~(s1 & s2 & (o1 == o2)))
+    ends = (e[rows] == i[rows]) | (f[rows] == i[rows]) | (e[rows] == j[rows]) | (f[rows] == j[rows])
+    rows = rows[~ends]
+    px, py, qx, qy, rx, ry, sx, sy = (v[rows] for v in (px, py, qx, qy, rx, ry, sx, sy))
+    o3, s3 = _orientation(rx, ry, sx, sy, px, py)
+    o4, s4 = _orientation(rx, ry, sx, sy, qx, qy)
+    s1, s2, o1, o2 = s1[rows], s2[rows], o1[rows], o2[rows]
+    apart = s3 & s4 & (o3 == o4)
+    meet = s1 & s2 & s3 & s4 & (o1 != o2) & (o3 != o4)
+    open_ = np.flatnonzero(~apart & ~meet)
+    if open_.size:
+        meet[open_] = exact(rows[open_])
+    return rows, meet
+
+
+class _Polygon:
+    """One polygon's edges in GEOS's STRtree (shapely), built once, and the
+    insideness of the chords asked so far (by their sorted vertex pair)."""
+
+    def __init__(self, P: np.ndarray):
+        self.P = P
+        self.tree = None
+        self.known: dict[int, bool] = {}
+
+    def inside(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """(k,) bool: :func:`_inside` of the chords (i, j), each computed once."""
+        n = len(self.P)
+        key = np.minimum(i, j) * n + np.maximum(i, j)
+        out = np.fromiter((self.known.get(k, False) for k in key.tolist()), dtype=bool, count=len(key))
+        new = np.fromiter((k not in self.known for k in key.tolist()), dtype=bool, count=len(key))
+        if new.any():
+            fresh, first = np.unique(key[new], return_index=True)
+            rows = np.flatnonzero(new)[first]
+            got = self._inside(i[rows], j[rows])
+            self.known.update(zip(fresh.tolist(), got.tolist()))
+            out[new] = np.fromiter((self.known[k] for k in key[new].tolist()), dtype=bool, count=int(new.sum()))
+        return out
+
+    def _inside(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        import shapely  # GEOS, as morphcore.intersections uses it
+
+        P = self.P
+        if self.tree is None:
+            self.edges = shapely.linestrings(np.stack([P, np.roll(P, -1, axis=0)], axis=1))
+            self.tree = shapely.STRtree(self.edges)
+        chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
+        c, e = self.tree.query(chords)  # boxes that meet: every chord-edge pair that may
+        rows, hit = _meeting(P, i[c], j[c], e, lambda r: shapely.intersects(chords[c[r]], self.edges[e[r]]))
+        ok = np.ones(len(i), dtype=bool)
+        ok[c[rows[hit]]] = False
+        ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing
+        return ok
+
+
 def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
     """(k,) bool: segment P_i P_j meets no edge of P but the four at its ends, and
     its midpoint is inside P (non-zero winding). Edges a segment may meet come from
-    GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers."""
-    import shapely  # GEOS, as morphcore.intersections uses it
-
-    n = len(P)
-    edges = shapely.linestrings(np.stack([P, np.roll(P, -1, axis=0)], axis=1))
-    chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
-    c, e = shapely.STRtree(edges).query(chords, predicate="intersects")
-    ends = (e == i[c]) | (e == (i[c] - 1) % n) | (e == j[c]) | (e == (j[c] - 1) % n)
-    ok = np.ones(len(i), dtype=bool)
-    ok[c[~ends]] = False
-    ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing
-    return ok
+    GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers; the
+    meeting test is exact (:func:`_meeting`)."""
+    return _Polygon(P)._inside(i, j)
 
 
 def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -142,17 +222,10 @@ def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
     return distinct(nearer)
 
 
-def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS
-                        ) -> list[tuple[int, int, float]]:
-    """Diagonals (i, j, thinness) inside both polygons, thinnest first.
-
-    ``thinness`` is the larger of the two polygons' (length / shorter arc),
-    measured at the candidates' arc-length positions; ties (:data:`THIN_TIE`) in
-    order along the curve. The ends i, j are the vertices nearest to those
-    positions (:func:`spread_by_arc`).
-    """
-    P0 = np.asarray(P0, dtype=np.float64)
-    P1 = np.asarray(P1, dtype=np.float64)
+def _ranked(P0: np.ndarray, P1: np.ndarray, coarse: int, max_thinness: float):
+    """The candidates before the insideness test: vertex pairs (i, j) at most
+    ``max_thinness`` thin, in the order :func:`candidate_diagonals` takes them (one per
+    vertex pair, the first), with their thinness."""
     n = len(P0)
     m = min(coarse, n)
     if n <= coarse:  # every vertex is a candidate end, at its own place
@@ -165,20 +238,103 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
     keep = ((j - i) % n > 1) & ((i - j) % n > 1)
     a, b, i, j = a[keep], b[keep], i[keep], j[keep]
     if i.size == 0:
-        return []
+        return i, j, np.empty(0)
     thin = np.maximum(_thinness(*ends[0], a, b), _thinness(*ends[1], a, b))
     ok = thin <= max_thinness
     a, b, i, j, thin = a[ok], b[ok], i[ok], j[ok], thin[ok]
-    ok = _inside(P0, i, j)
-    ok[ok] = _inside(P1, i[ok], j[ok])
-    a, b, i, j, thin = a[ok], b[ok], i[ok], j[ok], thin[ok]
     tie = np.floor(np.log(np.maximum(thin, 1e-300)) / np.log1p(THIN_TIE))
-    out, seen = [], set()
-    for k in np.lexsort((b, a, tie)):
-        if (i[k], j[k]) not in seen:  # two positions near one vertex: the first
-            seen.add((i[k], j[k]))
-            out.append((int(i[k]), int(j[k]), float(thin[k])))
-    return out
+    order = np.lexsort((b, a, tie))
+    i, j, thin = i[order], j[order], thin[order]
+    # Two positions near one vertex: the first. (Whether a chord is inside depends on
+    # its vertex pair only, so keeping the first before the test is keeping it after.)
+    _, first = np.unique(i * n + j, return_index=True)
+    first = np.sort(first)
+    return i[first], j[first], thin[first]
+
+
+class DiagonalSearch:
+    """The automatic diagonals of one pair at several start shifts of the target
+    and both choices (the defaults and :data:`RELAXED`), as the crossing-free mode
+    tries them: each polygon's STRtree is built once and each chord's insideness
+    is tested once (a chord of the target rolled by ``shift`` is the same chord of
+    the target at indices moved by ``shift``); :meth:`choose` gives what
+    :func:`auto_diagonals` gives for ``P0`` and ``np.roll(P1, -shift, axis=0)``."""
+
+    def __init__(self, P0, P1):
+        self.P0 = np.asarray(P0, dtype=np.float64)
+        self.P1 = np.asarray(P1, dtype=np.float64)
+        self._polys = (_Polygon(self.P0), _Polygon(self.P1))
+
+    def inside(self, i: np.ndarray, j: np.ndarray, shift: int = 0) -> np.ndarray:
+        """(k,) bool: chords (i, j) inside P0 and inside the target rolled by ``shift``."""
+        n = len(self.P0)
+        ok = self._polys[0].inside(i, j)
+        ok[ok] = self._polys[1].inside((i[ok] + shift) % n, (j[ok] + shift) % n)
+        return ok
+
+    def candidates(self, shift: int = 0, coarse: int = COARSE, max_thinness: float = MAX_THINNESS):
+        """:func:`candidate_diagonals` at ``shift``, lazily: (i, j, thinness) in
+        order, insideness tested in growing blocks as they are asked for."""
+        P1 = np.roll(self.P1, -shift, axis=0) if shift else self.P1
+        i, j, thin = _ranked(self.P0, P1, coarse, max_thinness)
+        lo, step = 0, _BLOCK
+        while lo < len(i):
+            hi = min(lo + step, len(i))
+            ok = np.flatnonzero(self.inside(i[lo:hi], j[lo:hi], shift)) + lo
+            yield from zip(i[ok].tolist(), j[ok].tolist(), thin[ok].tolist())
+            lo, step = hi, 2 * step
+
+    def choose(self, shift: int = 0, *, coarse: int = COARSE, max_diagonals: int = MAX_DIAGONALS,
+               max_thinness: float = MAX_THINNESS, fat_face: float = FAT_FACE) -> list[tuple[int, int]]:
+        """:func:`auto_diagonals` of P0 and the target rolled by ``shift``."""
+        from .network import prepare_network
+
+        P0 = self.P0
+        P1 = np.roll(self.P1, -shift, axis=0) if shift else self.P1
+        n = len(P0)
+        chosen: list[tuple[int, int]] = []
+        faces = [list(range(n))]  # the faces of chosen, as build_network makes them
+        for i, j, _ in self.candidates(shift, coarse, max_thinness):
+            if len(chosen) >= max_diagonals:
+                break
+            if any(_interleaved((i, j), d) or {i, j} == set(d) for d in chosen):
+                continue
+            # The new diagonal splits one face of chosen in two, as build_network splits
+            # it; every other face was fat when chosen was taken.
+            f = next((f for f, cyc in enumerate(faces) if i in cyc and j in cyc), None)
+            if f is None:  # pragma: no cover - impossible for non-crossing chords
+                continue
+            cyc = faces[f]
+            pi, pj = sorted((cyc.index(i), cyc.index(j)))
+            split = (cyc[pi:pj + 1], cyc[pj:] + cyc[:pi + 1])
+            if any(min(_quotient(P0[g]), _quotient(P1[g])) < fat_face for g in split):
+                continue
+            trial = chosen + [(i, j)]
+            try:
+                prepare_network(P0, P1, trial)
+            except RegmorphError:
+                continue
+            chosen = trial
+            faces[f] = split[0]
+            faces.append(split[1])
+        return chosen
+
+
+#: Candidates tested for insideness in the first block (then twice as many each time):
+#: the greedy choice stops at MAX_DIAGONALS, so the end of a long list is rarely tested.
+_BLOCK = 256
+
+
+def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_THINNESS
+                        ) -> list[tuple[int, int, float]]:
+    """Diagonals (i, j, thinness) inside both polygons, thinnest first.
+
+    ``thinness`` is the larger of the two polygons' (length / shorter arc),
+    measured at the candidates' arc-length positions; ties (:data:`THIN_TIE`) in
+    order along the curve. The ends i, j are the vertices nearest to those
+    positions (:func:`spread_by_arc`).
+    """
+    return list(DiagonalSearch(P0, P1).candidates(0, coarse, max_thinness))
 
 
 def _quotient(P: np.ndarray) -> float:
@@ -199,7 +355,7 @@ def auto_diagonals(P0, P1, *, coarse: int = COARSE, max_diagonals: int = MAX_DIA
     thin parts of both polygons open (module docstring); may be empty.
 
     ``max_thinness`` and ``fat_face`` relax the choice (the crossing-free mode
-    tries :data:`RELAXED` after the defaults).
+    tries :data:`RELAXED` after the defaults, through one :class:`DiagonalSearch`).
 
     Examples
     --------
@@ -208,26 +364,5 @@ def auto_diagonals(P0, P1, *, coarse: int = COARSE, max_diagonals: int = MAX_DIA
     >>> [tuple(sorted(d)) for d in auto_diagonals(bone, bone)][:1]
     [(16, 48)]
     """
-    from .network import build_network, prepare_network
-
-    P0 = np.asarray(P0, dtype=np.float64)
-    P1 = np.asarray(P1, dtype=np.float64)
-    chosen: list[tuple[int, int]] = []
-    for i, j, _ in candidate_diagonals(P0, P1, coarse, max_thinness):
-        if len(chosen) >= max_diagonals:
-            break
-        if any(_interleaved((i, j), d) or {i, j} == set(d) for d in chosen):
-            continue
-        trial = chosen + [(i, j)]
-        try:
-            net = build_network(len(P0), trial)
-        except RegmorphError:
-            continue
-        if any(min(_quotient(P0[f]), _quotient(P1[f])) < fat_face for f in net.faces):
-            continue
-        try:
-            prepare_network(P0, P1, trial)
-        except RegmorphError:
-            continue
-        chosen = trial
-    return chosen
+    return DiagonalSearch(P0, P1).choose(0, coarse=coarse, max_diagonals=max_diagonals,
+                                         max_thinness=max_thinness, fat_face=fat_face)

@@ -221,7 +221,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     >>> rep.method, rep.frames, bool(m.certificates.all_regular)
     ('plain', (), True)
     """
-    from .auto_diagonals import RELAXED, auto_diagonals
+    from .auto_diagonals import RELAXED, DiagonalSearch
     from .pipeline import morph
 
     P0 = np.asarray(P0, dtype=np.float64)
@@ -256,18 +256,26 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     best = (key(bad[probe].sum(), width0), "plain", 0, (), plain, bad, width0)
     tried = [("plain", int(bad.sum()))]
 
-    def consider(label, shift, diagonals):
-        nonlocal best
+    judged: dict = {}  # (shift, diagonals) -> (morph, crossing frames, width) or None
+
+    def judge(shift, diagonals):
         try:
             m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver, flips)
         except RegmorphError:
-            tried.append((label, -1))
-            return False
+            return None
         if not m.certificates.all_regular:
+            return None
+        return m, new_crossings(m.frames, ends), _min_width(m.frames[at_waist], times[waist], end_widths)
+
+    def consider(label, shift, diagonals):
+        nonlocal best
+        got = judged.get((shift, tuple(diagonals)), False)
+        if got is False:  # a candidate met again (the relaxed choice can be the default one) is not run again
+            got = judged[(shift, tuple(diagonals))] = judge(shift, diagonals)
+        if got is None:
             tried.append((label, -1))
             return False
-        b = new_crossings(m.frames, ends)
-        w = _min_width(m.frames[at_waist], times[waist], end_widths)
+        m, b, w = got
         tried.append((label, int(b.sum())))
         if key(b.sum(), w) < best[0]:
             best = (key(b.sum(), w), label, shift, tuple(diagonals), m, b, w)
@@ -276,10 +284,11 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     shifts = candidate_shifts(P0, P1) if shifts else []
     done = any(consider(f"shift {d}", d, ()) for d in shifts)
     tiers = () if flips else ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
+    search = DiagonalSearch(P0, P1)  # each chord's insideness tested once for every shift and tier
     for tier, d in ((tier, d) for tier in tiers for d in [0, *shifts]):
         if done:
             break
-        diags = auto_diagonals(P0, np.roll(P1, -d, axis=0), **tier)
+        diags = search.choose(d, **tier)
         label = f"{len(diags)} {'relaxed ' if tier else ''}diagonals"
         done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
     _, label, shift, diags, m, b, width = best
