@@ -149,7 +149,11 @@ class _Polygon:
             self.tree = shapely.STRtree(self.edges)
         chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
         c, e = self.tree.query(chords)  # boxes that meet: every chord-edge pair that may
-        rows, hit = _meeting(P, i[c], j[c], e, lambda r: shapely.intersects(chords[c[r]], self.edges[e[r]]))
+        def exact(r):  # with the chords prepared, as the query's predicate has them (the same answers
+            shapely.prepare(chords)  # on degenerate edges too)
+            return shapely.intersects(chords[c[r]], self.edges[e[r]])
+
+        rows, hit = _meeting(P, i[c], j[c], e, exact)
         ok = np.ones(len(i), dtype=bool)
         ok[c[rows[hit]]] = False
         ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing

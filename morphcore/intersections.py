@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "simple_frames", "crossing_frames",
-           "edge_crossings"]
+           "edge_crossings", "box_pairs_per_frame"]
 
 #: An orientation (a cross product) smaller than this fraction of the squared
 #: frame size counts as zero: the point is on the line.
@@ -125,9 +125,13 @@ def _sweep_pairs(frames: np.ndarray):
     up to the first left end beyond p's right end (a binary search). Cost:
     the sort, O(Tn log(Tn)), plus the x-overlapping pairs.
     """
-    T, n = frames.shape[:2]
     B = np.roll(frames, -1, axis=1)
-    x0, x1 = np.minimum(frames[..., 0], B[..., 0]), np.maximum(frames[..., 0], B[..., 0])
+    return _sweep(np.minimum(frames[..., 0], B[..., 0]), np.maximum(frames[..., 0], B[..., 0]))
+
+
+def _sweep(x0: np.ndarray, x1: np.ndarray):
+    """:func:`_sweep_pairs` of the intervals [x0, x1] (T, n) of T separate sets."""
+    T, n = x0.shape
     lo = x0.min(axis=1, keepdims=True)
     w = np.maximum(x1.max(axis=1, keepdims=True) - lo, 1e-300)
     off = 3.0 * np.arange(T)[:, None]
@@ -142,19 +146,43 @@ def _sweep_pairs(frames: np.ndarray):
 
 def _frame_pairs(frames, order, cnt, frames_wanted):
     """Materialise the sweep's candidates of the frames in ``frames_wanted``."""
-    T, n = frames.shape[:2]
+    B = np.roll(frames, -1, axis=1)
+    y0 = np.minimum(frames[..., 1], B[..., 1])
+    y1 = np.maximum(frames[..., 1], B[..., 1])
+    return _y_overlapping(order, cnt, y0, y1, frames_wanted)
+
+
+def _y_overlapping(order, cnt, y0, y1, frames_wanted):
+    """The sweep's candidates (flat indices a < b) of the wanted sets whose [y0, y1] (T, n) overlap too."""
+    T, n = y0.shape
     cnt = np.where(frames_wanted[order // n], cnt, 0)
     total = int(cnt.sum())
     first = np.cumsum(cnt) - cnt
     pos = np.repeat(np.arange(T * n) - first + 1, cnt)
     a = order[np.repeat(np.arange(T * n), cnt)]
     b = order[np.arange(total) + pos]
-    B = np.roll(frames, -1, axis=1)
-    y0 = np.minimum(frames[..., 1], B[..., 1]).ravel()
-    y1 = np.maximum(frames[..., 1], B[..., 1]).ravel()
+    y0, y1 = y0.ravel(), y1.ravel()
     keep = (y0[a] <= y1[b]) & (y0[b] <= y1[a])
     a, b = a[keep], b[keep]
     return np.minimum(a, b), np.maximum(a, b)
+
+
+def box_pairs_per_frame(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs of boxes that overlap (closed) within each of T sets of n boxes, all sets in
+    one sort-and-sweep: flat indices ``a < b`` (set ``a // n``, boxes ``a % n`` and
+    ``b % n``). ``lo``, ``hi`` (T, n, 2): the corners. Every overlapping pair is
+    reported; a pair whose x-intervals miss by a rounding of the sweep's key may be
+    too (a caller that needs exact overlaps tests them). O(Tn log(Tn)) plus the pairs.
+
+    >>> lo = np.array([[[0, 0], [1, 1], [5, 5]]], float)
+    >>> [v.tolist() for v in box_pairs_per_frame(lo, lo + 2)]
+    [[0], [1]]
+    """
+    T, n = lo.shape[:2]
+    if n < 2:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    order, cnt, _ = _sweep(lo[..., 0], hi[..., 0])
+    return _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], np.ones(T, dtype=bool))
 
 
 def _meeting(work: np.ndarray):

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "grid_in_polygon", "segments_cross",
-           "nesting_faults", "nesting_ok_frames", "part_fits", "scaled_fit", "free_point"]
+           "nesting_faults", "fault_frames", "nesting_ok_frames", "part_fits", "scaled_fit", "free_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
@@ -429,10 +429,97 @@ def nesting_faults(polys: list[np.ndarray], parents) -> list[tuple[int, int, str
     return faults
 
 
+#: The boxes :func:`fault_frames` compares are widened by this fraction of the frame's
+#: size (plus as much absolute): a superset of the pairs whose boxes meet in
+#: :func:`nesting_faults` by either of its candidate searches (the sort-and-sweep's
+#: keys round by far less), so no pair it tests is missed.
+_FRAME_PAD = 1e-9
+
+
+def _points_in_polygons(points: np.ndarray, polys: np.ndarray) -> np.ndarray:
+    """:func:`points_in_polygon` of point f (T, 2) against polygon f (T, n, 2), for every
+    f at once (the same arithmetic, so the same answers): (T,) bool."""
+    x, y = points[:, 0:1], points[:, 1:2]
+    ax, ay = polys[..., 0], polys[..., 1]
+    nxt = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
+    bx, by = nxt[..., 0], nxt[..., 1]
+    straddle = (ay > y) != (by > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xint = ax + (y - ay) * (bx - ax) / (by - ay)
+    return np.count_nonzero(straddle & (x < xint), axis=1) % 2 == 1
+
+
+def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
+    """(T,) bool: the frames in which :func:`nesting_faults` may find a fault, every
+    frame tested at once; ``frames[p]`` is part p's (T, n_p, 2).
+
+    Every frame with a fault is marked: the same tests (the same orientation
+    tolerance per frame, the same point tests) run on a superset of the pairs
+    :func:`nesting_faults` tests (boxes widened by :data:`_FRAME_PAD`), found by
+    one sort-and-sweep over the edges of all frames
+    (:func:`morphcore.intersections.box_pairs_per_frame`), O(TN log(TN)) for N
+    edges per frame. A frame with two parts nearly touching where no fault is may
+    be marked too; callers run :func:`nesting_faults` on the marked ones.
+    """
+    from .intersections import box_pairs_per_frame
+
+    parents = np.asarray(parents, dtype=np.int64)
+    T = len(frames[0]) if frames else 0
+    out = np.zeros(T, dtype=bool)
+    if len(frames) < 2 or np.all(parents < 0) or T == 0:
+        return out
+    k = len(frames)
+    frames = [np.asarray(F, dtype=np.float64) for F in frames]
+    # The size (and so the tolerance) of each frame, over all of its parts, as _tolerance has it.
+    lo_all = np.min([F.min(axis=1) for F in frames], axis=0)
+    hi_all = np.max([F.max(axis=1) for F in frames], axis=0)
+    size = (hi_all - lo_all).max(axis=1)
+    size = np.where(size == 0, 1.0, size)
+    tol = _ORIENT_TOL * size * size
+    pad = (_FRAME_PAD * (size + 1.0))[:, None, None]
+    has_kids = np.zeros(k, dtype=bool)
+    has_kids[parents[parents >= 0]] = True
+    sibs = np.zeros(k, dtype=bool)
+    for p in np.unique(parents[parents >= 0]):
+        sibs[parents == p] = np.count_nonzero(parents == p) > 1
+    # Edges of the parts some relation involves (a parent, a child, a sibling).
+    parts = [q for q in range(k) if parents[q] >= 0 or has_kids[q]]
+    A = np.concatenate([frames[q] for q in parts], axis=1)
+    B = np.concatenate([np.concatenate([frames[q][:, 1:], frames[q][:, :1]], axis=1) for q in parts], axis=1)
+    owner = np.repeat(parts, [frames[q].shape[1] for q in parts])
+    m = A.shape[1]
+    a, b = box_pairs_per_frame(np.minimum(A, B) - pad, np.maximum(A, B) + pad)
+    oi, oj = owner[a % m], owner[b % m]
+    keep = (oi != oj) & ((parents[oi] == oj) | (parents[oj] == oi) | ((parents[oi] == parents[oj]) & (parents[oi] >= 0)))
+    a, b = a[keep], b[keep]
+    A2, B2 = A.reshape(-1, 2), B.reshape(-1, 2)
+    hit = _meet(A2, B2, a, b, tol[a // m])
+    out[a[hit] // m] = True
+    for c in np.flatnonzero(parents >= 0):  # a hole's first vertex outside its contour
+        out |= ~_points_in_polygons(frames[c][:, 0], frames[int(parents[c])])
+    if sibs.any():  # two holes of one contour, one inside the other: only boxes that meet
+        sib = np.flatnonzero(sibs)
+        lo = np.stack([frames[q].min(axis=1) for q in sib], axis=1) - pad
+        hi = np.stack([frames[q].max(axis=1) for q in sib], axis=1) + pad
+        a, b = box_pairs_per_frame(lo, hi)
+        f, i, j = a // len(sib), sib[a % len(sib)], sib[b % len(sib)]
+        same = parents[i] == parents[j]
+        f, i, j = f[same], i[same], j[same]
+        for u, v in set(zip(i.tolist(), j.tolist())):
+            g = f[(i == u) & (j == v)]
+            g = g[~out[g]]
+            if len(g):
+                out[g] |= (_points_in_polygons(frames[u][g, 0], frames[v][g])
+                           | _points_in_polygons(frames[v][g, 0], frames[u][g]))
+    return out
+
+
 def nesting_ok_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     """(T,) bool: whether each frame keeps the nesting; ``frames[p]`` is part p's (T, n_p, 2)."""
-    T = len(frames[0])
-    return np.array([not nesting_faults([F[f] for F in frames], parents) for f in range(T)], dtype=bool)
+    ok = ~fault_frames(frames, parents)
+    for f in np.flatnonzero(~ok):
+        ok[f] = not nesting_faults([F[f] for F in frames], parents)
+    return ok
 
 
 #: Grid per side on which :func:`free_point` looks for a point.

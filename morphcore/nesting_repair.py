@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import free_point, nesting_faults, part_fits, scaled_fit
+from .nesting import fault_frames, free_point, nesting_faults, part_fits, scaled_fit
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
@@ -149,7 +149,8 @@ def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:
     if len(frames) < 2 or np.all(parents < 0):
         return result
     order, kids = _order(parents)
-    for f in range(T):
+    for f in np.flatnonzero(fault_frames(frames, parents)):  # every frame with a fault, all tested at once
+        f = int(f)
         polys = [F[f] for F in frames]
         faults = nesting_faults(polys, parents)
         if not faults:
