@@ -133,10 +133,9 @@ class _Polygon:
         out = np.fromiter((self.known.get(k, False) for k in key.tolist()), dtype=bool, count=len(key))
         new = np.fromiter((k not in self.known for k in key.tolist()), dtype=bool, count=len(key))
         if new.any():
-            fresh, first = np.unique(key[new], return_index=True)
-            rows = np.flatnonzero(new)[first]
-            got = self._inside(i[rows], j[rows])
-            self.known.update(zip(fresh.tolist(), got.tolist()))
+            rows = np.flatnonzero(new)
+            got = self._inside(i[rows], j[rows])  # a chord asked twice in one call is tested twice
+            self.known.update(zip(key[rows].tolist(), got.tolist()))
             out[new] = np.fromiter((self.known[k] for k in key[new].tolist()), dtype=bool, count=int(new.sum()))
         return out
 
@@ -151,7 +150,8 @@ class _Polygon:
         c, e = self.tree.query(chords)  # boxes that meet: every chord-edge pair that may
         def exact(r):  # with the chords prepared, as the query's predicate has them (the same answers
             shapely.prepare(chords)  # on degenerate edges too)
-            return shapely.intersects(chords[c[r]], self.edges[e[r]])
+            with np.errstate(all="ignore"):  # GEOS's own floating point flags (subnormal coordinates)
+                return shapely.intersects(chords[c[r]], self.edges[e[r]])
 
         rows, hit = _meeting(P, i[c], j[c], e, exact)
         ok = np.ones(len(i), dtype=bool)
@@ -251,8 +251,10 @@ def _ranked(P0: np.ndarray, P1: np.ndarray, coarse: int, max_thinness: float):
     i, j, thin = i[order], j[order], thin[order]
     # Two positions near one vertex: the first. (Whether a chord is inside depends on
     # its vertex pair only, so keeping the first before the test is keeping it after.)
-    _, first = np.unique(i * n + j, return_index=True)
-    first = np.sort(first)
+    key = i * n + j
+    by = np.argsort(key, kind="stable")
+    first = np.ones(len(key), dtype=bool)
+    first[by[1:]] = key[by[1:]] != key[by[:-1]]
     return i[first], j[first], thin[first]
 
 

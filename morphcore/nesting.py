@@ -480,7 +480,7 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     has_kids = np.zeros(k, dtype=bool)
     has_kids[parents[parents >= 0]] = True
     sibs = np.zeros(k, dtype=bool)
-    for p in np.unique(parents[parents >= 0]):
+    for p in set(parents[parents >= 0].tolist()):
         sibs[parents == p] = np.count_nonzero(parents == p) > 1
     # Edges of the parts some relation involves (a parent, a child, a sibling).
     parts = [q for q in range(k) if parents[q] >= 0 or has_kids[q]]
