@@ -12,10 +12,13 @@ animation's integers at once by array operations: each number is the digits of
   that starts with a point (``.5.25`` is 0.5 then 0.25 to every SVG parser);
   elsewhere one space; command letters (``m``, ``l``, ``z``...) need none.
 
-The digits come four at a time from a table of "0000" ... "9999"; each number
-is laid out in a fixed-width row of bytes (prefix, separator, sign, digits,
-point, digits, suffix) whose unused bytes are NUL, and one ``bytes.translate``
-per row deletes them. :func:`compact_text` is the same text one number at a
+Most numbers of a path are small relative moves: in big jobs every |k| below 10^5
+takes its whole text (and whether it has or starts with a point) from one table
+built once per number of decimals. The other digits come four at a time from a
+table of "0000" ... "9999". Each number is laid out in one 8-byte word (sign or
+separator, then its characters; marks before them in the few columns with a
+command letter; a second word in the columns with a longer number) whose unused
+bytes are NUL, and one ``bytes.translate`` per block of rows deletes them. :func:`compact_text` is the same text one number at a
 time (for integers beyond the exact range of the arrays).
 """
 
@@ -122,7 +125,7 @@ _SHORT_DECIMALS = 8
 _SHORT_WHOLE = 10_000
 _TABLE_DECIMALS = 4
 #: Numbers per block of rows written together.
-_BLOCK_VALUES = 1 << 15
+_BLOCK_VALUES = 1 << 17
 
 
 @functools.lru_cache(maxsize=1)
@@ -157,48 +160,85 @@ _BYTE_MASKS = np.array([(1 << (8 * k)) - 1 for k in range(9)], dtype=np.uint64)
 
 def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> list[str]:
     """:func:`compact_rows` for numbers of at most :data:`_SHORT_DECIMALS` decimals and an
-    integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word (the
-    suffix before it, its prefix, sign or separator, then up to five characters;
-    columns with a longer number get a second word for up to eight more), all rows
-    at once, and one ``bytes.translate`` deletes the NUL padding of the whole block."""
+    integer part below :data:`_SHORT_WHOLE`: each number is one 8-byte word, all rows at
+    once, and one ``bytes.translate`` deletes the NUL padding of the whole block.
+
+    A number's word is its sign or separator, then up to seven characters; in the
+    columns with marks (the suffix of the number before, or a prefix) the suffix, the
+    prefix, the sign or separator, then up to five. Columns with a longer number get
+    a second word for up to eight more.
+
+    With at most :data:`_TABLE_MAX_DECIMALS` decimals and enough numbers, every |k|
+    below :data:`_SMALL` (the relative moves, mostly) takes its text and flags from
+    one table (:func:`_small_table`): two gathers instead of the arithmetic of
+    :func:`_texts`, which only the others go through."""
     R, N = a.shape
-    t0, t1, length, il = _texts(m, decimals)
-    has_point = length > il
     neg = a < 0
     pre = np.asarray(prefix, dtype=np.uint64)
-    # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
-    sep = (il == 0) & has_point
-    sep[:, 1:] &= has_point[:, :-1]
-    sep[:, 0] = False
-    sep |= neg
-    sep |= (pre != 0)
-    sep = ~sep
-    # Word: suffix of the number before, prefix, "-" or " ", then the text from byte 3.
-    marks = np.zeros(N, dtype=np.uint64)
+    marks = np.zeros(N, dtype=np.uint64)  # the suffix of the number before, then the prefix
     marks[1:] = np.asarray(suffix, dtype=np.uint64)[:-1]
-    marks_len = (marks != 0).astype(np.int64) + (pre != 0)
+    marked = (marks != 0) | (pre != 0)
+    marks_len = int(np.count_nonzero(marks)) + int(np.count_nonzero(pre))
     marks |= pre << np.uint64(8)
-    code = sep.view(np.uint8) * np.uint8(2)
-    code += neg.view(np.uint8)
-    w0 = _HEADS[code]
+    shift = np.where(marked, np.uint64(24), np.uint64(8))  # where the text starts, per column
+    room = np.where(marked, 5, 7).astype(np.uint8)  # its characters in the first word
+    if decimals <= _TABLE_MAX_DECIMALS and a.size >= _TABLE_MIN_VALUES:
+        words, flags = _small_table(decimals)
+        t0 = np.take(words, m, mode="clip")  # |k| >= _SMALL: the last entry, replaced below
+        info = np.take(flags, m, mode="clip")
+        big = np.flatnonzero(m >= words.size)
+        if big.size:
+            bt0, bt1, blen, bil = _texts(m.reshape(-1)[big], decimals)
+            t0.reshape(-1)[big] = bt0
+            info.reshape(-1)[big] = _flag_bits(blen, bil)
+        length = info & np.uint8(15)
+        has_point = (info >> np.uint8(4)) & np.uint8(1)
+        starts_point = info >> np.uint8(5)
+        t1 = None  # zero but for the big ones (the table's texts fit one word)
+    else:
+        t0, t1, length, il = _texts(m, decimals)
+        has_point = (length > il).view(np.uint8)
+        starts_point = (il == 0).view(np.uint8) & has_point
+        length = length.astype(np.uint8)
+    wide = (length > room).any(axis=0)  # columns with a number longer than its first word holds
+    w0 = t0 << shift
+    # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
+    nosep = starts_point
+    nosep[:, 1:] &= has_point[:, :-1]
+    nosep[:, 0] = 0
+    nosep |= neg.view(np.uint8)
+    nosep |= (pre != 0).view(np.uint8)
+    code = nosep ^ np.uint8(1)  # the separator
+    code <<= np.uint8(1)
+    code |= neg.view(np.uint8)
+    w0 |= _HEAD_BYTES[code] << (shift - np.uint64(8))
     w0 |= marks
-    w0 |= t0 << np.uint64(24)
-    row_len = (length.sum(axis=1).astype(np.int64) + np.count_nonzero(code, axis=1) + int(marks_len.sum())).tolist()
-    wide = (length > 5).any(axis=0)  # columns with a number of more than five characters
-    if wide.all():
-        out = np.empty((R, N, 2), dtype=np.uint64)
-        out[:, :, 0] = w0
-        np.left_shift(t1, np.uint64(24), out=out[:, :, 1])
-        out[:, :, 1] |= t0 >> np.uint64(40)
-    elif wide.any():
-        words = wide.astype(np.intp) + 1
-        at = np.cumsum(words) - words
-        out = np.zeros((R, int(at[-1] + words[-1])), dtype=np.uint64)
-        out[:, at] = w0
+    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(code, axis=1) + marks_len).tolist()
+    if wide.any():
         cols = np.flatnonzero(wide)
-        rest = t1[:, cols] << np.uint64(24)
-        rest |= t0[:, cols] >> np.uint64(40)
-        out[:, at[cols] + 1] = rest
+        sc = shift[cols]
+        rest = t0[:, cols] >> (np.uint64(64) - sc)
+        if t1 is None:
+            if big.size:
+                col_at = np.full(N, -1, dtype=np.intp)
+                col_at[cols] = np.arange(cols.size)
+                r_, c_ = np.divmod(big, N)
+                inside = col_at[c_] >= 0
+                rest[r_[inside], col_at[c_[inside]]] |= bt1[inside] << sc[col_at[c_[inside]]]
+        else:
+            rest |= t1[:, cols] << sc
+        if cols.size == N:
+            out = np.empty((R, N, 2), dtype=np.uint64)
+            out[:, :, 0] = w0
+            out[:, :, 1] = rest
+        else:  # the runs of columns between wide ones, each wide one followed by its second word
+            out = np.empty((R, N + cols.size), dtype=np.uint64)
+            lo = 0
+            for i, c in enumerate(cols.tolist()):
+                out[:, lo + i:c + 1 + i] = w0[:, lo:c + 1]
+                out[:, c + 1 + i] = rest[:, i]
+                lo = c + 1
+            out[:, lo + cols.size:] = w0[:, lo:]
     else:
         out = w0
     flat = out.tobytes().translate(None, b"\0").decode("ascii")
@@ -208,6 +248,32 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix) -> 
         rows.append(flat[at:at + n] + end)
         at += n
     return rows
+
+
+#: |k| below this take their text from :func:`_small_table` (at most seven characters with
+#: at most :data:`_TABLE_MAX_DECIMALS` decimals), when a block has at least
+#: :data:`_TABLE_MIN_VALUES` numbers (smaller jobs do not pay for the table).
+_SMALL = 100_000
+_TABLE_MAX_DECIMALS = 6
+_TABLE_MIN_VALUES = 1 << 15
+
+
+def _flag_bits(length: np.ndarray, il: np.ndarray) -> np.ndarray:
+    """Per number: its length (bits 0-3), whether it has a point (bit 4), whether it starts
+    with one (bit 5), as uint8."""
+    has_point = length > il
+    bits = length.astype(np.uint8)
+    bits |= has_point.view(np.uint8) << np.uint8(4)
+    bits |= ((il == 0) & has_point).view(np.uint8) << np.uint8(5)
+    return bits
+
+
+@functools.lru_cache(maxsize=8)
+def _small_table(decimals: int):
+    """The text words (as :func:`_texts` has them) and flags (:func:`_flag_bits`)
+    of every |k| below :data:`_SMALL` (and below 10^4 in whole units), from :func:`_texts` itself."""
+    t0, _, length, il = _texts(np.arange(min(_SMALL, _SHORT_WHOLE * 10 ** decimals), dtype=np.int64), decimals)
+    return t0, _flag_bits(length, il)
 
 
 def _texts(m: np.ndarray, decimals: int):
@@ -246,8 +312,9 @@ def _texts(m: np.ndarray, decimals: int):
     return t0, digits >> (np.uint64(64) - start), il + point + kept, il
 
 
-#: The word's byte 2 for code 2 sep + neg: nothing, "-" (a minus sign needs no separator), " ".
-_HEADS = np.array([0, 45 << 16, 32 << 16, 45 << 16], dtype=np.uint64)
+#: The sign or separator byte for code 2 sep + neg: nothing, "-" (a minus sign needs no
+#: separator), " ".
+_HEAD_BYTES = np.array([0, 45, 32, 45], dtype=np.uint64)
 
 
 def rounded_ints(values, decimals: int) -> np.ndarray:
