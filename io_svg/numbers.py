@@ -202,19 +202,25 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix, tab
         starts_point = (il == 0).view(np.uint8) & has_point
         length = length.astype(np.uint8)
     wide = (length > room).any(axis=0)  # columns with a number longer than its first word holds
-    w0 = t0 << shift
+    w0 = t0 << np.uint64(8)
+    marked_at = np.flatnonzero(marked)
+    if marked_at.size:
+        w0[:, marked_at] = t0[:, marked_at] << np.uint64(24)
     # A separator unless a prefix, a minus sign, or ".5" right after a number with a point.
     nosep = starts_point
     nosep[:, 1:] &= has_point[:, :-1]
     nosep[:, 0] = 0
     nosep |= neg.view(np.uint8)
     nosep |= (pre != 0).view(np.uint8)
-    code = nosep ^ np.uint8(1)  # the separator
-    code <<= np.uint8(1)
-    code |= neg.view(np.uint8)
-    w0 |= _HEAD_BYTES[code] << (shift - np.uint64(8))
+    head = nosep ^ np.uint8(1)  # the separator " " (never with a minus sign: "-" needs none)
+    head *= np.uint8(32)
+    head |= neg.view(np.uint8) * np.uint8(45)
+    head_word = head.astype(np.uint64)
+    if marked_at.size:  # there it is byte 2, after the marks
+        head_word[:, marked_at] <<= np.uint64(16)
+    w0 |= head_word
     w0 |= marks
-    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(code, axis=1) + marks_len).tolist()
+    row_len = (length.sum(axis=1, dtype=np.int64) + np.count_nonzero(head, axis=1) + marks_len).tolist()
     if wide.any():
         cols = np.flatnonzero(wide)
         sc = shift[cols]
@@ -313,9 +319,6 @@ def _texts(m: np.ndarray, decimals: int):
     return t0, digits >> (np.uint64(64) - start), il + point + kept, il
 
 
-#: The sign or separator byte for code 2 sep + neg: nothing, "-" (a minus sign needs no
-#: separator), " ".
-_HEAD_BYTES = np.array([0, 45, 32, 45], dtype=np.uint64)
 
 
 def rounded_ints(values, decimals: int) -> np.ndarray:
