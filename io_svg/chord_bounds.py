@@ -29,7 +29,7 @@ import numpy as np
 
 from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
 
-__all__ = ["chord_deviation", "hausdorff_bound", "phase", "sub_pieces", "tent_bound"]
+__all__ = ["bezier_bounds", "chord_deviation", "hausdorff_bound", "phase", "sub_pieces", "tent_bound"]
 
 
 def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
@@ -223,3 +223,48 @@ def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarr
         out = np.zeros(len(chord))
         np.maximum.at(out, piece, dist)
     return np.where(np.isfinite(D) & (norm > 0), np.minimum(out, tent), np.inf)
+
+
+def bezier_bounds(S: Segments, G: np.ndarray, pieces, start: np.ndarray, chord: np.ndarray, eps: np.ndarray,
+                  max_angle: float) -> tuple[np.ndarray, np.ndarray]:
+    """For chords of Bezier segments only (no arcs): D (:func:`chord_deviation`) and whether
+    each chord misses a bound, D above ``max_angle`` or a Hausdorff bound
+    (:func:`hausdorff_bound`) above its ``eps``, tested only where the tent bound
+    (:func:`tent_bound`) does not settle it. ``pieces``: :func:`sub_pieces` of the chords.
+
+    The same operations on the same numbers as those functions, in fewer calls; the
+    largest value over a chord's sub-pieces by ``maximum.reduceat`` (a maximum is exact).
+    """
+    piece, seg, ta, tb = pieces
+    n = len(chord)
+    one = len(piece) == n  # one sub-piece per chord (piece is arange(n))
+    starts = None if one else np.searchsorted(piece, np.arange(n))  # each chord's first sub-piece
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = chord if one else chord[piece]
+        C = restrict(G[seg], ta, tb)
+        ang = np.abs(phase(C / c[:, None]))
+        dev = np.where((C != 0).all(axis=1) & (c != 0), ang.max(axis=1), np.inf)
+        dev = np.where(np.isfinite(dev), dev, np.inf)
+        D = np.maximum(0.0, dev if one else np.maximum.reduceat(dev, starts))
+        D = np.where(D < np.pi / 2, D, np.inf)
+        bad = D > max_angle
+        norm = np.abs(chord)
+        tent = tent_bound(norm, D)
+        test = ~bad & np.isfinite(eps) & ~((tent <= eps) & (norm > 0))
+        near = np.flatnonzero(test)
+        if near.size:
+            if one:
+                sub, at = near, near
+            else:
+                sub = np.flatnonzero(test[piece])  # the sub-pieces of the chords tested
+                at = piece[sub]
+            Q = _cubic_restrict(S.ctrl[seg[sub]], ta[sub], tb[sub])
+            off = np.abs(((Q - start[at, None]) * np.conj(chord[at, None])).imag) / norm[at, None]
+            dist = off.max(axis=1)
+            dist = np.where(np.isnan(dist), np.inf, dist)
+            if not one:
+                dist = np.maximum.reduceat(dist, np.searchsorted(at, near))
+            Dn, nn = D[near], norm[near]
+            H = np.where(np.isfinite(Dn) & (nn > 0), np.minimum(np.maximum(0.0, dist), tent[near]), np.inf)
+            bad[near] = H > eps[near]
+    return D, bad

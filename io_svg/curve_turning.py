@@ -111,28 +111,32 @@ def segment_arrays(path) -> Segments:
     m = len(segs)
     if m == 0:
         raise InputError("empty path: expected at least one segment")
-    kind = np.zeros(m, dtype=np.int8)
-    ctrl = np.zeros((m, 4), dtype=np.complex128)
-    arc = np.zeros((m, 6))
-    arc_delta = np.zeros(m)
+    rows = []  # the control points, as Python numbers (one array made of them at the end)
+    arcs = []
     for i, s in enumerate(segs):
-        if isinstance(s, Arc):
-            kind[i] = KIND_ARC
-            c = s.center
-            arc[i] = (c.real, c.imag, s.radius.real, s.radius.imag, math.radians(s.rotation),
-                      math.radians(s.theta))
-            arc_delta[i] = math.radians(s.delta)
-            ctrl[i] = (s.start, s.start, s.end, s.end)  # for coordinates in messages
-        elif isinstance(s, CubicBezier):
-            ctrl[i] = (s.start, s.control1, s.control2, s.end)
-        elif isinstance(s, QuadraticBezier):
-            p0, c, p1 = s.start, s.control, s.end
-            ctrl[i] = (p0, p0 + 2 / 3 * (c - p0), p1 + 2 / 3 * (c - p1), p1)
+        if isinstance(s, CubicBezier):
+            rows.append((s.start, s.control1, s.control2, s.end))
         elif isinstance(s, Line):
             p0, p1 = s.start, s.end
-            ctrl[i] = (p0, p0 + (p1 - p0) / 3, p0 + 2 * (p1 - p0) / 3, p1)
+            rows.append((p0, p0 + (p1 - p0) / 3, p0 + 2 * (p1 - p0) / 3, p1))
+        elif isinstance(s, QuadraticBezier):
+            p0, c, p1 = s.start, s.control, s.end
+            rows.append((p0, p0 + 2 / 3 * (c - p0), p1 + 2 / 3 * (c - p1), p1))
+        elif isinstance(s, Arc):
+            c = s.center
+            arcs.append((i, (c.real, c.imag, s.radius.real, s.radius.imag, math.radians(s.rotation),
+                             math.radians(s.theta)), math.radians(s.delta)))
+            rows.append((s.start, s.start, s.end, s.end))  # for coordinates in messages
         else:  # pragma: no cover - svgpathtools has no other segment types
             raise InputError(f"unsupported segment type {type(s).__name__}")
+    ctrl = np.array(rows, dtype=np.complex128)
+    kind = np.zeros(m, dtype=np.int8)
+    arc = np.zeros((m, 6))
+    arc_delta = np.zeros(m)
+    for i, row, delta in arcs:
+        kind[i] = KIND_ARC
+        arc[i] = row
+        arc_delta[i] = delta
     return Segments(kind, ctrl, arc, arc_delta)
 
 
@@ -195,7 +199,8 @@ def restrict(G: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
     x, y = np.empty((2, len(ta), 3))
     x[:, :2], x[:, 2] = ta[:, None], tb
     y[:, 0], y[:, 1:] = ta, tb[:, None]
-    return (1 - x) * (1 - y) * G[:, 0, None] + ((1 - x) * y + x * (1 - y)) * G[:, 1, None] + x * y * G[:, 2, None]
+    a, b = 1 - x, 1 - y
+    return a * b * G[:, 0, None] + (a * y + x * b) * G[:, 1, None] + x * y * G[:, 2, None]
 
 
 def arc_direction(S: Segments, seg: np.ndarray, t: np.ndarray) -> np.ndarray:

@@ -47,15 +47,15 @@ from morphcore.errors import InputError, LimitError, RegmorphError
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
-from .chord_bounds import chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
-from .curve_turning import concatenated, segment_points
+from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
+from .curve_turning import KIND_ARC, concatenated, segment_points
 
 __all__ = ["CurveSet", "refine_groups"]
 
 #: Rounds whose edges are evaluated at once, ahead of the rounds that split them: up to
 #: this many levels of every edge to split, while they number at most LOOKAHEAD_VALUES.
-LOOKAHEAD_LEVELS = 4
-LOOKAHEAD_VALUES = 256
+LOOKAHEAD_LEVELS = 5
+LOOKAHEAD_VALUES = 512
 
 
 @dataclass(frozen=True)
@@ -120,6 +120,7 @@ class CurveSet:
         self.m = np.array([c.m for c in curves], dtype=np.int64)
         self.base = np.cumsum(self.m) - self.m
         self.S = concatenated([c.segments for c in curves])
+        self.beziers = not (self.S.kind == KIND_ARC).any()  # no arcs: chord_bounds.bezier_bounds
         self.hodograph = np.concatenate([c.hodograph for c in curves])
         ends = [c.tangents() for c in curves]
         self.start = np.concatenate([a for a, _ in ends])
@@ -239,6 +240,8 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
     def edge_bounds(cid, eps, ga, gb, za, chord):
         """D and the bound failures of edge-curves (flat arrays)."""
         pieces = sub_pieces(C.m[cid], ga, gb, C.base[cid])
+        if C.beziers:
+            return bezier_bounds(C.S, C.hodograph, pieces, za, chord, eps, MAX_CHORD_ANGLE)
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
         bad = D > MAX_CHORD_ANGLE
         test = ~bad & np.isfinite(eps)  # the others fail already

@@ -78,7 +78,7 @@ class Curve:
         Closed; segments are Line, QuadraticBezier, CubicBezier or Arc.
     """
 
-    def __init__(self, path: Path, *, _segments: Segments | None = None, _table: np.ndarray | None = None) -> None:
+    def __init__(self, path: Path, *, _segments: Segments | None = None, _table=None) -> None:
         S = segment_arrays(path) if _segments is None else _segments
         m = S.m
         self.segments = S
@@ -88,20 +88,25 @@ class Curve:
         self._G: np.ndarray | None = None
         self._ends: tuple[np.ndarray, np.ndarray] | None = None
         K = _table_points(m)
-        t = np.linspace(0.0, 1.0, K + 1)
-        seg = np.repeat(np.arange(m), K)
-        tt = np.tile(t[:-1], m)
-        G = np.append(seg + tt, float(m))  # global parameter of every table point
-        Z = self.eval(seg, tt) if _table is None else _table
-        Z = np.append(Z, Z[0])  # closed: g = m is the start again
+        if _table is None:
+            t = np.linspace(0.0, 1.0, K + 1)
+            seg = np.repeat(np.arange(m), K)
+            tt = np.tile(t[:-1], m)
+            G = np.append(seg + tt, float(m))  # global parameter of every table point
+            Z = np.append(self.eval(seg, tt), 0j)
+        else:  # made by Curve.many: G, and Z with room for its last point
+            G, Z = _table
+        Z[-1] = Z[0]  # closed: g = m is the start again
         d = np.abs(np.diff(Z))
-        F = np.concatenate([[0.0], np.cumsum(d)])
+        F = np.empty(len(Z))
+        F[0] = 0.0
+        np.cumsum(d, out=F[1:])
         self.G, self.F = G, F
         self.table_points = Z[:-1]
         self.length = float(F[-1])
         if not (self.length > 0 and math.isfinite(self.length)):
             raise InputError("the path has zero length (a single point)")
-        self.joint_s = F[::K][: m] / self.length  # normalised arc length of joint i (start of segment i)
+        self.joint_s = F[: m * K: K] / self.length  # normalised arc length of joint i (start of segment i)
         self.seg_s = np.append(self.joint_s, 1.0)
         pts = np.concatenate([S.ctrl.reshape(-1), self.table_points])
         self.size = float(max(np.ptp(pts.real), np.ptp(pts.imag)))
@@ -213,18 +218,32 @@ def _table_points(m: int) -> int:
     return int(max(8, min(ARC_TABLE_POINTS, 2_000_000 // m)))
 
 
-def _table_points_of(parts: list[Segments]) -> list[np.ndarray]:
-    """The points of the arc-length tables of :class:`Curve` for every curve's segments, in
-    one :func:`io_svg.curve_turning.segment_points` call (it works point by point)."""
+def _table_points_of(parts: list[Segments]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(G, Z) of the arc-length tables of :class:`Curve` for every curve's segments: the
+    global parameters and points of the table (one slot left at the end of Z), the points
+    in one :func:`io_svg.curve_turning.segment_points` call (it works point by point)."""
     if not parts:
         return []
     K = np.array([_table_points(S.m) for S in parts])
     m = np.array([S.m for S in parts])
-    rows = [np.tile(np.linspace(0.0, 1.0, k + 1)[:-1], S.m) for k, S in zip(K.tolist(), parts)]
-    tt = np.concatenate(rows)
-    seg = np.repeat(np.arange(int(m.sum())), np.repeat(K, m))
+    if (K == K[0]).all():  # the usual case: one grid for all
+        k = int(K[0])
+        M = int(m.sum())
+        tt = np.tile(np.linspace(0.0, 1.0, k + 1)[:-1], M)
+        local = np.repeat(np.arange(M) - np.repeat(np.cumsum(m) - m, m), k)
+        seg = np.repeat(np.arange(M), k)
+    else:
+        tt = np.concatenate([np.tile(np.linspace(0.0, 1.0, k + 1)[:-1], S.m) for k, S in zip(K.tolist(), parts)])
+        local = np.concatenate([np.repeat(np.arange(S.m), k) for k, S in zip(K.tolist(), parts)])
+        seg = np.repeat(np.arange(int(m.sum())), np.repeat(K, m))
     Z = segment_points(concatenated(parts), seg, tt)
-    return np.split(Z, np.cumsum(m * K)[:-1])
+    G = local + tt
+    # per curve: its slice, with one more slot (G: the end m, Z: the start again)
+    ends = np.cumsum(m * K)
+    Gs = np.insert(G, ends, m.astype(np.float64))
+    Zs = np.insert(Z, ends, 0j)
+    cuts = ends + np.arange(1, len(ends) + 1)
+    return list(zip(np.split(Gs, cuts[:-1]), np.split(Zs, cuts[:-1])))
 
 
 def uniform_polygon(curve: Curve, n: int, offset: float = 0.0) -> np.ndarray:
@@ -350,6 +369,14 @@ def _tracks(c0: Curve, c1: Curve, knots_u, knots_r0, knots_r1, off0: float, off1
 def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
     """The knots, every curve's corners (mapped into u) and ``samples`` uniform values of u."""
     ku = tracks[0].ku
+    if not samples and len(ku) == 2 and ku[0] == 0 and all(len(tr.kr) == 2 and tr.kr[0] == 0 for tr in tracks):
+        # knots [0, 1] on every track: interp(x, [0, 1], [0, 1]) is x itself (slope 1), so each
+        # corner is (s - off) mod 1; the few values merged as Python floats (the same numbers)
+        u = [0.0]
+        for tr in tracks:
+            u += [(x - tr.off) % 1.0 for x in tr.curve.corners().tolist()]
+        return np.array(_merge_small(u, [0] + [1] * (len(u) - 1), MERGE_TOL)) if len(u) <= _SMALL_MERGE else \
+            _merge(np.array(u), np.array([0] + [1] * (len(u) - 1)))
     corners = [np.interp(np.mod(tr.curve.corners() - tr.off, 1.0), tr.kr, ku) for tr in tracks]
     uni = np.arange(samples) / samples
     u = np.concatenate([ku[:-1], *corners, uni])
