@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from svgpathtools import Arc, CubicBezier, Line, QuadraticBezier
@@ -104,6 +105,16 @@ class Segments:
     def m(self) -> int:
         return len(self.kind)
 
+    @cached_property
+    def beziers(self) -> bool:
+        """No arcs: every segment is a cubic."""
+        return not (self.kind == KIND_ARC).any()
+
+    @cached_property
+    def columns(self) -> tuple:
+        """The four control points of every segment as four contiguous arrays."""
+        return tuple(np.ascontiguousarray(self.ctrl[:, k]) for k in range(4))
+
 
 def segment_arrays(path) -> Segments:
     """:class:`Segments` of an svgpathtools Path (or any iterable of its segments)."""
@@ -144,6 +155,10 @@ def segment_points(S: Segments, seg: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Complex points of segments ``seg`` (indices into ``S``) at local parameters ``t``."""
     seg = np.asarray(seg)
     t = np.asarray(t, dtype=np.float64)
+    if S.beziers:  # Beziers only: the control points from contiguous columns (the same numbers)
+        P0, P1, P2, P3 = S.columns
+        v = 1.0 - t
+        return (v ** 3) * P0[seg] + 3 * v * v * t * P1[seg] + 3 * v * t * t * P2[seg] + t ** 3 * P3[seg]
     cub = S.kind[seg] == KIND_CUBIC
     if cub.all():  # Beziers only
         P = S.ctrl[seg]
