@@ -405,12 +405,15 @@ def main(argv=None):
         print("6. CLI wall time (subprocess), interleaved runs")
         print(cli_table(5 if quick else 9))
     if want("crossings"):
-        from crossings import crossings_table, icon_share_table
+        from crossings import PAIR_SEED, crossings_table, default_cost_table, icon_share_table
 
         print("7. Crossing-free mode (--crossings avoid) per frame next to the plain morph (allow), T = 60")
         print(crossings_table(repeats=2 if quick else 3))
         print("7b. The mode's share of typical icon jobs (tests/data/icons, 12 pairs per family, defaults, T = 60)")
         print(icon_share_table(repeats=2 if quick else 3))
+        print(f"7c. CPU per regmorph morph job, defaults (--crossings avoid) vs --crossings allow, random filled "
+              f"icon pairs (seed {PAIR_SEED}), interleaved")
+        print(default_cost_table(*((20, 5) if quick else (80, 20))))
     if want("imports"):
         from batchbench import import_table
 

@@ -114,3 +114,59 @@ def icon_share_table(T: int = 60, repeats: int = 3) -> Table:
     tab.row(J, len(parts), len(parts) - len(quiet), f"{np.mean([len(p[0]) for p in parts]):.0f}",
             fmt_time(t_plain / J), fmt_time(t_all / J), f"{t_all / t_plain:.2f}x", f"{t_check / t_plain_quiet:.2f}x")
     return tab
+
+
+#: Seed of :func:`default_cost_table`'s draw of icon pairs (the pairs of docs/crossings.md's Cost).
+PAIR_SEED = 1616
+
+
+def filled_icon_pairs(one: int, compound: int, seed: int = PAIR_SEED):
+    """``one`` pairs of filled one-contour icons and ``compound`` pairs of filled compound
+    ones (several subpaths), from tests/data/corpus and tests/data/icons, drawn with ``seed``."""
+    from io_svg.read import read_shape
+
+    files = sorted((ROOT / "tests/data/corpus").rglob("*.svg")) + sorted((ROOT / "tests/data/icons").rglob("*.svg"))
+    single, several = [], []
+    for f in files:
+        try:
+            shape = read_shape(str(f))
+        except Exception:  # unreadable or open: not a candidate
+            continue
+        if any(layer.paint.strokes for layer in shape.layers):
+            continue
+        (single if len(shape.subpaths) == 1 else several).append(f)
+    rng = random.Random(seed)
+    return ([("one contour", *rng.sample(single, 2)) for _ in range(one)]
+            + [("compound", *rng.sample(several, 2)) for _ in range(compound)])
+
+
+def default_cost_table(one: int = 80, compound: int = 20, seed: int = PAIR_SEED) -> Table:
+    """CPU time of one ``regmorph morph`` job (the batch's in-process entry,
+    :func:`regmorph_cli.batch.run_job`) with the defaults (``--crossings avoid``)
+    against ``--crossings allow``, per pair, the two interleaved pair by pair."""
+    import tempfile
+
+    import regmorph_cli.batch as batch
+
+    for name in batch.PRELOAD:  # as a batch worker has them
+        __import__(name)
+    pairs = filled_icon_pairs(one, compound, seed)
+    cpu = {"avoid": [], "allow": []}
+    with tempfile.TemporaryDirectory(prefix="regmorph-crossings-bench-") as tmp:
+        out = str(Path(tmp) / "o.svg")
+        batch.run_job([str(pairs[0][1]), str(pairs[0][2]), "-o", out, "-q"])  # warm
+        for k, (_, a, b) in enumerate(pairs):
+            for mode in (("avoid", "allow") if k % 2 == 0 else ("allow", "avoid")):
+                t0 = time.process_time()
+                batch.run_job([str(a), str(b), "-o", out, "-q"] + (["--crossings", "allow"] if mode == "allow" else []))
+                cpu[mode].append(time.process_time() - t0)
+    tab = Table(["pairs", "n", "avoid: median", "allow: median", "avoid: total", "allow: total", "avoid / allow (totals)"])
+    kinds = [kind for kind, *_ in pairs]
+    for kind in ("one contour", "compound", "all"):
+        sel = [k for k, x in enumerate(kinds) if kind in ("all", x)]
+        if not sel:
+            continue
+        av, al = (np.array([cpu[m][k] for k in sel]) for m in ("avoid", "allow"))
+        tab.row(kind, len(sel), fmt_time(float(np.median(av))), fmt_time(float(np.median(al))),
+                fmt_time(float(av.sum())), fmt_time(float(al.sum())), f"{av.sum() / al.sum():.2f}x")
+    return tab

@@ -270,6 +270,12 @@ class DiagonalSearch:
         self.P0 = np.asarray(P0, dtype=np.float64)
         self.P1 = np.asarray(P1, dtype=np.float64)
         self._polys = (_Polygon(self.P0), _Polygon(self.P1))
+        self._setups: dict = {}
+
+    def setup(self, shift: int, diagonals):
+        """The :func:`morphcore.network.prepare_network` of the diagonals :meth:`choose`
+        chose at ``shift`` (the network morph's setup: not computed twice), else None."""
+        return self._setups.get((shift, tuple(map(tuple, diagonals))))
 
     def inside(self, i: np.ndarray, j: np.ndarray, shift: int = 0) -> np.ndarray:
         """(k,) bool: chords (i, j) inside P0 and inside the target rolled by ``shift``."""
@@ -317,10 +323,11 @@ class DiagonalSearch:
                 continue
             trial = chosen + [(i, j)]
             try:
-                prepare_network(P0, P1, trial)
+                setup = prepare_network(P0, P1, trial)
             except RegmorphError:
                 continue
             chosen = trial
+            self._setups[(shift, tuple(chosen))] = setup
             faces[f] = split[0]
             faces.append(split[1])
         return chosen
@@ -344,9 +351,10 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
 
 
 def _quotient(P: np.ndarray) -> float:
+    Q = np.concatenate([P[1:], P[:1]])  # np.roll(P, -1, axis=0), without its overhead
     x, y = P[:, 0], P[:, 1]
-    area = 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
-    per = float(np.hypot(*(np.roll(P, -1, axis=0) - P).T).sum())
+    area = 0.5 * abs(float(np.dot(x, Q[:, 1]) - np.dot(y, Q[:, 0])))
+    per = float(np.hypot(*(Q - P).T).sum())
     return 4 * np.pi * area / max(per * per, 1e-300)
 
 

@@ -162,8 +162,9 @@ def candidate_shifts(P0, P1, *, factor: float = SHIFT_COST_FACTOR, limit: int = 
     return [int(d) for d in picks[np.argsort(cost[picks], kind="stable")][:limit]]
 
 
-def _run(P0, P1, times, diagonals, solver, allow_flips=False):
-    """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph."""
+def _run(P0, P1, times, diagonals, solver, allow_flips=False, setup=None):
+    """A certified morph (Algorithm 1, or the network morph with ``diagonals``) as a Morph;
+    ``setup``: the network's :func:`morphcore.network.prepare_network`, when known."""
     from .ideal import prepare
     from .pipeline import Morph, morph
 
@@ -171,7 +172,7 @@ def _run(P0, P1, times, diagonals, solver, allow_flips=False):
         return morph(P0, P1, times, solver=solver, allow_flips=allow_flips)
     from .network import morph_network
 
-    nm = morph_network(P0, P1, diagonals, times, solver=solver)
+    nm = morph_network(P0, P1, diagonals, times, solver=solver, setup=setup)
     return Morph(frames=nm.frames, times=nm.times, certificates=nm.certificates, iterations=nm.iterations,
                  setup=prepare(P0, P1), solver=solver, notes=list(nm.notes), fallback=nm.fallback,
                  rungs=nm.rungs)
@@ -258,9 +259,12 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
 
     judged: dict = {}  # (shift, diagonals) -> (morph, crossing frames, width) or None
 
+    search = DiagonalSearch(P0, P1)  # each chord's insideness tested once for every shift and tier
+
     def judge(shift, diagonals):
         try:
-            m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver, flips)
+            m = _run(P0, np.roll(P1, -shift, axis=0), times[probe], diagonals, solver, flips,
+                     search.setup(shift, diagonals))
         except RegmorphError:
             return None
         if not m.certificates.all_regular:
@@ -284,7 +288,6 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
     shifts = candidate_shifts(P0, P1) if shifts else []
     done = any(consider(f"shift {d}", d, ()) for d in shifts)
     tiers = () if flips else ({}, dict(zip(("max_thinness", "fat_face"), RELAXED)))
-    search = DiagonalSearch(P0, P1)  # each chord's insideness tested once for every shift and tier
     for tier, d in ((tier, d) for tier in tiers for d in [0, *shifts]):
         if done:
             break
@@ -293,7 +296,7 @@ def avoid_crossings(P0, P1, times, *, first=None, solver: str = "newton", allow_
         done = bool(diags) and consider(f"shift {d} + {label}" if d else label, d, diags)
     _, label, shift, diags, m, b, width = best
     if label != "plain" and len(probe) < len(times):
-        m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver, flips)
+        m = _run(P0, np.roll(P1, -shift, axis=0), times, diags, solver, flips, search.setup(shift, diags))
         b = new_crossings(m.frames, ends)
         if not m.certificates.all_regular or b.sum() > bad.sum():  # worse at the other times
             label, shift, diags, m, b, width = "plain", 0, (), plain, bad, width0

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "grid_in_polygon", "segments_cross",
-           "nesting_faults", "fault_frames", "nesting_ok_frames", "part_fits", "scaled_fit", "free_point"]
+           "nesting_faults", "fault_frames", "nesting_ok_frames", "part_fits", "scaled_fit", "scaled_fits", "free_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
@@ -249,6 +249,92 @@ def scaled_fit(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list[
     return fits
 
 
+def scaled_fits(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list[np.ndarray]):
+    """``fits(sigmas)``: :func:`scaled_fit`'s answers for G frames at once, frame g's
+    part ``P[g]`` scaled about ``a[g]`` by ``sigmas[g]`` against ``parent[g]`` and
+    ``siblings[k][g]``; (G, n, 2), (G, 2), (G, n_p, 2) and a list of (G, n_k, 2): (G,) bool.
+
+    The same tests in the same arithmetic, so the same answers: the edges each frame
+    tests are the ones :func:`scaled_fit` keeps (a mask per frame instead of a list),
+    with the same orientation tolerance; a frame with more edge pairs than
+    :data:`BRUTE_PAIRS` is answered by :func:`scaled_fit` itself.
+
+    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    >>> fits = scaled_fits(np.stack([sq / 2 + 6, sq / 4 + 1]), np.array([[7.0, 7.0], [2.0, 2.0]]), np.stack([sq, sq]), [])
+    >>> fits(np.array([1.0, 1.0])).tolist(), fits(np.array([0.5, 0.5])).tolist()
+    ([False, True], [True, True])
+    """
+    G, n = P.shape[:2]
+    D = P - a[:, None]
+    lo0, hi0 = np.minimum(P.min(axis=1), a), np.maximum(P.max(axis=1), a)
+    ext = (hi0 - lo0).max(axis=1)
+    pad = (1e-9 * np.where(ext == 0, 1.0, ext))[:, None]  # as scaled_fit pads
+    lo0, hi0 = lo0 - pad, hi0 + pad
+    sib_lo = [S.min(axis=1) for S in siblings]
+    sib_hi = [S.max(axis=1) for S in siblings]
+    kept = [np.all(lo0 <= h, axis=1) & np.all(l <= hi0, axis=1) for l, h in zip(sib_lo, sib_hi)]
+    Q = np.concatenate([parent, *siblings], axis=1)
+    R = np.concatenate([np.concatenate([X[:, 1:], X[:, :1]], axis=1) for X in [parent, *siblings]], axis=1)
+    elo, ehi = np.minimum(Q, R), np.maximum(Q, R)
+    pre = np.concatenate([np.ones(parent.shape[:2], dtype=bool)]
+                         + [np.repeat(k[:, None], S.shape[1], axis=1) for k, S in zip(kept, siblings)], axis=1)
+    pre &= np.all(elo <= hi0[:, None], axis=2) & np.all(ehi >= lo0[:, None], axis=2)
+    cols = np.flatnonzero(pre.any(axis=0))  # edges no frame keeps are never looked at
+    Q, R, elo, ehi, pre = Q[:, cols], R[:, cols], elo[:, cols], ehi[:, cols], pre[:, cols]
+    singles = {}
+
+    def fits(sigmas: np.ndarray) -> np.ndarray:
+        sigmas = np.asarray(sigmas, dtype=np.float64)
+        Ps = a[:, None] + sigmas[:, None, None] * D
+        lo, hi = Ps.min(axis=1), Ps.max(axis=1)
+        e = pre & np.all(elo <= hi[:, None], axis=2) & np.all(ehi >= lo[:, None], axis=2)
+        m = e.sum(axis=1)
+        brute = (m > 0) & (n * m <= BRUTE_PAIRS)
+        out = np.ones(G, dtype=bool)
+
+        def _edge_hits(b):  # out[b] = False for the frames b whose part meets a near edge
+            A, B = Ps[b], np.concatenate([Ps[b, 1:], Ps[b, :1]], axis=1)
+            plo, phi = np.minimum(A, B), np.maximum(A, B)
+            # Each frame's near edges first (its m of them), as many columns as the most.
+            near = np.argsort(~e[b], axis=1, kind="stable")[:, :int(m[b].max())]
+            eb = np.take_along_axis(e[b], near, axis=1)
+            qlo, qhi = (np.take_along_axis(X[b], near[..., None], axis=1) for X in (elo, ehi))
+            # _tolerance of the boxes tested: the part's edges and the near ones.
+            low = np.minimum(plo.min(axis=1), np.where(eb[..., None], qlo, np.inf).min(axis=1))
+            high = np.maximum(phi.max(axis=1), np.where(eb[..., None], qhi, -np.inf).max(axis=1))
+            size = (high - low).max(axis=1)
+            size = np.where(size == 0, 1.0, size)
+            tol = _ORIENT_TOL * size * size
+            g, s, t = np.nonzero(eb[:, None, :]
+                                 & (plo[:, :, None, 0] <= qhi[:, None, :, 0]) & (qlo[:, None, :, 0] <= phi[:, :, None, 0])
+                                 & (plo[:, :, None, 1] <= qhi[:, None, :, 1]) & (qlo[:, None, :, 1] <= phi[:, :, None, 1]))
+            if len(g):
+                Qb, Rb = (np.take_along_axis(X[b], near[..., None], axis=1) for X in (Q, R))
+                a0, b0, a1, b1 = A[g, s], B[g, s], Qb[g, t], Rb[g, t]
+                o = [_orient(a0, b0, a1), _orient(a0, b0, b1), _orient(a1, b1, a0), _orient(a1, b1, b0)]
+                sg = [np.where(np.abs(v) <= tol[g], 0.0, np.sign(v)) for v in o]
+                hit = (sg[0] * sg[1] <= 0) & (sg[2] * sg[3] <= 0)
+                out[b[g[hit]]] = False
+
+        if brute.any():
+            todo = np.flatnonzero(brute)
+            step = max(1, _FIT_BLOCK // (n * int(m[todo].max())))
+            for lo_b in range(0, len(todo), step):
+                _edge_hits(todo[lo_b:lo_b + step])
+        out &= _points_in_polygons(Ps[:, 0], parent)
+        for S, k, l, h in zip(siblings, kept, sib_lo, sib_hi):  # a sibling near the part: inside one another
+            near = np.flatnonzero(out & k & np.all(lo <= h, axis=1) & np.all(l <= hi, axis=1))
+            if len(near):
+                out[near] &= ~(_points_in_polygons(Ps[near, 0], S[near]) | _points_in_polygons(S[near, 0], Ps[near]))
+        for g in np.flatnonzero((m > 0) & ~brute).tolist():  # many edge pairs: scaled_fit's own sweep
+            if g not in singles:
+                singles[g] = scaled_fit(P[g], a[g], parent[g], [S[g] for S in siblings])
+            out[g] = singles[g](float(sigmas[g]))
+        return out
+
+    return fits
+
+
 def _edges(Q: np.ndarray, lo=None, hi=None):
     """Q's edges (starts, ends, box corners), those whose box meets [lo, hi] if given."""
     R = _next(Q)
@@ -429,6 +515,8 @@ def nesting_faults(polys: list[np.ndarray], parents) -> list[tuple[int, int, str
     return faults
 
 
+#: Most (frame, part edge, near edge) triples :func:`scaled_fits` holds at once.
+_FIT_BLOCK = 1 << 20
 #: The boxes :func:`fault_frames` compares are widened by this fraction of the frame's
 #: size (plus as much absolute): a superset of the pairs whose boxes meet in
 #: :func:`nesting_faults` by either of its candidate searches (the sort-and-sweep's

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import fault_frames, free_point, nesting_faults, part_fits, scaled_fit
+from .nesting import fault_frames, free_point, nesting_faults, part_fits, scaled_fits
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
@@ -79,39 +79,49 @@ def _settle_frame(polys, parents, order, kids, faulty) -> bool:
     parent moves it with its parent and siblings, which keeps their relations),
     so only those parts are tested.
     """
-    moved = False
-    shrunk: set[int] = set()
-    settled: dict[int, list[int]] = {}
+    return bool(_settle_frames([polys], parents, order, kids, [faulty])[0])
+
+
+def _settle_frames(frames, parents, order, kids, faulty) -> np.ndarray:
+    """:func:`_settle_frame` of several frames (``frames[g]``: frame g's parts, changed in
+    place; ``faulty[g]`` its faulty parts), each exactly as on its own: the frames that
+    shrink a part bisect together, every step testing all of them at once
+    (:func:`morphcore.nesting.scaled_fits`). Returns (G,) bool, the frames that moved."""
+    G = len(frames)
+    moved = np.zeros(G, dtype=bool)
+    shrunk: list[set[int]] = [set() for _ in range(G)]
+    settled: dict[int, list[int]] = {}  # parts settled before, per parent: the same in every frame
     for c in order:
         p = int(parents[c])
         if p < 0:
             continue
         sibs = settled.setdefault(p, [])
-
-        def fine(P, sibs=sibs, p=p):
-            return part_fits(P, polys[p], [polys[s] for s in sibs])
-
-        if (c not in faulty and shrunk.isdisjoint(sibs)) or fine(polys[c]):
-            sibs.append(c)
-            continue
-        a = free_point(polys[p], [polys[s] for s in sibs], polys[c].mean(axis=0))
-        if a is None:
-            sibs.append(c)
-            continue
-        fits = scaled_fit(polys[c], a, polys[p], [polys[s] for s in sibs])
-        lo, hi = 0.0, 1.0
-        for _ in range(_STEPS):
-            mid = 0.5 * (lo + hi)
-            if fits(mid):
-                lo = mid
-            else:
-                hi = mid
-        sigma = MARGIN * lo  # off the touching position, so that rounding in the output cannot cross
-        if sigma >= MIN_SIGMA and fits(sigma):
-            for x in _subtree(c, kids):
-                polys[x] = a + sigma * (polys[x] - a)
-            moved = True
-            shrunk.add(c)
+        todo, centres = [], []
+        for g, polys in enumerate(frames):
+            if (c not in faulty[g] and shrunk[g].isdisjoint(sibs)) or part_fits(polys[c], polys[p],
+                                                                                [polys[s] for s in sibs]):
+                continue
+            a = free_point(polys[p], [polys[s] for s in sibs], polys[c].mean(axis=0))
+            if a is not None:
+                todo.append(g)
+                centres.append(a)
+        if todo:
+            a = np.array(centres)
+            fits = scaled_fits(np.stack([frames[g][c] for g in todo]), a, np.stack([frames[g][p] for g in todo]),
+                               [np.stack([frames[g][s] for g in todo]) for s in sibs])
+            lo, hi = np.zeros(len(todo)), np.ones(len(todo))
+            for _ in range(_STEPS):
+                mid = 0.5 * (lo + hi)
+                ok = fits(mid)
+                lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+            sigma = MARGIN * lo  # off the touching position, so that rounding in the output cannot cross
+            ok = (sigma >= MIN_SIGMA) & fits(sigma)
+            for k in np.flatnonzero(ok).tolist():
+                g, s_k, a_k = todo[k], float(sigma[k]), a[k]
+                for x in _subtree(c, kids):
+                    frames[g][x] = a_k + s_k * (frames[g][x] - a_k)
+                moved[g] = True
+                shrunk[g].add(c)
         sibs.append(c)
     return moved
 
@@ -149,17 +159,24 @@ def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:
     if len(frames) < 2 or np.all(parents < 0):
         return result
     order, kids = _order(parents)
-    for f in np.flatnonzero(fault_frames(frames, parents)):  # every frame with a fault, all tested at once
-        f = int(f)
+    repaired, parts, faulty = [], [], []
+    for f in np.flatnonzero(fault_frames(frames, parents)).tolist():  # every frame with a fault, all tested at once
         polys = [F[f] for F in frames]
         faults = nesting_faults(polys, parents)
-        if not faults:
-            continue
-        faulty = {int(x) for fault in faults for x in fault[:2]}
-        adjusted[f] = _settle_frame(polys, parents, order, kids, faulty)
-        for F, P in zip(frames, polys):
-            F[f] = P
-        left = nesting_faults(polys, parents)
+        if faults:
+            repaired.append(f)
+            parts.append(polys)
+            faulty.append({int(x) for fault in faults for x in fault[:2]})
+    if repaired:  # the faulty frames settled together (each as on its own)
+        adjusted[repaired] = _settle_frames(parts, parents, order, kids, faulty)
+        for f, polys in zip(repaired, parts):
+            for F, P in zip(frames, polys):
+                F[f] = P
+    # What is left after the repair, the repaired frames again tested at once (each frame's
+    # repair touches that frame only).
+    again = np.asarray(repaired, dtype=np.int64)
+    for f in again[fault_frames([F[again] for F in frames], parents)].tolist() if len(again) else []:
+        left = nesting_faults([F[f] for F in frames], parents)
         if left:
             ok[f] = False
             result.faults[f] = left

@@ -92,10 +92,10 @@ def test_keep_nested_tests_only_what_can_fail_and_repairs_alike(monkeypatch):
     frames, parents = _drifting_holes()
     every = [F.copy() for F in frames]
     fast = [F.copy() for F in frames]
-    settle = repair._settle_frame
+    settle = repair._settle_frames
     with monkeypatch.context() as m:  # the reference: every part is tested in every faulty frame
-        m.setattr(repair, "_settle_frame",
-                  lambda polys, par, order, kids, faulty: settle(polys, par, order, kids, set(range(len(polys)))))
+        m.setattr(repair, "_settle_frames", lambda frames, par, order, kids, faulty: settle(
+            frames, par, order, kids, [set(range(len(polys))) for polys in frames]))
         ref = keep_nested(every, parents)
     res = keep_nested(fast, parents)
     assert res.adjusted.sum() >= 10  # the scene does need repairs
@@ -104,3 +104,40 @@ def test_keep_nested_tests_only_what_can_fail_and_repairs_alike(monkeypatch):
         assert np.array_equal(a, b)
     for f in np.flatnonzero(res.ok):
         assert nesting_faults([F[f] for F in fast], parents) == []
+
+
+def test_frames_settled_together_settle_as_each_alone():
+    """keep_nested settles the faulty frames together (their bisections in step,
+    scaled_fits); each frame alone (_settle_frame) moves to the same bytes."""
+    frames, parents = _drifting_holes()
+    together = [F.copy() for F in frames]
+    res = keep_nested(together, parents)
+    order, kids = repair._order(np.asarray(parents))
+    T = len(frames[0])
+    alone = [F.copy() for F in frames]
+    for f in range(T):
+        polys = [F[f] for F in alone]
+        faults = nesting_faults(polys, parents)
+        if faults:
+            moved = repair._settle_frame(polys, parents, order, kids, {int(x) for y in faults for x in y[:2]})
+            assert moved == bool(res.adjusted[f])
+            for F, P in zip(alone, polys):
+                F[f] = P
+    assert res.adjusted.sum() >= 10
+    for a, b in zip(together, alone):
+        assert np.array_equal(a, b)
+
+
+@examples(40)
+@given(st.integers(0, 2**32 - 1))
+def test_scaled_fits_is_scaled_fit_frame_by_frame(seed):
+    rng = np.random.default_rng(seed)
+    G = 6
+    parent = np.stack([_star(rng, 40, (5, 5), 5) for _ in range(G)])
+    P = np.stack([_star(rng, 12, rng.uniform(2, 8, 2), rng.uniform(0.5, 3)) for _ in range(G)])
+    sibs = [np.stack([_star(rng, 9, rng.uniform(2, 8, 2), rng.uniform(0.3, 1.5)) for _ in range(G)]) for _ in range(2)]
+    a = rng.uniform(3, 7, (G, 2))
+    fits = nesting.scaled_fits(P, a, parent, sibs)
+    one = [scaled_fit(P[g], a[g], parent[g], [S[g] for S in sibs]) for g in range(G)]
+    for sigma in (rng.uniform(0, 1, G), np.ones(G), np.full(G, 0.05)):
+        assert fits(sigma).tolist() == [one[g](float(sigma[g])) for g in range(G)]
