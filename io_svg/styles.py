@@ -19,6 +19,8 @@ import math
 import re
 from dataclasses import dataclass
 
+import numpy as np
+
 from morphcore.errors import InputError
 
 __all__ = ["DEFAULTS", "Paint", "StyleSheet", "cascade", "hex_colour", "paint_frames", "parse_colour", "paint_of"]
@@ -351,40 +353,47 @@ def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str,
 
     Returns (attributes at the first frame, per-frame values of the
     attributes that change). Colours are mixed in sRGB; a paint missing on one side ("none")
-    fades: the other side's colour with its opacity going to 0.
+    fades: the other side's colour with its opacity going to 0. Each value is
+    ``(1 - t) a + t b``, computed for every frame at once (the same IEEE operations as
+    one frame at a time) and each distinct number written once.
     """
-    frames = []
-    for t in times:
-        t = float(t)
-        attrs = {}
-        for what in ("fill", "stroke"):
-            c0, c1 = getattr(p0, what), getattr(p1, what)
-            o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
-            if what == "stroke":
-                c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
-            if c0 is None and c1 is None:
-                attrs[what] = "none"
-                continue
-            if c0 is None:
-                c0, o0 = c1, 0.0
-            if c1 is None:
-                c1, o1 = c0, 0.0
-            same_current = getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current")
-            attrs[what] = "currentColor" if same_current else hex_colour(_mix(c0, c1, t))
-            attrs[f"{what}-opacity"] = f"{(1 - t) * o0 + t * o1:.4g}"
-            if what == "stroke":
-                w0 = p0.stroke_width if p0.strokes else p1.stroke_width
-                w1 = p1.stroke_width if p1.strokes else p0.stroke_width
-                attrs["stroke-width"] = f"{(1 - t) * w0 + t * w1:.6g}"
-        attrs["opacity"] = f"{(1 - t) * p0.opacity + t * p1.opacity:.4g}"
-        attrs["fill-rule"] = p0.fill_rule if t < 0.5 else p1.fill_rule  # not interpolable: switches halfway
-        frames.append(attrs)
-    keys = list(dict.fromkeys(k for f in frames for k in f))
+    t = np.array([float(v) for v in times], dtype=np.float64)
+    u = 1 - t
+    columns: dict[str, list[str]] = {}  # attribute -> its value in every frame
+
+    def mixed(a: float, b: float, fmt: str) -> list[str]:
+        return _texts(u * a + t * b, fmt)
+
+    for what in ("fill", "stroke"):
+        c0, c1 = getattr(p0, what), getattr(p1, what)
+        o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
+        if what == "stroke":
+            c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
+        if c0 is None and c1 is None:
+            columns[what] = ["none"] * len(t)
+            continue
+        if c0 is None:
+            c0, o0 = c1, 0.0
+        if c1 is None:
+            c1, o1 = c0, 0.0
+        if getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current"):
+            columns[what] = ["currentColor"] * len(t)
+        else:
+            rgb = np.rint(np.clip(np.stack([u * x + t * y for x, y in zip(c0, c1)]), 0.0, 255.0)).astype(np.int64)
+            columns[what] = _texts(rgb[0] * 65536 + rgb[1] * 256 + rgb[2], "#{:06x}")
+        columns[f"{what}-opacity"] = mixed(o0, o1, "{:.4g}")
+        if what == "stroke":
+            w0 = p0.stroke_width if p0.strokes else p1.stroke_width
+            w1 = p1.stroke_width if p1.strokes else p0.stroke_width
+            columns["stroke-width"] = mixed(w0, w1, "{:.6g}")
+    columns["opacity"] = mixed(p0.opacity, p1.opacity, "{:.4g}")
+    columns["fill-rule"] = [p0.fill_rule if v < 0.5 else p1.fill_rule for v in t.tolist()]  # switches halfway
     const: dict[str, str] = {}
     varying: dict[str, list[str]] = {}
+    if not len(t):
+        return const, varying
     defaults = {"fill-opacity": "1", "stroke-opacity": "1", "opacity": "1", "stroke": "none", "fill-rule": "-"}
-    for k in keys:
-        vals = [f.get(k, defaults.get(k, "")) for f in frames]
+    for k, vals in columns.items():
         if all(v == vals[0] for v in vals):
             if defaults.get(k) != vals[0]:
                 const[k] = vals[0]
@@ -392,3 +401,9 @@ def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str,
             varying[k] = vals
             const[k] = vals[0]  # the static value: what a renderer without SMIL shows
     return const, varying
+
+
+def _texts(values: np.ndarray, fmt: str) -> list[str]:
+    """``fmt.format(v)`` for every value, each distinct value formatted once."""
+    seen: dict = {}
+    return [seen[v] if v in seen else seen.setdefault(v, fmt.format(v)) for v in values.tolist()]

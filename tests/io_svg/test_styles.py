@@ -1,6 +1,7 @@
 """Styles as a browser reads them (issue 11): the cascade, inheritance, colours, opacities."""
 
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from io_svg.read import read_shape
 from io_svg.styles import Paint, paint_frames, parse_colour
@@ -93,6 +94,62 @@ def test_paint_frames_animate_only_what_differs():
     const, varying = paint_frames(Paint(fill=(255, 0, 0)), Paint(fill=(0, 0, 255), fill_opacity=0.5), [0, 0.5, 1])
     assert const == {"fill": "#ff0000", "fill-opacity": "1", "fill-rule": "nonzero"}
     assert varying == {"fill": ["#ff0000", "#800080", "#0000ff"], "fill-opacity": ["1", "0.75", "0.5"]}
+
+
+def frame_by_frame(p0, p1, times):
+    """paint_frames as its definition reads: every frame's attributes one at a time, then
+    what stays the same (unless it is the default) and what changes."""
+    from io_svg.styles import hex_colour
+
+    frames = []
+    for t in map(float, times):
+        attrs = {}
+        for what in ("fill", "stroke"):
+            c0, c1 = getattr(p0, what), getattr(p1, what)
+            o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
+            if what == "stroke":
+                c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
+            if c0 is None and c1 is None:
+                attrs[what] = "none"
+                continue
+            c0, o0 = (c1, 0.0) if c0 is None else (c0, o0)
+            c1, o1 = (c0, 0.0) if c1 is None else (c1, o1)
+            same = getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current")
+            attrs[what] = "currentColor" if same else hex_colour([(1 - t) * x + t * y for x, y in zip(c0, c1)])
+            attrs[f"{what}-opacity"] = f"{(1 - t) * o0 + t * o1:.4g}"
+            if what == "stroke":
+                w0, w1 = (p0 if p0.strokes else p1).stroke_width, (p1 if p1.strokes else p0).stroke_width
+                attrs["stroke-width"] = f"{(1 - t) * w0 + t * w1:.6g}"
+        attrs["opacity"] = f"{(1 - t) * p0.opacity + t * p1.opacity:.4g}"
+        attrs["fill-rule"] = p0.fill_rule if t < 0.5 else p1.fill_rule
+        frames.append(attrs)
+    defaults = {"fill-opacity": "1", "stroke-opacity": "1", "opacity": "1", "stroke": "none", "fill-rule": "-"}
+    const, varying = {}, {}
+    for k in dict.fromkeys(k for f in frames for k in f):
+        vals = [f[k] for f in frames]
+        if len(set(vals)) > 1:
+            varying[k] = vals
+            const[k] = vals[0]
+        elif defaults.get(k) != vals[0]:
+            const[k] = vals[0]
+    return const, varying
+
+
+colours = st.one_of(st.none(), st.tuples(*[st.sampled_from([0.0, 0.5, 25.5, 127.5, 254.5, 255.0, 17.0])] * 3),
+                    st.tuples(*[st.floats(-10, 270)] * 3))
+paints = st.builds(Paint, fill=colours, fill_opacity=st.floats(0, 1), stroke=colours, stroke_opacity=st.floats(0, 1),
+                   stroke_width=st.sampled_from([0.0, 1.0, 2.5]), opacity=st.floats(0, 1),
+                   fill_rule=st.sampled_from(["nonzero", "evenodd"]), fill_current=st.booleans(),
+                   stroke_current=st.booleans())
+
+
+@settings(max_examples=150, deadline=None)
+@given(p0=paints, p1=paints, times=st.lists(st.floats(-0.3, 1.3), max_size=40), same=st.booleans())
+def test_property_paint_frames_are_frame_by_frame(p0, p1, times, same):
+    """All frames at once give every frame's values as one frame at a time does (half-way colours,
+    times past the ends as overshooting easings give)."""
+    p1 = p0 if same else p1
+    assert paint_frames(p0, p1, times) == frame_by_frame(p0, p1, times)
 
 
 def test_hex_colours_without_tinycss2_are_exactly_tinycss2s():
