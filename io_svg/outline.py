@@ -29,7 +29,8 @@ from .transform import apply_complex
 from .units import NUMBER, length
 
 __all__ = ["CLOSE_TOL", "SNAP_TOL", "SPIKE_TOL", "REVERSAL_TOL", "ZERO_AREA_TOL", "MAX_SUBPATHS", "Outline", "subpath_room",
-           "raw_subpaths", "outlines", "close", "has_area", "remove_spikes", "find_cusp", "locate", "check_size"]
+           "raw_subpaths", "outlines", "close", "has_area", "remove_spikes", "find_cusp", "locate", "check_size",
+           "probe"]
 
 #: A subpath without Z whose end is this close to its start (relative to its size) is closed.
 CLOSE_TOL = 1e-9
@@ -357,9 +358,15 @@ def _probe(segs, per: int = 8) -> np.ndarray:
     return np.column_stack([z.real, z.imag])
 
 
-def has_area(outline: Outline) -> bool:
-    """False when the subpath's points all lie on one line (or one point): it draws nothing."""
-    P = _probe(outline.path)
+def probe(outline: Outline) -> np.ndarray:
+    """The points :func:`has_area` and :func:`check_size` look at (compute once, give to both)."""
+    return _probe(outline.path)
+
+
+def has_area(outline: Outline, points: np.ndarray | None = None) -> bool:
+    """False when the subpath's points all lie on one line (or one point): it draws nothing.
+    ``points``: :func:`probe` of ``outline``, if computed already."""
+    P = _probe(outline.path) if points is None else points
     size = float(np.ptp(P, axis=0).max())
     if not size > 0:
         return False
@@ -367,11 +374,12 @@ def has_area(outline: Outline) -> bool:
     return bool(sv[1] > ZERO_AREA_TOL * sv[0])
 
 
-def check_size(outline: Outline, where: str) -> None:
-    """LimitError for sizes and coordinates regmorph cannot morph accurately."""
+def check_size(outline: Outline, where: str, points: np.ndarray | None = None) -> None:
+    """LimitError for sizes and coordinates regmorph cannot morph accurately (``points``: as
+    for :func:`has_area`)."""
     from morphcore.polygon import COORDINATE_LIMIT
 
-    P = _probe(outline.path)
+    P = _probe(outline.path) if points is None else points
     size = float(np.ptp(P, axis=0).max())
     big = float(np.max(np.abs(P)))
     if not big <= COORDINATE_LIMIT or size < 1 / COORDINATE_LIMIT:

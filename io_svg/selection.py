@@ -16,7 +16,7 @@ import numpy as np
 from morphcore.errors import InputError, LimitError
 
 from .drawing import Item, Walk
-from .outline import Outline, check_size, close, has_area, outlines, raw_subpaths, remove_spikes, subpath_room
+from .outline import Outline, check_size, close, has_area, outlines, probe, raw_subpaths, remove_spikes, subpath_room
 
 __all__ = ["Part", "select_items", "parts_of"]
 
@@ -141,13 +141,16 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient:
         kept = []
         flat = []
         for o in outs:
-            if not has_area(o):
+            points = probe(o)
+            if not has_area(o, points):
                 flat.append(str(o.index))
                 continue
             if math.isfinite(size) and size > 0:
                 o, spike_notes = remove_spikes(o, size)
                 notes.extend(spike_notes)
-            check_size(o, it.label if len(outs) == 1 else f"{it.label} subpath {o.index}")
+                if spike_notes:  # pieces removed: other points
+                    points = None
+            check_size(o, it.label if len(outs) == 1 else f"{it.label} subpath {o.index}", points)
             kept.append(o)
         if flat and kept:
             notes.append(f"{it.label}: dropped {_plural(len(flat), 'subpath')} {', '.join(flat)}, "
