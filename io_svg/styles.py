@@ -348,6 +348,23 @@ def _mix(a, b, t):
     return tuple((1 - t) * x + t * y for x, y in zip(a, b))
 
 
+def paint_ends(p0: Paint, p1: Paint, what: str):
+    """``((colour, opacity) of p0, of p1)`` of the ``"fill"`` or ``"stroke"`` that
+    :func:`paint_frames` mixes, or None when neither side paints it; a side without
+    it takes the other's colour at opacity 0 (it fades)."""
+    c0, c1 = getattr(p0, what), getattr(p1, what)
+    o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
+    if what == "stroke":
+        c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
+    if c0 is None and c1 is None:
+        return None
+    if c0 is None:
+        c0, o0 = c1, 0.0
+    if c1 is None:
+        c1, o1 = c0, 0.0
+    return (c0, o0), (c1, o1)
+
+
 def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str, list[str]]]:
     """A layer's paint from ``p0`` to ``p1`` over ``times`` in [0, 1].
 
@@ -365,17 +382,11 @@ def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str,
         return _texts(u * a + t * b, fmt)
 
     for what in ("fill", "stroke"):
-        c0, c1 = getattr(p0, what), getattr(p1, what)
-        o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
-        if what == "stroke":
-            c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
-        if c0 is None and c1 is None:
+        ends = paint_ends(p0, p1, what)
+        if ends is None:
             columns[what] = ["none"] * len(t)
             continue
-        if c0 is None:
-            c0, o0 = c1, 0.0
-        if c1 is None:
-            c1, o1 = c0, 0.0
+        (c0, o0), (c1, o1) = ends
         if getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current"):
             columns[what] = ["currentColor"] * len(t)
         else:

@@ -99,21 +99,17 @@ def test_paint_frames_animate_only_what_differs():
 def frame_by_frame(p0, p1, times):
     """paint_frames as its definition reads: every frame's attributes one at a time, then
     what stays the same (unless it is the default) and what changes."""
-    from io_svg.styles import hex_colour
+    from io_svg.styles import hex_colour, paint_ends
 
     frames = []
     for t in map(float, times):
         attrs = {}
         for what in ("fill", "stroke"):
-            c0, c1 = getattr(p0, what), getattr(p1, what)
-            o0, o1 = getattr(p0, f"{what}_opacity"), getattr(p1, f"{what}_opacity")
-            if what == "stroke":
-                c0, c1 = (c0 if p0.strokes else None), (c1 if p1.strokes else None)
-            if c0 is None and c1 is None:
+            ends = paint_ends(p0, p1, what)
+            if ends is None:
                 attrs[what] = "none"
                 continue
-            c0, o0 = (c1, 0.0) if c0 is None else (c0, o0)
-            c1, o1 = (c0, 0.0) if c1 is None else (c1, o1)
+            (c0, o0), (c1, o1) = ends
             same = getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current")
             attrs[what] = "currentColor" if same else hex_colour([(1 - t) * x + t * y for x, y in zip(c0, c1)])
             attrs[f"{what}-opacity"] = f"{(1 - t) * o0 + t * o1:.4g}"
