@@ -397,6 +397,7 @@ def batch(jobs_file, workers, shard, skip_existing):
         else:
             runnable.append(job)
     size = workers or _cores()
+    shown = min(size, max(len(runnable), 1))  # the pool starts no more workers than jobs: say what ran
     try:
         if size == 1:
             from io_svg.atomic import folder_syncs_deferred
@@ -408,9 +409,9 @@ def batch(jobs_file, workers, shard, skip_existing):
             _Pool(size, skip_existing).run(runnable, emit)
     except BaseException as exc:  # Ctrl-C or a terminating signal: the group prints it, exits 128 + n
         if not isinstance(exc, Exception):
-            click.echo(_summary(counts, len(jobs), started, size, interrupted=True), err=True)
+            click.echo(_summary(counts, len(jobs), started, shown, interrupted=True), err=True)
         raise
-    click.echo(_summary(counts, len(jobs), started, size), err=True)
+    click.echo(_summary(counts, len(jobs), started, shown), err=True)
     if counts["failed"]:
         raise click.exceptions.Exit(1)
 

@@ -218,7 +218,9 @@ def test_batch_usage_errors_exit_2(tmp_path, args, message):
 def test_exit_codes(tmp_path):
     (tmp_path / "ok.txt").write_text(f"{OK} {CIRCLE} {tmp_path / 'a.svg'} --frames 3")
     (tmp_path / "empty.txt").write_text("# nothing to do\n")
-    assert run(["batch", str(tmp_path / "ok.txt"), "-j", "2"]).exit_code == 0
+    one = run(["batch", str(tmp_path / "ok.txt"), "-j", "2"])
+    assert one.exit_code == 0
+    assert summary(one) == (1, 1, 0, 0, 1)  # one job: one worker started, and the summary says so
     empty = run(["batch", str(tmp_path / "empty.txt")])
     assert empty.exit_code == 0 and empty.stdout == ""
     assert summary(empty)[:4] == (0, 0, 0, 0)
