@@ -213,8 +213,8 @@ def _short_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix, tab
     nosep |= neg.view(np.uint8)
     nosep |= (pre != 0).view(np.uint8)
     head = nosep ^ np.uint8(1)  # the separator " " (never with a minus sign: "-" needs none)
-    head *= np.uint8(32)
-    head |= neg.view(np.uint8) * np.uint8(45)
+    head *= np.uint8(_SPACE)
+    head |= neg.view(np.uint8) * np.uint8(_MINUS)
     head_word = head.astype(np.uint64)
     if marked_at.size:  # there it is byte 2, after the marks
         head_word[:, marked_at] <<= np.uint64(16)
@@ -313,7 +313,7 @@ def _texts(m: np.ndarray, decimals: int):
     digits |= gh & np.uint64(0xFFFFFFFF)
     digits &= _BYTE_MASKS[kept]
     point = kept > 0
-    t0 = iw | ((point * np.uint64(46)) << shift)
+    t0 = iw | ((point * np.uint64(_POINT)) << shift)
     start = shift + (point.astype(np.uint64) << np.uint64(3))  # bit where the digits begin
     t0 |= digits << start
     return t0, digits >> (np.uint64(64) - start), il + point + kept, il

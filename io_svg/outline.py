@@ -29,8 +29,7 @@ from .transform import apply_complex
 from .units import NUMBER, length
 
 __all__ = ["CLOSE_TOL", "SNAP_TOL", "SPIKE_TOL", "REVERSAL_TOL", "ZERO_AREA_TOL", "MAX_SUBPATHS", "Outline", "subpath_room",
-           "raw_subpaths", "outlines", "close", "has_area", "remove_spikes", "find_cusp", "locate", "check_size",
-           "probe"]
+           "raw_subpaths", "outlines", "close", "has_area", "remove_spikes", "find_cusp", "locate", "check_size"]
 
 #: A subpath without Z whose end is this close to its start (relative to its size) is closed.
 CLOSE_TOL = 1e-9
@@ -358,14 +357,9 @@ def _probe(segs, per: int = 8) -> np.ndarray:
     return np.column_stack([z.real, z.imag])
 
 
-def probe(outline: Outline) -> np.ndarray:
-    """The points :func:`has_area` and :func:`check_size` look at (compute once, give to both)."""
-    return _probe(outline.path)
-
-
 def has_area(outline: Outline, points: np.ndarray | None = None) -> bool:
     """False when the subpath's points all lie on one line (or one point): it draws nothing.
-    ``points``: :func:`probe` of ``outline``, if computed already."""
+    ``points``: ``_probe(outline.path)``, if computed already."""
     P = _probe(outline.path) if points is None else points
     size = float(np.ptp(P, axis=0).max())
     if not size > 0:

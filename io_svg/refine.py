@@ -48,7 +48,7 @@ from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_
                                   MIN_PIECE, REFINE_ROUNDS)
 
 from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
-from .curve_turning import KIND_ARC, concatenated, segment_points
+from .curve_turning import concatenated, segment_points
 
 __all__ = ["CurveSet", "refine_groups"]
 
@@ -120,7 +120,7 @@ class CurveSet:
         self.m = np.array([c.m for c in curves], dtype=np.int64)
         self.base = np.cumsum(self.m) - self.m
         self.S = concatenated([c.segments for c in curves])
-        self.beziers = not (self.S.kind == KIND_ARC).any()  # no arcs: chord_bounds.bezier_bounds
+        self.beziers = self.S.beziers  # no arcs: chord_bounds.bezier_bounds
         self.hodograph = np.concatenate([c.hodograph for c in curves])
         ends = [c.tangents() for c in curves]
         self.start = np.concatenate([a for a, _ in ends])

@@ -375,8 +375,7 @@ def initial_parameters(tracks: list[Track], samples: int) -> np.ndarray:
         u = [0.0]
         for tr in tracks:
             u += [(x - tr.off) % 1.0 for x in tr.curve.corners().tolist()]
-        return np.array(_merge_small(u, [0] + [1] * (len(u) - 1), MERGE_TOL)) if len(u) <= _SMALL_MERGE else \
-            _merge(np.array(u), np.array([0] + [1] * (len(u) - 1)))
+        return _merge(np.array(u), np.array([0] + [1] * (len(u) - 1)))
     corners = [np.interp(np.mod(tr.curve.corners() - tr.off, 1.0), tr.kr, ku) for tr in tracks]
     uni = np.arange(samples) / samples
     u = np.concatenate([ku[:-1], *corners, uni])

@@ -16,7 +16,7 @@ import numpy as np
 from morphcore.errors import InputError, LimitError
 
 from .drawing import Item, Walk
-from .outline import Outline, check_size, close, has_area, outlines, probe, raw_subpaths, remove_spikes, subpath_room
+from .outline import Outline, check_size, close, has_area, outlines, _probe, raw_subpaths, remove_spikes, subpath_room
 
 __all__ = ["Part", "select_items", "parts_of"]
 
@@ -141,7 +141,7 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient:
         kept = []
         flat = []
         for o in outs:
-            points = probe(o)
+            points = _probe(o.path)
             if not has_area(o, points):
                 flat.append(str(o.index))
                 continue

@@ -344,10 +344,6 @@ def paint_of(props: dict[str, str], resolve_url=None) -> Paint:
     )
 
 
-def _mix(a, b, t):
-    return tuple((1 - t) * x + t * y for x, y in zip(a, b))
-
-
 def paint_ends(p0: Paint, p1: Paint, what: str):
     """``((colour, opacity) of p0, of p1)`` of the ``"fill"`` or ``"stroke"`` that
     :func:`paint_frames` mixes, or None when neither side paints it; a side without
