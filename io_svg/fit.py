@@ -99,21 +99,22 @@ def fit_target(shape0, shape1, mode: str = "viewbox"):
         src, tgt = drawing_bounds(shape0), drawing_bounds(shape1)
     with np.errstate(all="ignore"):
         M = np.eye(3) if mode == "none" else _meet(src, tgt)
-    _check_placed(shape1, M, mode)
+    _check_placed(shape1, M, mode, tgt if mode == "bbox" else None)
     fit = Fit(mode, M, src, tgt)
     if np.allclose(M, np.eye(3), rtol=0, atol=0):
         return shape1, fit
     return transform_shape(shape1, M), fit
 
 
-def _check_placed(shape1, M: np.ndarray, mode: str) -> None:
-    """LimitError when the fit puts the target where coordinates lose their precision."""
+def _check_placed(shape1, M: np.ndarray, mode: str, bounds=None) -> None:
+    """LimitError when the fit puts the target where coordinates lose their precision.
+    ``bounds``: ``drawing_bounds(shape1)``, when the fit computed it already."""
     from morphcore.errors import LimitError
     from morphcore.polygon import COORDINATE_LIMIT
 
-    if _clearly_placed(shape1, M, COORDINATE_LIMIT):
+    if bounds is None and _clearly_placed(shape1, M, COORDINATE_LIMIT):
         return
-    x, y, w, h = drawing_bounds(shape1)
+    x, y, w, h = drawing_bounds(shape1) if bounds is None else bounds
     with np.errstate(all="ignore"):
         corners = M @ np.array([[x, x + w], [y, y + h], [1.0, 1.0]])
         size = float(M[0, 0]) * max(w, h)
@@ -130,6 +131,10 @@ def _clearly_placed(shape1, M: np.ndarray, limit: float) -> bool:
     exact one: the box of the segments' control points (and of each arc's whole
     ellipse), which holds the drawing, and the box of their end points, which
     the drawing's holds. False: the exact test decides."""
+    diagonal = M[0, 1] == 0 and M[1, 0] == 0 and M[1, 1] == M[0, 0] and M[2, 0] == 0 and M[2, 1] == 0 \
+        and M[2, 2] == 1  # a uniform scale and a translation, as _meet makes
+    if not (diagonal and np.all(np.isfinite(M))):
+        return False
     outer, ends = [], []
     for path in shape1.subpaths:
         for seg in path:
@@ -149,9 +154,7 @@ def _clearly_placed(shape1, M: np.ndarray, limit: float) -> bool:
         corners = z * s + t
         big = max(float(np.abs(corners.real).max()), float(np.abs(corners.imag).max()))
         size = s * max(float(np.ptp(e.real)), float(np.ptp(e.imag)))
-    diagonal = M[0, 1] == 0 and M[1, 0] == 0 and M[1, 1] == M[0, 0] and M[2, 0] == 0 and M[2, 1] == 0 \
-        and M[2, 2] == 1  # a uniform scale and a translation, as _meet makes
-    return bool(np.all(np.isfinite(M)) and diagonal and big <= limit and size >= 1 / limit)
+    return bool(big <= limit and size >= 1 / limit)
 
 
 def _map_segment(seg, s: float, t: complex):

@@ -54,12 +54,13 @@ def with_flip_vertices(path0, path1, smp, correspondence: str):
     Q0, Q1 = np.insert(P0, at, new0, axis=0), np.insert(P1, at, new1, axis=0)
     # A vertex whose flip would have its cusp at t = 1/2 (a point of straight runs of both
     # curves) is left out: the flip then goes to the nearest vertex there is.
-    sigma = 1 if turning_numbers(P1) > turning_numbers(P0) else -1
+    taus = (turning_numbers(P0), turning_numbers(P1))
+    sigma = 1 if taus[1] > taus[0] else -1
     here = at + np.arange(len(at))  # the new vertices' indices in Q0, Q1
     keep = off_half(external_angles(Q0)[here], external_angles(Q1)[here], sigma)
     if not keep.all():
         at, new0, new1, new_u = at[keep], new0[keep], new1[keep], new_u[keep]
         Q0, Q1 = np.insert(P0, at, new0, axis=0), np.insert(P1, at, new1, axis=0)
-    if (turning_numbers(Q0), turning_numbers(Q1)) != (turning_numbers(P0), turning_numbers(P1)):
+    if (turning_numbers(Q0), turning_numbers(Q1)) != taus:
         return P0, P1, u  # pragma: no cover - a point of the curve between two close samples
     return Q0, Q1, np.insert(u, at, new_u)

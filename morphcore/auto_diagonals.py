@@ -305,6 +305,7 @@ class DiagonalSearch:
         P1 = np.roll(self.P1, -shift, axis=0) if shift else self.P1
         n = len(P0)
         chosen: list[tuple[int, int]] = []
+        setup = None  # prepare_network of chosen: kept for the network morph (search.setup)
         faces = [list(range(n))]  # the faces of chosen, as build_network makes them
         for i, j, _ in self.candidates(shift, coarse, max_thinness):
             if len(chosen) >= max_diagonals:
@@ -327,9 +328,10 @@ class DiagonalSearch:
             except RegmorphError:
                 continue
             chosen = trial
-            self._setups[(shift, tuple(chosen))] = setup
             faces[f] = split[0]
             faces.append(split[1])
+        if chosen:
+            self._setups[(shift, tuple(chosen))] = setup
         return chosen
 
 
