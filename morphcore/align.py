@@ -56,42 +56,26 @@ def shift_cost(phi0, phi1, tau1: int, shift: int, k: int, w=None) -> float:
     return float(np.sum(w * (psi + 2 * np.pi * k - phi0) ** 2))
 
 
-def _shifted_costs(phi0: np.ndarray, phi1: np.ndarray, tau1: int, shifts: np.ndarray, ks: np.ndarray,
-                   w: np.ndarray) -> np.ndarray:
-    """:func:`shift_cost` of every shift ``shifts[i]`` with every k of row ``ks[i]``, as one
-    (len(shifts), ks.shape[1]) array: the same operations on the same numbers, row by row."""
-    n = len(phi0)
-    idx = np.arange(n) + shifts[:, None]
-    wraps = idx // n
-    psi = phi1[idx % n] + 2 * np.pi * tau1 * wraps
-    terms = w * (psi[:, None, :] + (2 * np.pi * ks)[:, :, None] - phi0) ** 2
-    return np.sum(terms, axis=-1)
-
-
-def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
-    """The angle cost of every shift delta (with its best real k, rounded), by FFT:
-    ``(cost (n,), k (n,))``, O(n log n). Accurate to FFT rounding; re-score the
-    shifts you pick with :func:`shift_cost`."""
-    phi0 = np.asarray(phi0, dtype=np.float64)
-    phi1 = np.asarray(phi1, dtype=np.float64)
-    n = len(phi0)
-    if phi1.shape != phi0.shape or n == 0:
-        raise InputError(f"phi0 and phi1 should have the same length n > 0, not {phi0.shape} and {phi1.shape}")
-    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
-    c = 2 * np.pi * tau1
+def _costs(phi0: np.ndarray, phi1: np.ndarray, tau1: list[int], w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`shift_costs` of every row of ``phi0`` and ``phi1`` ((p, n), target turning
+    numbers ``tau1``, edge weights ``w`` (n,)): ``(cost (p, n), k (p, n))``. Each row gets
+    the same operations on the same numbers as it would alone."""
+    p, n = phi0.shape
+    c = np.array([2 * np.pi * t for t in tau1])[:, None]
     j = np.arange(n)
     g = phi1 - (c / n) * j  # periodic part of phi1
     h = phi0 - (c / n) * j
     # Centre g and h to keep the correlations well conditioned; constants move into beta.
-    g0, h0 = g.mean(), h.mean()
+    g0, h0 = g.mean(axis=1, keepdims=True), h.mean(axis=1, keepdims=True)
     g, h = g - g0, h - h0
     W = w.sum()
     # The three correlations (see _corr) with their four distinct transforms in one call:
     # A = sum_j w_j g_m^2, B = sum_j w_j h_j g_m, C = sum_j w_j g_m.
-    F = np.fft.rfft(np.stack([w, w * h, g * g, g]))
-    Fw, Fwh = np.conj(F[0]), np.conj(F[1])
-    A, B, C = np.fft.irfft(np.stack([Fw * F[2], Fwh * F[3], Fw * F[3]]), n)
-    Swh, Swhh = float(np.sum(w * h)), float(np.sum(w * h * h))
+    F = np.fft.rfft(np.concatenate([np.broadcast_to(w, (p, n)), w * h, g * g, g]))
+    Fw, Fwh, Fgg, Fg = np.conj(F[:p]), np.conj(F[p:2 * p]), F[2 * p:3 * p], F[3 * p:]
+    R = np.fft.irfft(np.concatenate([Fw * Fgg, Fwh * Fg, Fw * Fg]), n)
+    A, B, C = R[:p], R[p:2 * p], R[2 * p:]
+    Swh, Swhh = np.sum(w * h, axis=1, keepdims=True), np.sum(w * h * h, axis=1, keepdims=True)
     D = C - Swh  # sum_j w_j (g_m - h_j)
     # beta = (c/n) delta + 2 pi k + (g0 - h0); best real beta = -D / W; k rounds it.
     delta = np.arange(n)
@@ -100,6 +84,25 @@ def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
     beta = base + 2 * np.pi * k
     cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
     return cost, k
+
+
+def _pairs(phi0, phi1, w, shape_text: str):
+    """``phi0``, ``phi1`` as float arrays of one shape with n > 0, and the weights (n,)."""
+    phi0 = np.asarray(phi0, dtype=np.float64)
+    phi1 = np.asarray(phi1, dtype=np.float64)
+    if phi1.shape != phi0.shape or phi0.size == 0 or phi0.shape[-1] == 0:
+        raise InputError(f"phi0 and phi1 should have the same {shape_text}, not {phi0.shape} and {phi1.shape}")
+    n = phi0.shape[-1]
+    return phi0, phi1, (np.ones(n) if w is None else np.asarray(w, dtype=np.float64))
+
+
+def shift_costs(phi0, phi1, tau1: int, w=None) -> tuple[np.ndarray, np.ndarray]:
+    """The angle cost of every shift delta (with its best real k, rounded), by FFT:
+    ``(cost (n,), k (n,))``, O(n log n). Accurate to FFT rounding; re-score the
+    shifts you pick with :func:`shift_cost`."""
+    phi0, phi1, w = _pairs(phi0, phi1, w, "length n > 0")
+    cost, k = _costs(phi0[None], phi1[None], [int(tau1)], w)
+    return cost[0], k[0]
 
 
 def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
@@ -133,69 +136,36 @@ def best_cyclic_shift(phi0, phi1, tau1: int, w=None) -> tuple[int, int, float]:
     >>> best_cyclic_shift(edge_angles(P), edge_angles(np.roll(P, -2, axis=0)), 1)[0]
     3
     """
-    phi0 = np.asarray(phi0, dtype=np.float64)
-    phi1 = np.asarray(phi1, dtype=np.float64)
-    n = len(phi0)
-    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
-    cost, k = shift_costs(phi0, phi1, tau1, w)
-    order = np.argsort(cost)[: min(_RESCORE, n)]
-    # The FFT's best few re-scored exactly, each with k and its neighbours (rounding of an
-    # FFT-noisy optimum can be off by one), all in one array operation (_shifted_costs).
-    kk = k[order].astype(np.int64)
-    ks = kk[:, None] + np.array([0, -1, 1])
-    exact = _shifted_costs(phi0, phi1, tau1, order, ks, w).tolist()
-    best = None
-    for i, d in enumerate(order.tolist()):
-        e, kbest = exact[i][0], int(ks[i, 0])
-        for col in (1, 2):
-            if exact[i][col] < e:
-                e, kbest = exact[i][col], int(ks[i, col])
-        if best is None or e < best[2]:
-            best = (d, kbest, e)
-    return best  # type: ignore[return-value]
+    phi0, phi1, w = _pairs(phi0, phi1, w, "length n > 0")
+    return _best(phi0[None], phi1[None], [int(tau1)], w)[0]
 
 
-def best_cyclic_shifts(phi0: np.ndarray, phi1: np.ndarray, tau1) -> list[tuple[int, int, float]]:
-    """:func:`best_cyclic_shift` (unit weights) of every row of ``phi0`` and ``phi1`` (both
-    (p, n)) with the target turning numbers ``tau1`` (p,), in a fixed number of array
-    operations: the same operations on the same numbers, row by row, so the same results."""
-    phi0 = np.asarray(phi0, dtype=np.float64)
-    phi1 = np.asarray(phi1, dtype=np.float64)
-    p, n = phi0.shape
-    if phi1.shape != phi0.shape or n == 0:
-        raise InputError(f"phi0 and phi1 should have the same shape (p, n > 0), not {phi0.shape} and {phi1.shape}")
-    tau1 = [int(t) for t in tau1]
-    w = np.ones(n)
-    c = np.array([2 * np.pi * t for t in tau1])[:, None]
-    j = np.arange(n)
-    g = phi1 - (c / n) * j
-    h = phi0 - (c / n) * j
-    g0, h0 = g.mean(axis=1, keepdims=True), h.mean(axis=1, keepdims=True)
-    g, h = g - g0, h - h0
-    W = w.sum()
-    F = np.fft.rfft(np.concatenate([np.broadcast_to(w, (p, n)), w * h, g * g, g]))
-    Fw, Fwh, Fgg, Fg = np.conj(F[:p]), np.conj(F[p:2 * p]), F[2 * p:3 * p], F[3 * p:]
-    R = np.fft.irfft(np.concatenate([Fw * Fgg, Fwh * Fg, Fw * Fg]), n)
-    A, B, C = R[:p], R[p:2 * p], R[2 * p:]
-    Swh, Swhh = np.sum(w * h, axis=1, keepdims=True), np.sum(w * h * h, axis=1, keepdims=True)
-    D = C - Swh
-    delta = np.arange(n)
-    base = (c / n) * delta + (g0 - h0)
-    k = np.rint((-D / W - base) / (2 * np.pi))
-    beta = base + 2 * np.pi * k
-    cost = A - 2 * B + Swhh + 2 * beta * D + beta * beta * W
+def best_cyclic_shifts(phi0: np.ndarray, phi1: np.ndarray, tau1, w=None) -> list[tuple[int, int, float]]:
+    """:func:`best_cyclic_shift` of every row of ``phi0`` and ``phi1`` (both (p, n)) with
+    the target turning numbers ``tau1`` (p,) and edge weights ``w`` (n,), in a fixed number
+    of array operations: the same operations on the same numbers, row by row, so the
+    same results."""
+    phi0, phi1, w = _pairs(phi0, phi1, w, "shape (p, n > 0)")
+    return _best(phi0, phi1, [int(t) for t in tau1], w)
+
+
+def _best(phi0: np.ndarray, phi1: np.ndarray, tau1: list[int], w: np.ndarray) -> list[tuple[int, int, float]]:
+    """The FFT's best few shifts of every row (:func:`_costs`) re-scored exactly, each with
+    its k and the two next to it (rounding an FFT-noisy optimum can be off by one), all
+    rows and shifts in one array operation; the least exact cost wins, the first on ties."""
+    n = phi0.shape[1]
+    cost, k = _costs(phi0, phi1, tau1, w)
     order = np.argsort(cost, axis=1)[:, : min(_RESCORE, n)]
     kk = np.take_along_axis(k, order, axis=1).astype(np.int64)
     ks = kk[:, :, None] + np.array([0, -1, 1])
-    # _shifted_costs of every row at once
     idx = np.arange(n) + order[:, :, None]
-    wraps = idx // n
+    wraps = idx // n  # how many laps past the end: each adds 2 pi tau1 (as in shift_cost)
     psi = np.take_along_axis(phi1[:, None, :], idx % n, axis=2) + (np.array([2 * np.pi * t for t in tau1])
                                                                     [:, None, None] * wraps)
     terms = w * (psi[:, :, None, :] + (2 * np.pi * ks)[:, :, :, None] - phi0[:, None, None, :]) ** 2
     exact = np.sum(terms, axis=-1).tolist()
     out = []
-    for r in range(p):
+    for r in range(len(tau1)):
         best = None
         for i, d in enumerate(order[r].tolist()):
             e, kbest = exact[r][i][0], int(ks[r, i, 0])
