@@ -49,6 +49,7 @@ from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_
 
 from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
 from .curve_turning import concatenated, segment_points
+from .seeding import seeded_parameters
 
 __all__ = ["CurveSet", "refine_groups"]
 
@@ -117,6 +118,8 @@ class CurveSet:
                 self.index[id(c)] = len(unique)
                 unique.append(c)
         curves = unique
+        self.curves = curves
+        self.seed_tables = None  # io_svg.seeding's curvature tables, when asked for
         self.m = np.array([c.m for c in curves], dtype=np.int64)
         self.base = np.cumsum(self.m) - self.m
         self.S = concatenated([c.segments for c in curves])
@@ -158,7 +161,7 @@ class CurveSet:
         return joint[corner], j[corner]
 
 
-def refine_groups(groups, curves: CurveSet | None = None) -> list:
+def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> list:
     """Refine every group; per group the sorted parameters u, or the error that refuses it.
 
     Parameters
@@ -178,6 +181,8 @@ def refine_groups(groups, curves: CurveSet | None = None) -> list:
     K = len(groups[0][0])
     tracks = [tr for trs, _ in groups for tr in trs]
     C = CurveSet([tr.curve for tr in tracks]) if curves is None else curves
+    if seed:
+        groups = [(trs, u) for (trs, _), u in zip(groups, seeded_parameters(groups, C))]
     t_cid = np.array([C.index[id(tr.curve)] for tr in tracks], dtype=np.int64)
     t_off = np.array([tr.off for tr in tracks])
     t_eps = np.array([tr.eps for tr in tracks])

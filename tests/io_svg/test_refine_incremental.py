@@ -17,7 +17,9 @@ import pytest
 import io_svg.sample as sample
 from io_svg.chord_bounds import chord_deviation, hausdorff_bound
 from io_svg.read import read_shape
+from io_svg.refine import CurveSet
 from io_svg.sample import sample_pair, sample_pairs
+from io_svg.seeding import seeded_parameters
 from morphcore.errors import RegmorphError
 from morphcore.tolerances import CORNER_SHARE, CORNER_TOL, MAX_CHORD_ANGLE, MIN_PIECE, REFINE_ROUNDS
 
@@ -62,8 +64,9 @@ def _faults(tr, u: np.ndarray) -> np.ndarray:
 
 
 def _from_scratch(tracks, u):
-    """The plain loop: every round, every edge of every polygon is bounded anew."""
-    u = np.asarray(u, dtype=np.float64)
+    """The plain loop: every round, every edge of every polygon is bounded anew; from the
+    same start, the initial parameters with the predicted vertices (io_svg.seeding)."""
+    u = seeded_parameters([(tracks, np.asarray(u, dtype=np.float64))], CurveSet([tr.curve for tr in tracks]))[0]
     for _ in range(REFINE_ROUNDS):
         bad = np.zeros(len(u), dtype=bool)
         for tr in tracks:
