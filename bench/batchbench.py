@@ -78,7 +78,7 @@ MAKEFILE_RULE = "{out}:\n\t@$(R) morph {a} {b} -o $@ {opts} 2>/dev/null\n"
 CHUNK = 100
 
 
-def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
+def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str | None = None) -> Table:
     """make -j{workers} of ``count`` morph processes against regmorph batch, and byte identity.
 
     The pairs are run in chunks of ``chunk``: each chunk once as ``make -j{workers}`` of
@@ -87,17 +87,21 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
     over the chunks. On a shared machine whose load changes over the minutes of a
     run, both ways see the same load. Each chunk's batch pays the batch's
     start-up again (once per chunk instead of once in all): against the batch.
+    ``baseline``: another ``regmorph`` executable (an older tree's) whose batch runs
+    in each chunk too, in turn with the others: a row of its own, its outputs
+    compared with make's as well.
     """
     pairs = icon_pairs(count)
     env = cli_env()
     opts = " ".join(JOB_OPTIONS)
     names = [f"{k:04d}.svg" for k in range(count)]
-    times = {"make": [0.0, 0.0], "batch": [0.0, 0.0]}  # wall, CPU
+    times = {"make": [0.0, 0.0], "batch": [0.0, 0.0], "baseline": [0.0, 0.0]}  # wall, CPU
     loads, stdout, summaries = [], [], []
     with tempfile.TemporaryDirectory(prefix="regmorph-batch-bench-") as tmp:
         tmp = Path(tmp)
         (tmp / "make").mkdir()
         (tmp / "batch").mkdir()
+        (tmp / "baseline").mkdir()
         # Warm the bytecode cache and the file cache once, outside the timings.
         subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
                         str(tmp / "warm.svg"), *JOB_OPTIONS], env=env, capture_output=True, check=False)
@@ -107,21 +111,25 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
                                           b=shlex.quote(str(pairs[k][1])), opts=opts) for k in part]
             (tmp / "make" / "Makefile").write_text(
                 "all: " + " ".join(names[k] for k in part) + "\n\n" + "\n".join(rules))
-            jobs = [" ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / "batch" / names[k])) + " " + opts
-                    for k in part]
-            (tmp / "jobs.txt").write_text("\n".join(jobs) + "\n")
+            for way in ("batch", "baseline"):
+                jobs = [" ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / way / names[k])) + " " + opts
+                        for k in part]
+                (tmp / f"{way}.txt").write_text("\n".join(jobs) + "\n")
             runs = {
                 "make": (["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], tmp / "make"),
-                "batch": ([REGMORPH, "batch", str(tmp / "jobs.txt"), "-j", str(workers)], tmp),
+                "batch": ([REGMORPH, "batch", str(tmp / "batch.txt"), "-j", str(workers)], tmp),
             }
+            if baseline:
+                runs["baseline"] = ([baseline, "batch", str(tmp / "baseline.txt"), "-j", str(workers)], tmp)
             loads.append(os.getloadavg()[0])
-            for way in (("make", "batch") if c % 2 == 0 else ("batch", "make")):
+            ways = list(runs)
+            for way in ways[c % len(ways):] + ways[:c % len(ways)]:
                 cmd, cwd = runs[way]
                 c0, t0 = _children_cpu(), time.perf_counter()
                 res = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, check=False)
                 times[way][0] += time.perf_counter() - t0
                 times[way][1] += _children_cpu() - c0
-                if way == "batch":
+                if way == "batch":  # the summaries and job times of this tree's batch
                     stdout.append(res.stdout)
                     summaries += res.stderr.strip().splitlines()[-1:]
         loads.append(os.getloadavg()[0])
@@ -129,6 +137,9 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
         batched = {p.name for p in (tmp / "batch").glob("*.svg")}
         same = sum((tmp / "make" / n).read_bytes() == (tmp / "batch" / n).read_bytes()
                    for n in made & batched)
+        base = {p.name for p in (tmp / "baseline").glob("*.svg")}
+        same_base = sum((tmp / "make" / n).read_bytes() == (tmp / "baseline" / n).read_bytes()
+                        for n in made & base)
     (t_make, c_make), (t_batch, c_batch) = times["make"], times["batch"]
     tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
                  "ratio (CPU)"])
@@ -137,6 +148,11 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
     tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
             fmt_time(c_batch), fmt_time(c_batch / count), len(batched), f"{t_make / t_batch:.1f}x faster",
             f"{c_make / c_batch:.1f}x less")
+    if baseline:
+        t_base, c_base = times["baseline"]
+        tab.row(f"baseline: {baseline} batch -j{workers}", count, fmt_time(t_base), fmt_time(t_base / count),
+                fmt_time(c_base), fmt_time(c_base / count), len(base), f"{t_make / t_base:.1f}x faster",
+                f"{c_make / c_base:.1f}x less")
     verdict = "met" if t_make / t_batch >= 20 else "not met"
     failed = sum(int(m.group(1)) for m in (re.search(r"(\d+) failed", s) for s in summaries) if m)
     tab.note = (f"in {len(loads) - 1} chunks of {chunk} pairs, make and batch alternating first; load average "
@@ -146,7 +162,10 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK) -> Table:
                 f"({len(made ^ batched)} written by one way only; {count - len(made | batched)} pairs fail "
                 f"in both, e.g. open paths or different turning numbers; batch: {failed} failed jobs); "
                 f"target ratio >= 20x: {verdict}\n"
-                f"per job in the batch (its 'seconds'): {job_times(''.join(stdout))}")
+                f"per job in the batch (its 'seconds'): {job_times(''.join(stdout))}"
+                + (f"\nbaseline: {same_base} of {len(made | base)} byte-identical to make's; this batch "
+                   f"against it: {times['baseline'][0] / t_batch:.2f}x the wall time, "
+                   f"{times['baseline'][1] / c_batch:.2f}x the CPU" if baseline else ""))
     return tab
 
 
@@ -198,3 +217,17 @@ def import_table(top: int = 12) -> Table:
     tab.note = (f"{len(rows)} modules, {fmt_time(total * 1e-6)} of import time in all; "
                 f"imported but unused by a plain morph: {', '.join(heavy) if heavy else 'none of ' + ', '.join(unused)}")
     return tab
+
+
+if __name__ == "__main__":
+    import argparse
+
+    ap = argparse.ArgumentParser(description="make -j2 of regmorph morph processes against regmorph batch -j2")
+    ap.add_argument("--pairs", type=int, default=200, help="icon pairs (default 200; make bench runs 1000)")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--baseline", default=None, metavar="REGMORPH",
+                    help="another tree's regmorph executable, whose batch runs side by side")
+    a = ap.parse_args()
+    table = batch_table(a.pairs, a.workers, baseline=a.baseline)
+    print(table)
+    print(table.note)

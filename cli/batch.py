@@ -52,7 +52,7 @@ INTERRUPT_GRACE_S = 10.0
 PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
            "regmorph_cli.parts", "regmorph_cli.collisions", "regmorph_cli.progress",
            "io_svg.inputs", "io_svg.fit", "io_svg.stroke_outline", "io_svg.write", "io_svg.clearance", "io_svg.numbers",
-           "io_svg.raster", "io_svg.atomic", "morphcore.pipeline", "morphcore.nesting_repair",
+           "io_svg.raster", "io_svg.atomic", "io_svg.filecache", "morphcore.pipeline", "morphcore.nesting_repair",
            "difflib")  # click's suggestions for a mistyped option
 
 
@@ -224,8 +224,11 @@ def _worker(conn, skip_existing: bool = False) -> None:
             with contextlib.suppress(ImportError):
                 __import__(module)
         from io_svg.atomic import folder_syncs_deferred
+        from io_svg.filecache import per_file_caches
 
-        with folder_syncs_deferred():  # each output folder fsync'ed once, when the worker ends
+        # Each output folder fsync'ed once, when the worker ends; each input file's
+        # shape and curves computed once per worker (io_svg.filecache).
+        with folder_syncs_deferred(), per_file_caches():
             while True:
                 args = conn.recv()
                 if args is None:
@@ -401,8 +404,9 @@ def batch(jobs_file, workers, shard, skip_existing):
     try:
         if size == 1:
             from io_svg.atomic import folder_syncs_deferred
+            from io_svg.filecache import per_file_caches
 
-            with folder_syncs_deferred():
+            with folder_syncs_deferred(), per_file_caches():
                 for job in runnable:
                     emit(job, run_job(job.args, skip_existing))
         else:

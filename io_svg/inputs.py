@@ -140,7 +140,11 @@ def read_input_shape(src, *, select=None, subpath=None, name: str | None = None,
     if isinstance(src, tuple):  # (display name, bytes)
         name, src = src
     if isinstance(src, (bytes, bytearray)):
-        return read_shape(bytes(src), select=select, subpath=subpath, name=name or "<stdin>", strokes=strokes)
+        from .filecache import cached_shape  # a batch worker keeps the shapes of earlier jobs
+
+        data, name = bytes(src), name or "<stdin>"
+        return cached_shape(data, name, (select, subpath, strokes),
+                            lambda: read_shape(data, select=select, subpath=subpath, name=name, strokes=strokes))
     return read_shape(src, select=select, subpath=subpath, name=name or os.fspath(src), strokes=strokes)
 
 

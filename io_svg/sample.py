@@ -528,13 +528,20 @@ def _curves(jobs: list[dict]) -> dict:
     together (:func:`io_svg.curve_turning.curve_turnings`). A path that is no curve is left
     out, and so are the turning numbers when one curve is not regular: :func:`_plan` meets
     the problem again and reports it in its turn."""
+    from .filecache import cached_curves  # a batch worker keeps the curves of earlier jobs
+
     paths = {id(p): p for job in jobs for p in (job["path0"], job["path1"])}
-    out: dict[int, Curve] = {k: c for k, c in zip(paths, Curve.many(list(paths.values())))
-                             if isinstance(c, Curve)}
-    found = curve_turnings([c.segments for c in out.values()]) if out else None
-    for c, (turning, G, ends) in zip(out.values(), found or []):
+    return {k: c for k, c in zip(paths, cached_curves(list(paths.values()), _new_curves)) if isinstance(c, Curve)}
+
+
+def _new_curves(paths: list) -> list:
+    """Curve.many of ``paths``, with the exact turning numbers of its curves (see :func:`_curves`)."""
+    made = Curve.many(paths)
+    ok = [c for c in made if isinstance(c, Curve)]
+    found = curve_turnings([c.segments for c in ok]) if ok else None
+    for c, (turning, G, ends) in zip(ok, found or []):
         c._turning, c._G, c._ends = turning, G, ends
-    return out
+    return made
 
 
 def _polygons(C, done) -> list:

@@ -1,0 +1,159 @@
+"""What a job computes from one input file alone, kept for the next job of a batch.
+
+``regmorph batch`` runs many morphs in one worker process, and real batches use
+the same files again and again (an icon set's morph matrix, one icon into many).
+Inside :func:`per_file_caches` (each batch worker holds one) two things are kept:
+
+- **shapes**: the :class:`io_svg.read.Shape` of an input, parsed, walked, outlined
+  and grouped in layers, keyed by the SHA-256 of the file's bytes, its name (the
+  shape's messages name it) and every option of the reading (``select``,
+  ``subpath``, ``strokes``); at most :data:`MAX_SHAPES` shapes of at most
+  :data:`MAX_SHAPE_FILE_BYTES` of SVG in all, least recently used dropped first.
+- **curves**: the :class:`io_svg.sample.Curve` of a subpath (arc-length table and
+  exact turning number), keyed by the bytes of its segment arrays (what a Curve is
+  made of: the same numbers give the same Curve, whichever file and fit they came
+  from), at most :data:`MAX_CURVES` curves of :data:`MAX_CURVE_BYTES` of arrays in all.
+
+The key of each is everything its result depends on, so a job gets the very
+object it would have built: outputs stay byte-identical. A file changed between
+two jobs has other bytes, hence another key. A reading that fails is not kept
+(the next job meets the same error again, with the same line). What is handed out
+is shared by later jobs: nothing downstream mutates a Shape or a Curve (a shape is
+handed out as a shallow copy, a curve's arrays are made read-only, so that an
+in-place change would raise instead of reaching the next job). Outside
+:func:`per_file_caches` (``regmorph morph``, the library) nothing is kept.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+from collections import OrderedDict
+from dataclasses import replace
+
+import numpy as np
+
+__all__ = ["MAX_SHAPES", "MAX_SHAPE_FILE_BYTES", "MAX_CURVES", "MAX_CURVE_BYTES", "LRU", "per_file_caches", "cached_shape",
+           "cached_curves", "stats"]
+
+#: Most shapes a worker keeps (a shape of an icon is some tens of kB of Python objects).
+MAX_SHAPES = 256
+#: Most bytes of SVG files whose shapes a worker keeps, in all (a parsed shape is
+#: some tens of times its file: about 100 MB of memory at most).
+MAX_SHAPE_FILE_BYTES = 4 << 20
+#: Most curves a worker keeps (an icon has a few subpaths).
+MAX_CURVES = 4096
+#: Most bytes of curve arrays (arc-length tables, segments) a worker keeps, in all.
+MAX_CURVE_BYTES = 64 << 20
+
+
+class LRU:
+    """A mapping bounded by a count and a total size, least recently used dropped first."""
+
+    def __init__(self, count: int, size: float = float("inf")) -> None:
+        self.count, self.size = count, size
+        self._items: OrderedDict = OrderedDict()  # key -> (value, size)
+        self.used = 0
+        self.hits = self.misses = 0
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def get(self, key):
+        """The value at ``key`` (now the most recently used), or None."""
+        found = self._items.get(key)
+        if found is None:
+            self.misses += 1
+            return None
+        self.hits += 1
+        self._items.move_to_end(key)
+        return found[0]
+
+    def put(self, key, value, size: float = 0) -> None:
+        """Keep ``value`` at ``key`` unless it alone is over a bound; drop the oldest beyond them."""
+        if key in self._items:
+            self.used -= self._items.pop(key)[1]
+        if size > self.size or self.count < 1:
+            return
+        self._items[key] = (value, size)
+        self.used += size
+        while len(self._items) > self.count or self.used > self.size:
+            _, (_, dropped) = self._items.popitem(last=False)
+            self.used -= dropped
+
+
+_shapes: LRU | None = None
+_curves: LRU | None = None
+
+
+@contextlib.contextmanager
+def per_file_caches(shapes: int = MAX_SHAPES, shape_bytes: int = MAX_SHAPE_FILE_BYTES,
+                    curves: int = MAX_CURVES, curve_bytes: int = MAX_CURVE_BYTES):
+    """Keep shapes and curves for the jobs run inside (a batch worker); the bounds as given."""
+    global _shapes, _curves
+    before = _shapes, _curves
+    _shapes, _curves = LRU(shapes, shape_bytes), LRU(curves, curve_bytes)
+    try:
+        yield
+    finally:
+        _shapes, _curves = before
+
+
+def stats() -> dict:
+    """Hits, misses and sizes of the caches in use (empty outside :func:`per_file_caches`)."""
+    if _shapes is None or _curves is None:
+        return {}
+    return {"shapes": (_shapes.hits, _shapes.misses, len(_shapes), _shapes.used),
+            "curves": (_curves.hits, _curves.misses, len(_curves), _curves.used)}
+
+
+def cached_shape(data: bytes, name: str, options: tuple, read):
+    """``read()``, the Shape of the file ``name`` whose bytes are ``data`` read with
+    ``options`` (hashable), or the one read before with the same key (a shallow copy)."""
+    if _shapes is None:
+        return read()
+    key = (hashlib.sha256(data).digest(), name, options)
+    shape = _shapes.get(key)
+    if shape is None:
+        shape = read()
+        _shapes.put(key, shape, len(data))
+    return replace(shape)
+
+
+def _curve_key(path):
+    from .curve_turning import segment_arrays
+
+    try:
+        S = segment_arrays(path)
+    except Exception:  # noqa: BLE001 - no curve: built (and refused) as without a cache
+        return None
+    return (S.kind.tobytes(), S.ctrl.tobytes(), S.arc.tobytes(), S.arc_delta.tobytes())
+
+
+def _freeze(curve) -> int:
+    """Make the arrays of ``curve`` (and of its segments) read-only; their bytes."""
+    size = 0
+    for holder in (curve, curve.segments):
+        for value in vars(holder).values():
+            if isinstance(value, np.ndarray):
+                value.flags.writeable = False
+                size += value.nbytes
+    return size
+
+
+def cached_curves(paths: list, make) -> list:
+    """``make(paths)`` (a list of Curve, or of the error of a path that is none), the curves
+    of paths seen before taken from the cache instead; the new ones kept."""
+    if _curves is None:
+        return make(paths)
+    keys = [_curve_key(p) for p in paths]
+    out = [_curves.get(k) if k is not None else None for k in keys]
+    todo = [i for i, c in enumerate(out) if c is None]
+    if todo:
+        from .sample import Curve
+
+        for i, c in zip(todo, make([paths[i] for i in todo])):
+            out[i] = c
+            if keys[i] is not None and isinstance(c, Curve):
+                _curves.put(keys[i], c, _freeze(c))
+    return out

@@ -1,0 +1,196 @@
+"""`regmorph batch` keeps each input file's shape and curves for the next jobs of a worker
+(io_svg/filecache.py): the outputs stay byte-identical to `regmorph morph`'s."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import io_svg.inputs
+from io_svg import filecache
+from io_svg.filecache import LRU, per_file_caches
+from regmorph_cli.batch import run_job
+from regmorph_cli.main import main
+
+ROOT = Path(__file__).resolve().parents[2]
+ICONS = ROOT / "tests" / "data" / "icons"
+BAD = ROOT / "tests" / "data" / "bad"
+OK, CIRCLE = BAD / "ok-square.svg", BAD / "ok-circle.svg"
+LEFT, RIGHT = ICONS / "mdi" / "arrow-left.svg", ICONS / "mdi" / "arrow-right.svg"
+HEART, MOON = ICONS / "fontawesome" / "regular-heart.svg", ICONS / "fontawesome" / "regular-moon.svg"
+OPTS = ["--frames", "7", "-q"]
+
+
+def run(args):
+    return CliRunner().invoke(main, args, catch_exceptions=False)
+
+
+def results(stdout: str) -> dict:
+    return {rec["job"]: rec for rec in map(json.loads, stdout.splitlines())}
+
+
+@pytest.fixture
+def reads(monkeypatch):
+    """The (file, options) of every shape actually read (not taken from the cache)."""
+    seen = []
+    real = io_svg.inputs.read_shape
+
+    def counting(src, **kw):
+        seen.append((kw["name"], kw["select"], kw["subpath"], kw["strokes"]))
+        return real(src, **kw)
+
+    monkeypatch.setattr(io_svg.inputs, "read_shape", counting)
+    return seen
+
+
+def _morph(a, b, out, opts=OPTS):
+    r = run(["morph", str(a), str(b), "-o", str(out), *opts])
+    return r
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_reused_files_give_the_outputs_of_morph(tmp_path, workers):
+    """The same pair twice, a file as the source of one job and the target of another, a file
+    into itself, and another option of the same file: every output is morph's, byte for byte."""
+    cases = [(LEFT, RIGHT, OPTS), (LEFT, RIGHT, OPTS), (RIGHT, HEART, OPTS), (HEART, LEFT, OPTS),
+             (LEFT, LEFT, OPTS), (MOON, HEART, OPTS), (HEART, MOON, [*OPTS, "--fit", "bbox"]),
+             (LEFT, RIGHT, [*OPTS, "--strokes", "outline"]), (MOON, RIGHT, OPTS)]
+    (tmp_path / "batch").mkdir()
+    (tmp_path / "morph").mkdir()
+    lines = []
+    for k, (a, b, opts) in enumerate(cases):
+        lines.append(" ".join([str(a), str(b), str(tmp_path / "batch" / f"{k}.svg"), *opts]))
+        assert _morph(a, b, tmp_path / "morph" / f"{k}.svg", opts).exit_code == 0
+    (tmp_path / "jobs.txt").write_text("\n".join(lines))
+    result = run(["batch", str(tmp_path / "jobs.txt"), "-j", workers])
+    assert result.exit_code == 0, result.output
+    for k in range(len(cases)):
+        assert (tmp_path / "batch" / f"{k}.svg").read_bytes() == (tmp_path / "morph" / f"{k}.svg").read_bytes(), k
+
+
+def test_each_file_is_read_once_per_worker(tmp_path, reads):
+    """In one worker (-j 1) each (file, reading options) is read once, however many jobs use it."""
+    pairs = [(LEFT, RIGHT), (RIGHT, LEFT), (LEFT, RIGHT), (HEART, LEFT), (RIGHT, HEART)]
+    lines = [f"{a} {b} {tmp_path / f'{k}.svg'} --frames 3 -q" for k, (a, b) in enumerate(pairs)]
+    lines.append(f"{LEFT} {RIGHT} {tmp_path / 'outline.svg'} --frames 3 -q --strokes outline")
+    (tmp_path / "jobs.txt").write_text("\n".join(lines))
+    result = run(["batch", str(tmp_path / "jobs.txt"), "-j", "1"])
+    assert result.exit_code == 0, result.output
+    assert sorted(reads) == sorted([(str(f), None, None, "auto") for f in (LEFT, RIGHT, HEART)]
+                                   + [(str(f), None, None, "outline") for f in (LEFT, RIGHT)])
+    # plain morph keeps nothing: two morphs of the same pair read both files twice
+    reads.clear()
+    for k in range(2):
+        assert _morph(LEFT, RIGHT, tmp_path / f"m{k}.svg").exit_code == 0
+    assert len(reads) == 4
+
+
+def test_a_file_changed_between_jobs_is_read_again(tmp_path, reads):
+    """The key is the file's bytes: a file rewritten between two jobs of one worker gives the
+    new file's morph; back to the old bytes, the old shape is used again."""
+    moving = tmp_path / "icon.svg"
+    (tmp_path / "m").mkdir()
+    outputs, misses = [], []
+    with per_file_caches():
+        for k, content in enumerate((LEFT, HEART, LEFT)):
+            shutil.copyfile(content, moving)
+            reads.clear()
+            res = run_job([str(moving), str(RIGHT), "-o", str(tmp_path / f"{k}.svg"), *OPTS])
+            assert res["status"] == 0, res
+            misses.append(len(reads))
+            outputs.append((tmp_path / f"{k}.svg").read_bytes())
+            assert _morph(moving, RIGHT, tmp_path / "m" / f"{k}.svg").exit_code == 0
+            assert outputs[-1] == (tmp_path / "m" / f"{k}.svg").read_bytes()
+    assert outputs[0] != outputs[1] and outputs[0] == outputs[2]
+    assert misses == [2, 1, 0]  # both files; the rewritten icon; nothing (the first bytes again)
+
+
+def test_a_changed_file_between_two_batches(tmp_path):
+    """Two batches over the same JOBS, the source rewritten in between: each writes what
+    morph writes for the file as it then was."""
+    moving = tmp_path / "icon.svg"
+    (tmp_path / "jobs.txt").write_text(f"{moving} {RIGHT} {tmp_path / 'out.svg'} {' '.join(OPTS)}\n"
+                                       f"{RIGHT} {moving} {tmp_path / 'back.svg'} {' '.join(OPTS)}\n")
+    for content in (LEFT, MOON):
+        shutil.copyfile(content, moving)
+        assert run(["batch", str(tmp_path / "jobs.txt"), "-j", "2"]).exit_code == 0
+        assert _morph(moving, RIGHT, tmp_path / "m.svg").exit_code == 0
+        assert _morph(RIGHT, moving, tmp_path / "mb.svg").exit_code == 0
+        assert (tmp_path / "out.svg").read_bytes() == (tmp_path / "m.svg").read_bytes()
+        assert (tmp_path / "back.svg").read_bytes() == (tmp_path / "mb.svg").read_bytes()
+
+
+@pytest.mark.parametrize("bound, expected", [(1, 6), (2, 4), (3, 3)])
+def test_the_bound_is_honoured(tmp_path, reads, bound, expected):
+    """At most ``bound`` shapes (and here two curves) are kept, least recently used dropped
+    first: each job morphs a file into itself (its target a hit whatever the bound)."""
+    files = [LEFT, RIGHT, LEFT, HEART, LEFT, RIGHT]
+    with per_file_caches(shapes=bound, curves=2):
+        for k, f in enumerate(files):
+            res = run_job([str(f), str(f), "-o", str(tmp_path / f"{k}.svg"), "--frames", "3", "-q"])
+            assert res["status"] == 0, res
+            assert len(filecache._shapes) <= bound and len(filecache._curves) <= 2
+    assert len(reads) == expected
+    out = [(tmp_path / f"{k}.svg").read_bytes() for k in range(len(files))]
+    assert out[0] == out[2] == out[4] and out[1] == out[5]  # read or taken from the cache: the same bytes
+    assert filecache.stats() == {}  # nothing kept once the worker's jobs are done
+
+
+def test_lru_bounds_count_and_size():
+    cache = LRU(3, size=10)
+    for k in range(5):
+        cache.put(k, str(k), 2)
+    assert len(cache) == 3 and cache.get(0) is None and cache.get(4) == "4"
+    cache.get(2)  # now the most recent: 3 goes first
+    cache.put("big", "x", 7)
+    assert cache.get(3) is None and cache.get(2) == "2" and cache.used <= 10
+    cache.put("huge", "y", 11)  # over the size bound alone: not kept, nothing dropped for it
+    assert cache.get("huge") is None and cache.get("big") == "x"
+
+
+def test_handed_out_curves_cannot_be_changed():
+    """A cached curve's arrays are read-only: a job that changed one in place would fail
+    instead of changing the next job's morph."""
+    from svgpathtools import parse_path
+
+    from io_svg.sample import _curves
+
+    path = parse_path("M0 0 L10 0 L10 10 Q0 10 0 0 Z")
+    with per_file_caches():
+        first = _curves([dict(path0=path, path1=path)])[id(path)]
+        again = parse_path("M0 0 L10 0 L10 10 Q0 10 0 0 Z")
+        second = _curves([dict(path0=again, path1=again)])[id(again)]
+        assert second is first
+        assert filecache.stats()["curves"][:2] == (1, 1)
+        with pytest.raises(ValueError):
+            first.table_points[0] = 0
+    assert first.turning.turning_number == 1
+    fresh = _curves([dict(path0=path, path1=path)])[id(path)]  # outside: built anew, as morph does
+    assert fresh is not first and np.array_equal(fresh.table_points, first.table_points)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_bad_file_fails_every_job_that_uses_it(tmp_path, workers):
+    """A file that cannot be read, used by three jobs (twice as source, once as target): each
+    gets morph's own error line; the good jobs around them are written."""
+    bad = BAD / "zero-area.svg"
+    lines = [f"{bad} {OK} {tmp_path / 'a.svg'}", f"{OK} {CIRCLE} {tmp_path / 'b.svg'}",
+             f"{bad} {CIRCLE} {tmp_path / 'c.svg'}", f"{CIRCLE} {bad} {tmp_path / 'd.svg'}"]
+    (tmp_path / "jobs.txt").write_text("\n".join(f"{line} --frames 3" for line in lines))
+    result = run(["batch", str(tmp_path / "jobs.txt"), "-j", workers])
+    assert result.exit_code == 1
+    res = results(result.stdout)
+    expected = {}
+    for j, (a, b) in {1: (bad, OK), 3: (bad, CIRCLE), 4: (CIRCLE, bad)}.items():
+        r = _morph(a, b, tmp_path / "x.svg", ["--frames", "3"])
+        assert r.exit_code == 1
+        expected[j] = r.stderr.strip().splitlines()[-1]
+    assert expected[1] == expected[3] == expected[4] and expected[1].startswith(f"Error: {bad}: ")
+    assert {j: (r["status"], r["error"]) for j, r in res.items()} == {
+        1: (1, expected[1]), 2: (0, None), 3: (1, expected[3]), 4: (1, expected[4])}
+    assert sorted(p.name for p in tmp_path.glob("*.svg")) == ["b.svg"]
