@@ -150,10 +150,8 @@ def cached_curves(paths: list, make) -> list:
     out = [_curves.get(k) if k is not None else None for k in keys]
     todo = [i for i, c in enumerate(out) if c is None]
     if todo:
-        from .sample import Curve
-
         for i, c in zip(todo, make([paths[i] for i in todo])):
             out[i] = c
-            if keys[i] is not None and isinstance(c, Curve):
+            if keys[i] is not None and not isinstance(c, Exception):  # a curve, not why there is none
                 _curves.put(keys[i], c, _freeze(c))
     return out

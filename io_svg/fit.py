@@ -26,6 +26,9 @@ from .outline import Outline
 __all__ = ["FIT_MODES", "Fit", "OutputBox", "fit_target", "output_box", "drawing_bounds"]
 
 FIT_MODES = ("viewbox", "bbox", "none")
+#: Smallest size of a placed drawing relative to its coordinates: below it float64 keeps
+#: fewer than about 7 of the drawing's digits, and far below, its points coincide.
+MIN_RELATIVE_SIZE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -119,6 +122,11 @@ def _check_placed(shape1, M: np.ndarray, mode: str, bounds=None) -> None:
         corners = M @ np.array([[x, x + w], [y, y + h], [1.0, 1.0]])
         size = float(M[0, 0]) * max(w, h)
     big = float(np.max(np.abs(corners[:2])))
+    if np.all(np.isfinite(M)) and big <= COORDINATE_LIMIT and 1 / COORDINATE_LIMIT <= size < big * MIN_RELATIVE_SIZE:
+        raise LimitError(f"--fit {mode} puts the drawing {size:.3g} units across at coordinates up to {big:.3g}, "
+                         f"where its points lose their precision (a drawing needs to be at least "
+                         f"{MIN_RELATIVE_SIZE:g} of its coordinates across): check the viewBox, or use --fit bbox",
+                         source=shape1.source)
     if not (np.all(np.isfinite(M)) and big <= COORDINATE_LIMIT and size >= 1 / COORDINATE_LIMIT):
         raise LimitError(f"--fit {mode} puts the drawing at coordinates up to {big:.3g} and {size:.3g} "
                          f"units across; regmorph needs sizes and coordinates between "
@@ -154,7 +162,7 @@ def _clearly_placed(shape1, M: np.ndarray, limit: float) -> bool:
         corners = z * s + t
         big = max(float(np.abs(corners.real).max()), float(np.abs(corners.imag).max()))
         size = s * max(float(np.ptp(e.real)), float(np.ptp(e.imag)))
-    return bool(big <= limit and size >= 1 / limit)
+    return bool(big <= limit and size >= 1 / limit and size >= big * MIN_RELATIVE_SIZE)
 
 
 def _map_segment(seg, s: float, t: complex):

@@ -128,6 +128,23 @@ def test_fit_that_loses_precision(tmp_path):
     assert not out.exists()
 
 
+def test_fit_far_from_the_origin_loses_precision(tmp_path):
+    """A viewBox 1e23 from the origin: within the coordinate limit, but the 16-unit drawing
+    placed there keeps no digit of its own (its points coincide): refused, as too far."""
+    far = tmp_path / "far.svg"
+    far.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="1e23 0 24 24">'
+                   '<path d="M1 1 H23 V23 A 2 2 0 0 1 21 23 H1 Z"/></svg>')
+    src, _ = _files(tmp_path, SQUARE)
+    out = tmp_path / "o.svg"
+    result = _run(src, far, "-o", out)
+    assert result.exit_code == 1
+    assert result.stderr.splitlines() == [
+        f"Error: {far}: --fit viewbox puts the drawing 18.6 units across at coordinates up to 8.33e+22, where its "
+        "points lose their precision (a drawing needs to be at least 1e-09 of its coordinates across): check the "
+        "viewBox, or use --fit bbox"]
+    assert not out.exists()
+
+
 def test_select_a_group_a_number_and_per_file(tmp_path):
     body = ('<path id="p" d="M2 2 H18 V18 H2 Z"/><g id="g"><rect x="1" y="1" width="3" height="3" fill="red"/>'
             '<circle cx="15" cy="15" r="3" fill="red"/></g>')
