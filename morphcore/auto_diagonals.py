@@ -40,7 +40,7 @@ import numpy as np
 
 from .distinct import distinct
 from .errors import RegmorphError
-from .polygon import mean_arc_fractions
+from .polygon import arc_lengths, arc_places, edge_vectors, nearest_vertices, next_vertices
 
 __all__ = ["COARSE", "MAX_THINNESS", "FAT_FACE", "MAX_DIAGONALS", "RELAXED", "THIN_TIE", "spread_by_arc",
            "candidate_diagonals", "auto_diagonals", "DiagonalSearch"]
@@ -144,7 +144,7 @@ class _Polygon:
 
         P = self.P
         if self.tree is None:
-            self.edges = shapely.linestrings(np.stack([P, np.roll(P, -1, axis=0)], axis=1))
+            self.edges = shapely.linestrings(np.stack([P, next_vertices(P)], axis=1))
             self.tree = shapely.STRtree(self.edges)
         chords = shapely.linestrings(np.stack([P[i], P[j]], axis=1))
         c, e = self.tree.query(chords)  # boxes that meet: every chord-edge pair that may
@@ -172,7 +172,7 @@ def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Winding numbers of polygon P around points q (k, 2): the signed crossings of
     each point's rightward ray by the edges (upward edges with the point on their
     left count +1, downward ones with it on their right -1)."""
-    A, B = P[None], np.roll(P, -1, axis=0)[None]
+    A, B = P[None], next_vertices(P)[None]
     qx, qy = q[:, :1], q[:, 1:]
     side = (B[..., 0] - A[..., 0]) * (qy - A[..., 1]) - (qx - A[..., 0]) * (B[..., 1] - A[..., 1])
     up = (A[..., 1] <= qy) & (B[..., 1] > qy) & (side > 0)
@@ -180,12 +180,11 @@ def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:
     return up.sum(axis=1) - down.sum(axis=1)
 
 
-def _arc_points(P: np.ndarray, edge: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Points at fraction ``t`` along edges ``edge`` of P, and their arc length from vertex 0."""
-    E = np.roll(P, -1, axis=0) - P
-    e = np.hypot(*E.T)
-    s = np.cumsum(e) - e
-    return P[edge] + t[:, None] * E[edge], s[edge] + t * e[edge], float(e.sum())
+def _arc_points(P: np.ndarray, edge: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Points at fraction ``t`` along edges ``edge`` of P, their arc length from vertex 0,
+    and P's perimeter."""
+    s, e = arc_lengths(P)
+    return P[edge] + t[:, None] * edge_vectors(P)[edge], s[edge] + t * e[edge], float(e.sum())
 
 
 def _thinness(Q: np.ndarray, arc: np.ndarray, length: float, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -200,30 +199,20 @@ def _spread(P0: np.ndarray, P1: np.ndarray, k: int):
     (:func:`spread_by_arc`'s choice) and, on each polygon, the point at that value
     exactly (the same fraction of the same edge on both: corresponding points) with
     its arc length from vertex 0. Returns ``(idx, (Q0, arc0, L0), (Q1, arc1, L1))``."""
-    n = len(P0)
-    s = mean_arc_fractions(P0, P1)
-    want = np.arange(k) / k
-    edge = np.clip(np.searchsorted(s, want, side="right") - 1, 0, n - 1)
-    nxt = np.where(edge + 1 < n, s[np.minimum(edge + 1, n - 1)], 1.0)
-    t = np.clip((want - s[edge]) / np.maximum(nxt - s[edge], 1e-300), 0.0, 1.0)
-    right = np.where(edge + 1 < n, edge + 1, 0)
-    idx = np.where(t <= 0.5, edge, right)
-    return idx, _arc_points(P0, edge, t), _arc_points(P1, edge, t)
+    edge, t = arc_places(P0, P1, np.arange(k) / k)
+    return nearest_vertices(edge, t, len(P0)), _arc_points(P0, edge, t), _arc_points(P1, edge, t)
 
 
 def spread_by_arc(P0: np.ndarray, P1: np.ndarray, k: int) -> np.ndarray:
     """At most ``k`` vertex indices evenly spread along both curves: the vertices
     nearest to k evenly spaced values of the mean normalised arc length of the two
     polygons (adaptive sampling puts many vertices on curves and none on straight
-    runs, so evenly spread *indices* would crowd the curved parts)."""
+    runs, so evenly spread *indices* would crowd the curved parts); the candidate
+    ends of :func:`candidate_diagonals` (:func:`_spread`'s), sorted."""
     n = len(P0)
     if n <= k:
         return np.arange(n)
-    s = mean_arc_fractions(P0, P1)
-    want = np.arange(k) / k
-    right = np.clip(np.searchsorted(s, want), 1, n - 1)
-    nearer = np.where(want - s[right - 1] <= s[right] - want, right - 1, right)
-    return distinct(nearer)
+    return distinct(nearest_vertices(*arc_places(P0, P1, np.arange(k) / k), n))
 
 
 def _ranked(P0: np.ndarray, P1: np.ndarray, coarse: int, max_thinness: float):
@@ -353,7 +342,7 @@ def candidate_diagonals(P0, P1, coarse: int = COARSE, max_thinness: float = MAX_
 
 
 def _quotient(P: np.ndarray) -> float:
-    Q = np.concatenate([P[1:], P[:1]])  # np.roll(P, -1, axis=0), without its overhead
+    Q = next_vertices(P)
     x, y = P[:, 0], P[:, 1]
     area = 0.5 * abs(float(np.dot(x, Q[:, 1]) - np.dot(y, Q[:, 0])))
     per = float(np.hypot(*(Q - P).T).sum())

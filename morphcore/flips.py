@@ -65,9 +65,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .angles import aligned_angles
+from .distinct import distinct
 from .errors import InfeasibleError, TurningNumberError
 from .ideal import MorphSetup, prepare
-from .polygon import edge_vectors, external_angles, mean_arc_fractions, turning_numbers
+from .polygon import arc_places, edge_vectors, external_angles, mean_arc_fractions, nearest_vertices, turning_numbers
 from .tolerances import ANGLE_MARGIN, FLIP_FEASIBILITY_SAMPLES, STREAM_VALUES
 
 __all__ = [
@@ -241,19 +242,6 @@ def flip_places(P0, P1, count: int, sigma: int) -> np.ndarray:
     return np.mod((peak + np.clip(step, -0.5, 0.5)) / G, 1.0)
 
 
-def _place_on_edges(P0: np.ndarray, P1: np.ndarray, places: np.ndarray):
-    """(edge, fraction along it) of each place on the polygons' mean arc length."""
-    x = np.append(mean_arc_fractions(P0, P1), 1.0)
-    edge = np.clip(np.searchsorted(x, places, side="right") - 1, 0, len(P0) - 1)
-    t = (places - x[edge]) / np.maximum(x[edge + 1] - x[edge], 1e-300)
-    return edge, np.clip(t, 0.0, 1.0)
-
-
-def _nearest_vertices(P0: np.ndarray, P1: np.ndarray, places: np.ndarray) -> list[int]:
-    edge, t = _place_on_edges(P0, P1, places)
-    return [int(e if tt <= 0.5 else (e + 1) % len(P0)) for e, tt in zip(edge, t)]
-
-
 def flip_edges(P0, P1) -> tuple[np.ndarray, np.ndarray]:
     """Where the flips of ``P0`` -> ``P1`` go (:func:`flip_places`), as ``(edge, t)``: the
     edges (and the fraction along each) whose inside they fall in, leaving out places
@@ -266,7 +254,7 @@ def flip_edges(P0, P1) -> tuple[np.ndarray, np.ndarray]:
     if tau0 == tau1 or tau0 * tau1 <= 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0)
     sigma = 1 if tau1 > tau0 else -1
-    edge, t = _place_on_edges(P0, P1, flip_places(P0, P1, abs(tau1 - tau0), sigma))
+    edge, t = arc_places(P0, P1, flip_places(P0, P1, abs(tau1 - tau0), sigma))
     inside = (t > _SNAP) & (t < 1 - _SNAP)
     return edge[inside], t[inside]
 
@@ -355,8 +343,8 @@ def prepare_with_flips(P0, P1) -> MorphSetup:
             f"{count} flips need {count} distinct vertices but the polygons have {setup.n}; "
             f"use more samples"
         )
-    placed = np.array(sorted(set(_nearest_vertices(setup.P0, setup.P1,
-                                                   flip_places(setup.P0, setup.P1, count, sigma)))), dtype=np.int64)
+    places = flip_places(setup.P0, setup.P1, count, sigma)
+    placed = distinct(nearest_vertices(*arc_places(setup.P0, setup.P1, places), setup.n))
     good = len(placed) == count and bool(off_half(theta0[placed], theta1[placed], sigma).all())
     plans = [placed] if good else []
     for F in itertools.chain(plans, flip_plans(costs, count)):

@@ -15,10 +15,14 @@ from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
 
 __all__ = [
     "as_polygon",
+    "next_vertices",
     "edge_vectors",
     "edge_lengths",
+    "arc_lengths",
     "arc_fractions",
     "mean_arc_fractions",
+    "arc_places",
+    "nearest_vertices",
     "external_angles",
     "turning_number",
     "turning_numbers",
@@ -43,6 +47,12 @@ def as_polygon(P, name: str = "polygon") -> np.ndarray:
     return P
 
 
+def next_vertices(P: np.ndarray) -> np.ndarray:
+    """Each vertex's successor, cyclically: the values of ``np.roll(P, -1, axis=-2)``, in a new
+    C-ordered array, without np.roll's overhead. Works on ``(..., n, 2)`` arrays."""
+    return np.concatenate([P[..., 1:, :], P[..., :1, :]], axis=-2)
+
+
 def edge_vectors(P: np.ndarray) -> np.ndarray:
     """Edge j = P[j+1] - P[j] (mod n). Works on ``(..., n, 2)``."""
     return np.roll(P, -1, axis=-2) - P
@@ -54,20 +64,51 @@ def edge_lengths(P: np.ndarray) -> np.ndarray:
     return np.hypot(E[..., 0], E[..., 1])
 
 
+def arc_lengths(P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Arc length from vertex 0 at each vertex of one polygon, and the edges' lengths: two ``(n,)``.
+
+    >>> [a.tolist() for a in arc_lengths(np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float))]
+    [[0.0, 2.0, 3.0, 5.0], [2.0, 1.0, 2.0, 1.0]]
+    """
+    e = edge_lengths(P)
+    return np.cumsum(e) - e, e
+
+
 def arc_fractions(P: np.ndarray) -> np.ndarray:
     """Normalised arc length at each vertex of one polygon (0 at vertex 0), shape ``(n,)``.
 
     >>> arc_fractions(np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float)).tolist()
     [0.0, 0.3333333333333333, 0.5, 0.8333333333333334]
     """
-    e = edge_lengths(P)
-    return (np.cumsum(e) - e) / max(float(e.sum()), 1e-300)
+    s, e = arc_lengths(P)
+    return s / max(float(e.sum()), 1e-300)
 
 
 def mean_arc_fractions(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
     """The mean of two corresponding polygons' :func:`arc_fractions`: the common
     parameter along both curves at each vertex."""
     return 0.5 * (arc_fractions(P0) + arc_fractions(P1))
+
+
+def arc_places(P0: np.ndarray, P1: np.ndarray, places: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(edge, t)``: the edge of two corresponding polygons that each value of the common
+    parameter (:func:`mean_arc_fractions`, ``places`` in [0, 1)) falls in, and the fraction
+    along it (the same on both polygons: corresponding points).
+
+    >>> sq = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
+    >>> [a.tolist() for a in arc_places(sq, sq, np.array([0.125, 0.5, 0.9375]))]
+    [[0, 2, 3], [0.5, 0.0, 0.75]]
+    """
+    x = np.append(mean_arc_fractions(P0, P1), 1.0)
+    edge = np.clip(np.searchsorted(x, places, side="right") - 1, 0, len(P0) - 1)
+    t = (places - x[edge]) / np.maximum(x[edge + 1] - x[edge], 1e-300)
+    return edge, np.clip(t, 0.0, 1.0)
+
+
+def nearest_vertices(edge: np.ndarray, t: np.ndarray, n: int) -> np.ndarray:
+    """The vertex nearest to the point at fraction ``t`` along each edge ``edge`` of an
+    n-gon (:func:`arc_places`): the edge's start up to half way, else its end."""
+    return np.where(t <= 0.5, edge, np.where(edge + 1 < n, edge + 1, 0))
 
 
 def external_angles(P: np.ndarray) -> np.ndarray:
