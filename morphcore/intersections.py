@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .polygon import next_vertices
+
 __all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "simple_frames", "crossing_frames",
            "edge_crossings", "box_pairs_per_frame"]
 
@@ -125,7 +127,7 @@ def _sweep_pairs(frames: np.ndarray):
     up to the first left end beyond p's right end (a binary search). Cost:
     the sort, O(Tn log(Tn)), plus the x-overlapping pairs.
     """
-    B = np.roll(frames, -1, axis=1)
+    B = next_vertices(frames)
     return _sweep(np.minimum(frames[..., 0], B[..., 0]), np.maximum(frames[..., 0], B[..., 0]))
 
 
@@ -146,7 +148,7 @@ def _sweep(x0: np.ndarray, x1: np.ndarray):
 
 def _frame_pairs(frames, order, cnt, frames_wanted):
     """Materialise the sweep's candidates of the frames in ``frames_wanted``."""
-    B = np.roll(frames, -1, axis=1)
+    B = next_vertices(frames)
     y0 = np.minimum(frames[..., 1], B[..., 1])
     y1 = np.maximum(frames[..., 1], B[..., 1])
     return _y_overlapping(order, cnt, y0, y1, frames_wanted)
@@ -193,7 +195,7 @@ def _meeting(work: np.ndarray):
     dense = (per_frame > SWEEP_PAIRS_PER_EDGE * n)
     i, j = _frame_pairs(work, order, cnt, ~dense)
     for f in np.flatnonzero(dense):
-        fi, fj, _ = _box_pairs(work[f], np.roll(work[f], -1, axis=0))
+        fi, fj, _ = _box_pairs(work[f], next_vertices(work[f]))
         i, j = np.concatenate([i, f * n + np.minimum(fi, fj)]), np.concatenate([j, f * n + np.maximum(fi, fj)])
     ei, ej = i % n, j % n
     keep = (ej >= ei + 2) & ~((ei == 0) & (ej == n - 1))  # non-adjacent pairs only
@@ -201,7 +203,7 @@ def _meeting(work: np.ndarray):
     size = np.maximum(np.ptp(work[..., 0], axis=1), np.ptp(work[..., 1], axis=1))
     tol = ORIENTATION_TOL * np.maximum(size, 1e-300) ** 2
     flat = work.reshape(-1, 2)
-    B = np.roll(work, -1, axis=1).reshape(-1, 2)
+    B = next_vertices(work).reshape(-1, 2)
     hit = _meet(flat, B, flat, B, i, j, tol[i // n])
     i, j = i[hit], j[hit]
     return i // n, i % n, j % n
@@ -271,7 +273,7 @@ def simple_frames(frames: np.ndarray) -> np.ndarray:
     # edge's neighbours meet) are left to the count.
     ok = np.isfinite(frames).all(axis=(1, 2))
     size = np.ptp(np.where(ok[:, None, None], frames, 0.0), axis=1).max(axis=1)
-    ok &= (np.abs(np.roll(frames, -1, axis=1) - frames).max(axis=2) > 1e-9 * size[:, None]).all(axis=1)
+    ok &= (np.abs(next_vertices(frames) - frames).max(axis=2) > 1e-9 * size[:, None]).all(axis=1)
     if frames.shape[1] >= 3 and ok.any():
         out[ok] = shapely.is_simple(shapely.linearrings(frames[ok]))
     return out
@@ -303,8 +305,8 @@ def edge_crossings(P: np.ndarray, Q: np.ndarray) -> np.ndarray:
     Q = np.asarray(Q, dtype=np.float64)
     if len(P) < 2 or len(Q) < 2:
         return np.empty((0, 2), dtype=np.int64)
-    A, B = P, np.roll(P, -1, axis=0)
-    C, D = Q, np.roll(Q, -1, axis=0)
+    A, B = P, next_vertices(P)
+    C, D = Q, next_vertices(Q)
     i, j, size = _box_pairs(A, B, C, D)
     hit = _meet(A, B, C, D, i, j, ORIENTATION_TOL * size * size)
     return _sorted(i[hit], j[hit])

@@ -36,8 +36,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .polygon import next_vertices
+
 __all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "grid_in_polygon", "segments_cross",
-           "nesting_faults", "fault_frames", "nesting_ok_frames", "part_fits", "scaled_fit", "scaled_fits", "free_point"]
+           "nesting_faults", "fault_frames", "frame_faults", "nesting_ok_frames", "part_fits", "scaled_fit", "scaled_fits", "free_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
@@ -47,11 +49,6 @@ _ORIENT_TOL = 1e-12
 #: beyond it, the candidates come from the sort-and-sweep :func:`box_pairs`.
 #: Both give the same pairs, so the same answers.
 BRUTE_PAIRS = 60_000
-
-
-def _next(P: np.ndarray) -> np.ndarray:
-    """Each vertex's successor, cyclically (``np.roll(P, -1, axis=0)``, cheaper)."""
-    return np.concatenate([P[1:], P[:1]])
 
 
 def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, int]:
@@ -120,7 +117,7 @@ def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     x, y = points[:, 0:1], points[:, 1:2]
     ax, ay = poly[:, 0], poly[:, 1]
-    nxt = _next(poly)
+    nxt = next_vertices(poly)
     bx, by = nxt[:, 0], nxt[:, 1]
     straddle = (ay > y) != (by > y)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -143,7 +140,7 @@ def grid_in_polygon(xs: np.ndarray, ys: np.ndarray, poly: np.ndarray) -> np.ndar
     xs = np.asarray(xs, dtype=np.float64)
     ys = np.asarray(ys, dtype=np.float64)
     ax, ay = poly[:, 0], poly[:, 1]
-    nxt = _next(poly)
+    nxt = next_vertices(poly)
     bx, by = nxt[:, 0], nxt[:, 1]
     row, k = np.nonzero((ay > ys[:, None]) != (by > ys[:, None]))  # edges straddling each row
     y = ys[row]
@@ -157,7 +154,7 @@ def grid_in_polygon(xs: np.ndarray, ys: np.ndarray, poly: np.ndarray) -> np.ndar
 def _segments(polys):
     """Ends and owner of the edges of every polygon."""
     A = np.concatenate(polys)
-    B = np.concatenate([_next(P) for P in polys])
+    B = np.concatenate([next_vertices(P) for P in polys])
     owner = np.repeat(np.arange(len(polys)), [len(P) for P in polys])
     return A, B, owner
 
@@ -274,7 +271,7 @@ def scaled_fits(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list
     sib_hi = [S.max(axis=1) for S in siblings]
     kept = [np.all(lo0 <= h, axis=1) & np.all(l <= hi0, axis=1) for l, h in zip(sib_lo, sib_hi)]
     Q = np.concatenate([parent, *siblings], axis=1)
-    R = np.concatenate([np.concatenate([X[:, 1:], X[:, :1]], axis=1) for X in [parent, *siblings]], axis=1)
+    R = np.concatenate([next_vertices(X) for X in [parent, *siblings]], axis=1)
     elo, ehi = np.minimum(Q, R), np.maximum(Q, R)
     pre = np.concatenate([np.ones(parent.shape[:2], dtype=bool)]
                          + [np.repeat(k[:, None], S.shape[1], axis=1) for k, S in zip(kept, siblings)], axis=1)
@@ -293,7 +290,8 @@ def scaled_fits(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list
         out = np.ones(G, dtype=bool)
 
         def _edge_hits(b):  # out[b] = False for the frames b whose part meets a near edge
-            A, B = Ps[b], np.concatenate([Ps[b, 1:], Ps[b, :1]], axis=1)
+            A = Ps[b]
+            B = next_vertices(A)
             plo, phi = np.minimum(A, B), np.maximum(A, B)
             # Each frame's near edges first (its m of them), as many columns as the most.
             near = np.argsort(~e[b], axis=1, kind="stable")[:, :int(m[b].max())]
@@ -337,7 +335,7 @@ def scaled_fits(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list
 
 def _edges(Q: np.ndarray, lo=None, hi=None):
     """Q's edges (starts, ends, box corners), those whose box meets [lo, hi] if given."""
-    R = _next(Q)
+    R = next_vertices(Q)
     elo, ehi = np.minimum(Q, R), np.maximum(Q, R)
     if lo is None:
         return Q, R, elo, ehi
@@ -350,7 +348,7 @@ def _fits(P, parent, siblings, edges) -> bool:
     lo, hi = P.min(axis=0), P.max(axis=0)
     near = [k for k, S in enumerate(siblings) if _boxes_overlap(lo, hi, S)]
     A = [P]
-    Bs = [_next(P)]
+    Bs = [next_vertices(P)]
     for k in [0] + [k + 1 for k in near]:
         Q, R, elo, ehi = edges[k]
         e = np.all(elo <= hi, axis=1) & np.all(ehi >= lo, axis=1)
@@ -529,7 +527,7 @@ def _points_in_polygons(points: np.ndarray, polys: np.ndarray) -> np.ndarray:
     f at once (the same arithmetic, so the same answers): (T,) bool."""
     x, y = points[:, 0:1], points[:, 1:2]
     ax, ay = polys[..., 0], polys[..., 1]
-    nxt = np.concatenate([polys[:, 1:], polys[:, :1]], axis=1)
+    nxt = next_vertices(polys)
     bx, by = nxt[..., 0], nxt[..., 1]
     straddle = (ay > y) != (by > y)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -573,7 +571,7 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     # Edges of the parts some relation involves (a parent, a child, a sibling).
     parts = [q for q in range(k) if parents[q] >= 0 or has_kids[q]]
     A = np.concatenate([frames[q] for q in parts], axis=1)
-    B = np.concatenate([np.concatenate([frames[q][:, 1:], frames[q][:, :1]], axis=1) for q in parts], axis=1)
+    B = np.concatenate([next_vertices(frames[q]) for q in parts], axis=1)
     owner = np.repeat(parts, [frames[q].shape[1] for q in parts])
     m = A.shape[1]
     a, b = box_pairs_per_frame(np.minimum(A, B) - pad, np.maximum(A, B) + pad)
@@ -602,11 +600,22 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     return out
 
 
+def frame_faults(frames: list[np.ndarray], parents) -> dict[int, list[tuple[int, int, str]]]:
+    """``{frame: faults}``: :func:`nesting_faults` of every frame that has some, in frame
+    order; ``frames[p]`` is part p's (T, n_p, 2). Only the frames :func:`fault_frames`
+    marks (every frame tested at once) are tested one by one."""
+    out = {}
+    for f in np.flatnonzero(fault_frames(frames, parents)).tolist():
+        faults = nesting_faults([F[f] for F in frames], parents)
+        if faults:
+            out[f] = faults
+    return out
+
+
 def nesting_ok_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     """(T,) bool: whether each frame keeps the nesting; ``frames[p]`` is part p's (T, n_p, 2)."""
-    ok = ~fault_frames(frames, parents)
-    for f in np.flatnonzero(~ok):
-        ok[f] = not nesting_faults([F[f] for F in frames], parents)
+    ok = np.ones(len(frames[0]) if frames else 0, dtype=bool)
+    ok[list(frame_faults(frames, parents))] = False
     return ok
 
 
@@ -629,7 +638,7 @@ def _room(points: np.ndarray, boundaries: list[np.ndarray]) -> np.ndarray:
     gives the same distances (sqrt(dx^2 + dy^2) of the nearest) without the 0.5 s
     that importing scipy.spatial adds to a ``regmorph morph`` of two compound icons.
     """
-    V = np.concatenate([np.concatenate([Q, 0.5 * (Q + np.roll(Q, -1, axis=0))]) for Q in boundaries])
+    V = np.concatenate([np.concatenate([Q, 0.5 * (Q + next_vertices(Q))]) for Q in boundaries])
     if "scipy.spatial" in sys.modules or len(points) * len(V) > _ROOM_PAIRS:
         from scipy.spatial import cKDTree
 

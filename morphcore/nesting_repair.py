@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import fault_frames, free_point, nesting_faults, part_fits, scaled_fits
+from .nesting import frame_faults, free_point, part_fits, scaled_fits
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
@@ -159,25 +159,18 @@ def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:
     if len(frames) < 2 or np.all(parents < 0):
         return result
     order, kids = _order(parents)
-    repaired, parts, faulty = [], [], []
-    for f in np.flatnonzero(fault_frames(frames, parents)).tolist():  # every frame with a fault, all tested at once
-        polys = [F[f] for F in frames]
-        faults = nesting_faults(polys, parents)
-        if faults:
-            repaired.append(f)
-            parts.append(polys)
-            faulty.append({int(x) for fault in faults for x in fault[:2]})
+    found = frame_faults(frames, parents)  # every frame with a fault, all tested at once
+    repaired = list(found)
     if repaired:  # the faulty frames settled together (each as on its own)
+        parts = [[F[f] for F in frames] for f in repaired]
+        faulty = [{int(x) for fault in found[f] for x in fault[:2]} for f in repaired]
         adjusted[repaired] = _settle_frames(parts, parents, order, kids, faulty)
         for f, polys in zip(repaired, parts):
             for F, P in zip(frames, polys):
                 F[f] = P
-    # What is left after the repair, the repaired frames again tested at once (each frame's
-    # repair touches that frame only).
-    again = np.asarray(repaired, dtype=np.int64)
-    for f in again[fault_frames([F[again] for F in frames], parents)].tolist() if len(again) else []:
-        left = nesting_faults([F[f] for F in frames], parents)
-        if left:
-            ok[f] = False
-            result.faults[f] = left
+        # What is left after the repair, the repaired frames again tested at once (each
+        # frame's repair touches that frame only).
+        for k, left in frame_faults([F[repaired] for F in frames], parents).items():
+            ok[repaired[k]] = False
+            result.faults[repaired[k]] = left
     return result

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from morphcore.auto_diagonals import (RELAXED, DiagonalSearch, _inside, _winding, auto_diagonals,
                                       candidate_diagonals)
-from morphcore.nesting import fault_frames, nesting_faults
+from morphcore.nesting import fault_frames, frame_faults, nesting_faults, nesting_ok_frames
 
 from ..profiles import examples
 
@@ -96,7 +96,11 @@ def test_property_fault_frames_mark_every_faulty_frame(seed, grid):
         frames = [np.round(2 * F) / 2 for F in frames]
     parents = [-1, 0, 0, 0, 1]
     marked = fault_frames(frames, parents)
-    faulty = np.array([bool(nesting_faults([F[f] for F in frames], parents)) for f in range(T)])
+    faults = [nesting_faults([F[f] for F in frames], parents) for f in range(T)]
+    faulty = np.array([bool(x) for x in faults])
     assert not (faulty & ~marked).any()
+    # frame_faults (keep_nested's and nesting_ok_frames' step) is nesting_faults of each faulty frame.
+    assert frame_faults(frames, parents) == {f: x for f, x in enumerate(faults) if x}
+    assert nesting_ok_frames(frames, parents).tolist() == (~faulty).tolist()
     if not grid:  # nothing nearly touches: exactly the faulty frames
         assert marked.tolist() == faulty.tolist()
