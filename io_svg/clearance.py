@@ -3,9 +3,10 @@
 :func:`io_svg.write.safe_decimals` asks, per frame and per rounding step, whether
 some vertex is within a distance r of an edge that does not end at it (in all
 the frame's closed polygons together). Its exact answer (a grid of every
-frame's edges, :func:`io_svg.write._near`) costs a few microseconds per vertex.
-:func:`clearance_bounds` answers most frames for every r at once from two
-numbers per frame:
+frame's edges, :func:`io_svg.write._least_gaps`) costs a few microseconds per vertex.
+:func:`block_clearance` answers most frames for every r at once from two
+numbers per frame (and, for the rest, tells which blocks of vertices the grid
+still has to look at):
 
 - ``safe``: a lower bound on the distance from every vertex to every edge not
   ending at it. Three kinds of (vertex, edge) pairs cover all of them:
@@ -45,7 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["clearance_bounds", "block_clearance"]
+__all__ = ["block_clearance"]
 
 #: Total turning of a chain accepted by kind 2 (below pi, with room for rounding).
 _TURN_LIMIT = math.pi - 1e-6
@@ -60,16 +61,10 @@ _MAX_COORDINATE = 1e150
 _MAX_PAIRS_PER_VERTEX = 4
 
 
-def clearance_bounds(arrays) -> tuple[np.ndarray, np.ndarray]:
-    """``(safe, unsafe)`` per frame of the closed polygons ``arrays`` (each ``(T, n_i, 2)``,
-    finite), as the module notes define them. Frames the bounds cannot help with get
-    ``safe = 0`` and ``unsafe = inf``."""
-    safe, unsafe, _, _ = block_clearance(arrays)
-    return safe, unsafe
-
-
 def block_clearance(arrays):
-    """``(safe, unsafe, block_safe, block_sizes)``: :func:`clearance_bounds` and, per frame and
+    """``(safe, unsafe, block_safe, block_sizes)``: per frame of the closed polygons ``arrays``
+    (each ``(T, n_i, 2)``, finite) ``safe`` and ``unsafe`` as the module notes define them
+    (``safe = 0`` and ``unsafe = inf`` for frames the bounds cannot help with) and, per frame and
     block of consecutive vertices (``block_sizes`` vertices each, in the order of the
     vertices of ``arrays`` one polygon after another), the least of the bounds of
     the three kinds over every (vertex, edge) pair whose vertex or edge (edge k

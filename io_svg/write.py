@@ -217,11 +217,6 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     return dec
 
 
-def _near(arrays, frames: np.ndarray, reach: float) -> np.ndarray:
-    """Mask over ``frames``: some vertex is within ``reach`` of an edge that does not end at it."""
-    return _least_gaps(arrays, frames, reach) < reach * reach
-
-
 def _least_gaps(arrays, frames: np.ndarray, reach: float, keep: np.ndarray | None = None) -> np.ndarray:
     """(k,) per frame of ``frames``: the least squared distance from a vertex to an edge not
     ending at it, among those within ``reach`` (inf if there is none).

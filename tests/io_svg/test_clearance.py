@@ -1,5 +1,6 @@
-"""Clearance bounds (io_svg.clearance) against brute force, and safe_decimals with them
-against the grid alone (io_svg.write._near): the same decimals for every frame."""
+"""Clearance bounds (io_svg.clearance.block_clearance) against brute force, and safe_decimals
+with them against the grid alone (io_svg.write._least_gaps of every frame): the same decimals
+for every frame."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from io_svg import clearance, write
-from io_svg.clearance import clearance_bounds
+from io_svg.clearance import block_clearance
 
 
 def brute_clearance(polys: list[np.ndarray]) -> float:
@@ -38,7 +39,7 @@ def reference_decimals(arrays, decimals):
     todo = np.arange(T)
     for extra in range(write.MAX_EXTRA_DECIMALS + 1):
         reach = math.sqrt(2) * 10.0 ** -(decimals + extra)
-        todo = todo[write._near(arrays, todo, reach)]
+        todo = todo[write._least_gaps(arrays, todo, reach) < reach * reach]  # some pair within reach
         if not todo.size or extra == write.MAX_EXTRA_DECIMALS:
             break
         dec[todo] += 1
@@ -76,7 +77,7 @@ def test_property_bounds_hold_and_decimals_are_the_grids(seed, n, m, corners, de
     arrays = [curve(rng, n, T, corners)]
     if rng.random() < 0.5:  # a second subpath, sometimes near the first
         arrays.append(curve(rng, m, T, 0) * rng.uniform(0.05, 1.2))
-    safe, unsafe = clearance_bounds(arrays)
+    safe, unsafe, _, _ = block_clearance(arrays)
     for f in range(T):
         exact = brute_clearance([F[f] for F in arrays])
         assert safe[f] <= exact
@@ -91,7 +92,7 @@ def test_smooth_frames_are_decided_by_the_bounds():
     F = np.stack([np.stack([8 * np.cos(s) * (1 + 0.2 * np.sin(5 * s + t)), 8 * np.sin(s)], axis=1)
                   for t in np.linspace(0, 1, 6)])
     F[5, 1] = F[5, 0] + [1e-4, 0.0]
-    safe, unsafe = clearance_bounds([F])
+    safe, unsafe, _, _ = block_clearance([F])
     reach = math.sqrt(2) * 1e-3
     assert (safe[:5] >= reach).all()
     assert unsafe[5] < reach * reach
@@ -120,8 +121,6 @@ def brute_least_gaps(polys: list[np.ndarray]) -> float:
 def test_property_least_gaps_are_the_exact_least_gaps_within_reach(seed, n, corners, scale):
     """Every pair nearer than reach is found, with the very value brute force gives; with the
     blocks the bounds leave open only, too."""
-    from io_svg.clearance import block_clearance
-
     rng = np.random.default_rng(seed)
     T = 5
     arrays = [curve(rng, n, T, corners)]
