@@ -86,7 +86,10 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
     order alternating from chunk to chunk, and each way's wall and CPU times summed
     over the chunks. On a shared machine whose load changes over the minutes of a
     run, both ways see the same load. Each chunk's batch pays the batch's
-    start-up again (once per chunk instead of once in all): against the batch.
+    start-up again (once per chunk instead of once in all) and starts with empty
+    per-file caches (io_svg/filecache.py): against the batch. Halfway through the
+    chunks, one ``regmorph batch -j{workers}`` of all ``count`` pairs runs too (the
+    issue's "one batch"): a row of its own.
     ``baseline``: another ``regmorph`` executable (an older tree's) whose batch runs
     in each chunk too, in turn with the others: a row of its own, its outputs
     compared with make's as well.
@@ -95,13 +98,20 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
     env = cli_env()
     opts = " ".join(JOB_OPTIONS)
     names = [f"{k:04d}.svg" for k in range(count)]
-    times = {"make": [0.0, 0.0], "batch": [0.0, 0.0], "baseline": [0.0, 0.0]}  # wall, CPU
+    times = {way: [0.0, 0.0] for way in ("make", "batch", "baseline", "whole", "whole-baseline")}  # wall, CPU
     loads, stdout, summaries = [], [], []
     with tempfile.TemporaryDirectory(prefix="regmorph-batch-bench-") as tmp:
         tmp = Path(tmp)
         (tmp / "make").mkdir()
         (tmp / "batch").mkdir()
         (tmp / "baseline").mkdir()
+        wholes = {"whole": REGMORPH, "whole-baseline": baseline} if baseline else {"whole": REGMORPH}
+        for way in wholes:
+            (tmp / way).mkdir()
+            (tmp / f"{way}.txt").write_text("".join(
+                " ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / way / names[k])) + f" {opts}\n"
+                for k in range(count)))
+        halfway = (count + chunk - 1) // chunk // 2
         # Warm the bytecode cache and the file cache once, outside the timings.
         subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
                         str(tmp / "warm.svg"), *JOB_OPTIONS], env=env, capture_output=True, check=False)
@@ -122,6 +132,12 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
             if baseline:
                 runs["baseline"] = ([baseline, "batch", str(tmp / "baseline.txt"), "-j", str(workers)], tmp)
             loads.append(os.getloadavg()[0])
+            if c == halfway:  # the one batch of every pair
+                for way, exe in wholes.items():
+                    c0, t0 = _children_cpu(), time.perf_counter()
+                    subprocess.run([exe, "batch", str(tmp / f"{way}.txt"), "-j", str(workers)], cwd=tmp, env=env,
+                                   capture_output=True, check=False)
+                    times[way] = [time.perf_counter() - t0, _children_cpu() - c0]
             ways = list(runs)
             for way in ways[c % len(ways):] + ways[:c % len(ways)]:
                 cmd, cwd = runs[way]
@@ -140,6 +156,9 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
         base = {p.name for p in (tmp / "baseline").glob("*.svg")}
         same_base = sum((tmp / "make" / n).read_bytes() == (tmp / "baseline" / n).read_bytes()
                         for n in made & base)
+        whole = {way: {p.name for p in (tmp / way).glob("*.svg")} for way in wholes}
+        same_whole = {way: sum((tmp / "make" / n).read_bytes() == (tmp / way / n).read_bytes() for n in made & w)
+                      for way, w in whole.items()}
     (t_make, c_make), (t_batch, c_batch) = times["make"], times["batch"]
     tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
                  "ratio (CPU)"])
@@ -153,7 +172,15 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
         tab.row(f"baseline: {baseline} batch -j{workers}", count, fmt_time(t_base), fmt_time(t_base / count),
                 fmt_time(c_base), fmt_time(c_base / count), len(base), f"{t_make / t_base:.1f}x faster",
                 f"{c_make / c_base:.1f}x less")
+    for way in wholes:
+        t_w, c_w = times[way]
+        who = "this tree" if way == "whole" else f"baseline {baseline}"
+        tab.row(f"one regmorph batch -j{workers} of all {count} ({who})", count, fmt_time(t_w),
+                fmt_time(t_w / count), fmt_time(c_w), fmt_time(c_w / count), len(whole[way]),
+                f"{t_make / t_w:.1f}x faster", f"{c_make / c_w:.1f}x less")
     verdict = "met" if t_make / t_batch >= 20 else "not met"
+    t_whole = times["whole"][0]
+    verdict_whole = "met" if t_make / t_whole >= 20 else "not met"
     failed = sum(int(m.group(1)) for m in (re.search(r"(\d+) failed", s) for s in summaries) if m)
     tab.note = (f"in {len(loads) - 1} chunks of {chunk} pairs, make and batch alternating first; load average "
                 f"(1 min) during the run {min(loads):.1f} to {max(loads):.1f}, mean {sum(loads) / len(loads):.1f} "
@@ -161,7 +188,9 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
                 f"byte-identical outputs: {same} of {len(made | batched)} written "
                 f"({len(made ^ batched)} written by one way only; {count - len(made | batched)} pairs fail "
                 f"in both, e.g. open paths or different turning numbers; batch: {failed} failed jobs); "
-                f"target ratio >= 20x: {verdict}\n"
+                f"target ratio >= 20x: {verdict} by the batches of 100, {verdict_whole} by the one batch "
+                f"({t_make / t_whole:.1f}x; its outputs: {same_whole['whole']} of {len(made | whole['whole'])} "
+                f"byte-identical to make's)\n"
                 f"per job in the batch (its 'seconds'): {job_times(''.join(stdout))}"
                 + (f"\nbaseline: {same_base} of {len(made | base)} byte-identical to make's; this batch "
                    f"against it: {times['baseline'][0] / t_batch:.2f}x the wall time, "
