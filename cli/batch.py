@@ -13,9 +13,11 @@ exactly ``morph``'s, and each job runs through the same entry point as
 byte-identical to that command's.
 
 Jobs run in ``-j N`` worker processes (default: the cores this process may
-use), started once each; a worker takes the next job as soon as it is free.
-Every job's result is one JSON line on standard output as it finishes; one
-summary line goes to standard error. A failing job never stops the others and
+use), started once each; a free worker takes the next job, or one of the few
+after it whose files it has read already (each worker keeps every input file's
+shape and curves for its next jobs, :mod:`io_svg.filecache`). Every job's
+result is one JSON line on standard output, in job order; one summary line goes
+to standard error. A failing job never stops the others and
 leaves no file (each morph writes its files as one atomic group); the batch
 exits 1 if any job failed, 130 on Ctrl-C (every worker is interrupted, so no
 partial or temporary file is left).
@@ -37,6 +39,7 @@ import shlex
 import signal
 import sys
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from multiprocessing.connection import wait
 
@@ -44,6 +47,10 @@ import click
 
 __all__ = ["batch", "Job", "read_jobs", "run_job"]
 
+#: How many of the next jobs a free worker looks at to find one whose files it has read
+#: already (their shapes and curves are in its caches); a job is passed over at most
+#: this many times, so that results wait at most that long to be emitted in job order.
+AFFINITY_WINDOW = 8
 #: Seconds the workers get to clean up after an interrupt before SIGTERM.
 INTERRUPT_GRACE_S = 10.0
 #: Modules every job needs, imported before the workers fork (each then pays nothing).
@@ -282,20 +289,46 @@ class _Pool:
         return proc, parent
 
     def run(self, jobs, emit) -> None:
-        """Run ``jobs``, calling ``emit(job, result)`` as each finishes."""
-        pending = list(reversed(jobs))
+        """Run ``jobs``, calling ``emit(job, result)`` for each in job order (a result
+        that finishes early waits for the jobs before it; all are emitted on an interrupt).
+
+        A free worker takes, of the next :data:`AFFINITY_WINDOW` jobs, the first whose
+        files it has used most recently (its per-file caches hold them,
+        :mod:`io_svg.filecache`); a job passed over that many times is taken next.
+        """
+        from io_svg.filecache import MAX_SHAPES
+
+        pending = list(range(len(jobs)))  # indices of the jobs not sent yet, in job order
+        finished: dict = {}  # index -> result, until the jobs before it are emitted
+        order = {"next": 0, "passed": 0}
+
+        def done(k, res):
+            finished[k] = res
+            while order["next"] in finished:
+                i = order["next"]
+                emit(jobs[i], finished.pop(i))
+                order["next"] += 1
+
         workers = [self._start() for _ in range(min(self.size, len(jobs)))]
         self.idle = workers
+        files: dict = {}  # connection -> OrderedDict of the files its worker used, most recent last
         try:
             while pending or self.busy:
                 while pending and self.idle:
                     proc, conn = self.idle.pop()
-                    job = pending.pop()
+                    used = files.setdefault(conn, OrderedDict())
+                    k = self._choose(jobs, pending, used, order)
+                    job = jobs[k]
                     conn.send(job.args)
-                    self.busy[conn] = (proc, job)
+                    for name in (job.source, job.target):
+                        used[name] = None
+                        used.move_to_end(name)
+                    while len(used) > MAX_SHAPES:
+                        used.popitem(last=False)
+                    self.busy[conn] = (proc, k)
                 ready = wait([*self.busy, *(p.sentinel for p, _ in self.busy.values())])
                 for conn in list(self.busy):
-                    proc, job = self.busy[conn]
+                    proc, k = self.busy[conn]
                     if conn in ready or proc.sentinel in ready:
                         try:
                             res = conn.recv() if conn.poll() else None
@@ -305,19 +338,37 @@ class _Pool:
                         if res is None:  # the worker died in the middle of the job
                             proc.join()
                             conn.close()
-                            emit(job, _died(job, proc.exitcode))
+                            files.pop(conn, None)
+                            done(k, _died(jobs[k], proc.exitcode))
                             if pending:
                                 self.idle.append(self._start())
                             continue
-                        emit(job, res)
+                        done(k, res)
                         self.idle.append((proc, conn))
         except BaseException:
+            for k in sorted(finished):  # what finished is reported, even out of order
+                emit(jobs[k], finished.pop(k))
             self._interrupt()
             raise
         for proc, conn in self.idle:
             with contextlib.suppress(OSError):
                 conn.send(None)
             proc.join()
+
+    @staticmethod
+    def _choose(jobs, pending: list, used, order: dict) -> int:
+        """The index of the job a worker that used ``used`` takes next (removed from ``pending``)."""
+        best, score = 0, -1
+        for pos, k in enumerate(pending[:AFFINITY_WINDOW]):
+            mine = (jobs[k].source in used) + (jobs[k].target in used)
+            if mine > score:
+                best, score = pos, mine
+                if mine == 2:
+                    break
+        if best and order["passed"] >= AFFINITY_WINDOW:
+            best = 0  # the first job has waited long enough
+        order["passed"] = order["passed"] + 1 if best else 0
+        return pending.pop(best)
 
     def _interrupt(self) -> None:
         """Interrupt every worker (their morphs remove their temporary files), then reap them."""

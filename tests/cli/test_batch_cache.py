@@ -194,3 +194,34 @@ def test_a_bad_file_fails_every_job_that_uses_it(tmp_path, workers):
     assert {j: (r["status"], r["error"]) for j, r in res.items()} == {
         1: (1, expected[1]), 2: (0, None), 3: (1, expected[3]), 4: (1, expected[4])}
     assert sorted(p.name for p in tmp_path.glob("*.svg")) == ["b.svg"]
+
+
+def test_results_come_in_job_order(tmp_path):
+    """With two workers a slow first job finishes last, yet the JSON lines are in job order."""
+    lines = [f"{HEART} {MOON} {tmp_path / 'slow.svg'} --frames 300 -q"]
+    lines += [f"{OK} {CIRCLE} {tmp_path / f'{k}.svg'} --frames 3 --samples 24" for k in range(5)]
+    (tmp_path / "jobs.txt").write_text("\n".join(lines))
+    result = run(["batch", str(tmp_path / "jobs.txt"), "-j", "2"])
+    assert result.exit_code == 0, result.output
+    assert [json.loads(line)["job"] for line in result.stdout.splitlines()] == [1, 2, 3, 4, 5, 6]
+
+
+def test_a_free_worker_takes_a_job_of_its_files():
+    """Of the next AFFINITY_WINDOW jobs a worker takes the first with the most files it has
+    used; the first job is passed over at most AFFINITY_WINDOW times in a row."""
+    from regmorph_cli.batch import AFFINITY_WINDOW, Job, _Pool
+
+    jobs = [Job(k, f"s{k % 3}.svg", f"t{k}.svg", f"o{k}.svg") for k in range(40)]
+    order = {"next": 0, "passed": 0}
+    pending = list(range(len(jobs)))
+    assert _Pool._choose(jobs, pending, {}, order) == 0  # nothing used yet: the first job
+    used = {"s2.svg": None}
+    assert _Pool._choose(jobs, pending, used, order) == 2
+    assert _Pool._choose(jobs, pending, {"s1.svg": None, "t7.svg": None}, order) == 7  # both files
+    assert _Pool._choose(jobs, pending, used, order) == 5
+    assert pending[:3] == [1, 3, 4] and order["passed"] == 3
+    # a first job that no worker has files of: passed over AFFINITY_WINDOW times, then taken
+    jobs = [Job(1, "other.svg", "other.svg", "o.svg")] + [Job(k, "s.svg", f"t{k}.svg", f"o{k}.svg") for k in range(2, 40)]
+    order, pending = {"next": 0, "passed": 0}, list(range(len(jobs)))
+    taken = [_Pool._choose(jobs, pending, {"s.svg": None}, order) for _ in range(AFFINITY_WINDOW + 2)]
+    assert taken == [*range(1, AFFINITY_WINDOW + 1), 0, AFFINITY_WINDOW + 1]
