@@ -1,11 +1,18 @@
 """Nesting of compound shapes: box sweep, containment, per-frame faults and their repair."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
+from morphcore import nesting
 from morphcore.certificate import certify
 from morphcore.nesting import box_pairs, containment, nesting_faults, points_in_polygon
 from morphcore.nesting_repair import keep_nested
+
+from ..profiles import examples
 
 SQ = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
 
@@ -83,3 +90,57 @@ def test_keep_nested_shrinks_a_hole_back_inside_and_keeps_the_certificate():
     after = certify(hole, 1)
     np.testing.assert_allclose(after.min_edge, before.min_edge, rtol=1e-12)
     np.testing.assert_allclose(after.max_turn, before.max_turn, rtol=1e-9)
+
+
+# _room's two paths: the k-d tree (scipy.spatial loaded, or many pairs) and every pair
+# directly. Which one runs depends on what the process has imported, so they must give
+# the same distances to the bit.
+ICONS = Path(__file__).resolve().parents[1] / "data" / "icons"
+#: Compound icons whose parts nest (several of them repaired by keep_nested in a morph).
+ROOM_ICONS = ["mdi/movie-open-star.svg", "mdi/slot-machine.svg", "mdi/cog.svg", "material/ic_hdr_strong_24px.svg",
+              "material/ic_texture_24px.svg", "fontawesome/regular-soccer-ball.svg",
+              "adwaita/categories-emoji-nature-symbolic.svg", "adwaita/legacy-help-faq-symbolic.svg"]
+
+
+def _same_bits(points, V):
+    direct, tree = nesting._direct_room(points, V), nesting._tree_room(points, V)
+    assert direct.dtype == tree.dtype == np.float64
+    assert direct.tobytes() == tree.tobytes()
+    return direct
+
+
+@examples(200)
+@given(st.integers(0, 2**32 - 1))
+def test_property_room_by_tree_and_directly_is_the_same_to_the_bit(seed):
+    """Boundaries of 1-3000 points and 1-600 points at scales from 1e-6 to 1e6 and far from
+    the origin, some points on boundary points (distance 0), some boundary points repeated."""
+    rng = np.random.default_rng(seed)
+    scale, off = 10.0 ** rng.uniform(-6, 6), rng.uniform(-1, 1, 2) * 10.0 ** rng.uniform(0, 7)
+    V = rng.random((int(rng.integers(1, 3000)), 2)) * scale + off
+    if rng.random() < 0.3:
+        V = np.concatenate([V, V[: len(V) // 3]])
+    points = rng.random((int(rng.integers(1, 600)), 2)) * scale + off
+    if rng.random() < 0.5:
+        k = len(points) // 2
+        points[:k] = V[rng.integers(0, len(V), k)]
+    _same_bits(points, V)
+
+
+@pytest.mark.parametrize("name", ROOM_ICONS)
+def test_room_of_real_icons_is_the_same_by_either_path(name):
+    """Every part of a real compound icon with the parts it holds, as free_point measures
+    them: the FREE_GRID grid over its box and the boundary vertices themselves."""
+    from io_svg.inputs import prepare_inputs
+
+    f = ICONS / name
+    polys = [p.P0 for p in prepare_inputs(f, f).pairs]
+    parents = containment(polys).parents
+    for r, region in enumerate(polys):
+        holes = [polys[c] for c in np.flatnonzero(parents == r)]
+        lo, hi = region.min(axis=0), region.max(axis=0)
+        g = (np.arange(nesting.FREE_GRID) + 0.5) / nesting.FREE_GRID
+        grid = np.stack(np.meshgrid(lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])), -1).reshape(-1, 2)
+        V = nesting._boundary_points([region, *holes])
+        for points in (grid, np.concatenate([region, *holes])):
+            room = _same_bits(points, V)
+            assert room.tobytes() == nesting._room(points, [region, *holes]).tobytes()
