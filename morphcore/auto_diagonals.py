@@ -260,6 +260,7 @@ class DiagonalSearch:
         self.P1 = np.asarray(P1, dtype=np.float64)
         self._polys = (_Polygon(self.P0), _Polygon(self.P1))
         self._setups: dict = {}
+        self._pairs: dict = {}  # shift -> network_pair of P0 and the rolled target
 
     def setup(self, shift: int, diagonals):
         """The :func:`morphcore.network.prepare_network` of the diagonals :meth:`choose`
@@ -288,7 +289,7 @@ class DiagonalSearch:
     def choose(self, shift: int = 0, *, coarse: int = COARSE, max_diagonals: int = MAX_DIAGONALS,
                max_thinness: float = MAX_THINNESS, fat_face: float = FAT_FACE) -> list[tuple[int, int]]:
         """:func:`auto_diagonals` of P0 and the target rolled by ``shift``."""
-        from .network import prepare_network
+        from .network import network_pair, prepare_network
 
         P0 = self.P0
         P1 = np.roll(self.P1, -shift, axis=0) if shift else self.P1
@@ -313,7 +314,9 @@ class DiagonalSearch:
                 continue
             trial = chosen + [(i, j)]
             try:
-                setup = prepare_network(P0, P1, trial)
+                if shift not in self._pairs:  # the polygons' own checks: once per shift, not per trial
+                    self._pairs[shift] = network_pair(P0, P1)
+                setup = prepare_network(P0, P1, trial, pair=self._pairs[shift])
             except RegmorphError:
                 continue
             chosen = trial

@@ -52,10 +52,12 @@ from .tolerances import FLAT_FACE_TOL, KKT_TOL, MAX_NEWTON_ITER, NETWORK_CHUNK_V
 
 __all__ = [
     "Network",
+    "NetworkPair",
     "NetworkSetup",
     "NetworkClosing",
     "NetworkMorph",
     "build_network",
+    "network_pair",
     "prepare_network",
     "network_ideal",
     "constraint_matrix",
@@ -285,24 +287,32 @@ def _check_geometry(net: Network, P: np.ndarray, name: str) -> None:
                                  f"diagonals must not cross each other")
 
 
-def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target")) -> NetworkSetup:
-    """Validate a source/target pair with diagonals and compute t-independent data.
+@dataclass(frozen=True)
+class NetworkPair:
+    """A source/target pair checked once for the networks (sets of diagonals) tried on it:
+    what :func:`prepare_network` checks and computes of the two polygons alone (both
+    regular with one turning number ``tau``; their edge angles, diameters and centres)."""
 
-    Parameters
-    ----------
-    P0, P1 : (n, 2) array_like
-        Corresponding regular polygons with one turning number.
-    diagonals : sequence of (i, j)
-        Vertex index pairs (the same vertices in both polygons).
-    labels : sequence of str, optional
-        Names of the diagonals in messages.
+    P0: np.ndarray
+    P1: np.ndarray
+    tau: int
+    raw0: np.ndarray
+    raw1: np.ndarray
+    diam0: float
+    diam1: float
+    centre0: np.ndarray
+    centre1: np.ndarray
+
+
+def network_pair(P0, P1, *, names=("source", "target")) -> NetworkPair:
+    """Check a source/target pair for :func:`prepare_network` (the checks that do not
+    depend on the diagonals), once for any number of networks on it.
 
     Raises
     ------
-    InputError, NotRegularError, TurningNumberError
-        See :func:`build_network`; besides: crossing in the drawing, a face
-        with a cusp (a diagonal along an edge), faces with different or zero
-        turning numbers, or diagonals sitting differently in source and target.
+    InputError, NotRegularError, TurningNumberError, LimitError
+        Not (n, 2) arrays of one shape, a polygon that is not regular, or turning
+        numbers that differ.
     """
     P0 = as_polygon(P0, names[0])
     P1 = as_polygon(P1, names[1])
@@ -314,6 +324,37 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
     if tau0 != tau1:
         raise TurningNumberError(f"{names[0]} has turning number {tau0} and {names[1]} {tau1}: no regular "
                                  f"homotopy joins curves with different turning numbers (Whitney-Graustein)")
+    return NetworkPair(P0, P1, tau0, edge_angles(P0), edge_angles(P1), float(diameter(P0)), float(diameter(P1)),
+                       centre_of_mass(P0), centre_of_mass(P1))
+
+
+def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"),
+                    pair: NetworkPair | None = None) -> NetworkSetup:
+    """Validate a source/target pair with diagonals and compute t-independent data.
+
+    Parameters
+    ----------
+    P0, P1 : (n, 2) array_like
+        Corresponding regular polygons with one turning number.
+    diagonals : sequence of (i, j)
+        Vertex index pairs (the same vertices in both polygons).
+    labels : sequence of str, optional
+        Names of the diagonals in messages.
+    pair : NetworkPair, optional
+        :func:`network_pair` of the polygons, when already checked (a search trying many
+        diagonal sets on one pair): their checks are not repeated, and P0, P1 are
+        ``pair``'s. The result is the same.
+
+    Raises
+    ------
+    InputError, NotRegularError, TurningNumberError
+        See :func:`network_pair` and :func:`build_network`; besides: crossing in the
+        drawing, a face with a cusp (a diagonal along an edge), faces with different or
+        zero turning numbers, or diagonals sitting differently in source and target.
+    """
+    if pair is None:
+        pair = network_pair(P0, P1, names=names)
+    P0, P1, tau0 = pair.P0, pair.P1, pair.tau
     net = build_network(len(P0), diagonals, labels)
     n, F = net.n, net.F
     _check_geometry(net, P0, names[0])
@@ -373,7 +414,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
     # different faces) must turn by the interpolated external angle, i.e. each
     # boundary edge's face angle minus its raw boundary angle changes by the same
     # multiple of 2 pi from source to target.
-    raw = (edge_angles(P0), edge_angles(P1))
+    raw = (pair.raw0, pair.raw1)
     phi0 = np.empty(net.M)
     phi1 = np.empty(net.M)
     delta = np.empty(n, dtype=np.int64)
@@ -402,7 +443,7 @@ def prepare_network(P0, P1, diagonals, labels=None, *, names=("source", "target"
     a0 = lens[0] / np.dot(net.multiplicity, lens[0])
     a1 = lens[1] / np.dot(net.multiplicity, lens[1])
     return NetworkSetup(net, P0, P1, a0, a1, phi0, phi1, k, tau0, face_tau,
-                        float(diameter(P0)), float(diameter(P1)), centre_of_mass(P0), centre_of_mass(P1))
+                        pair.diam0, pair.diam1, pair.centre0, pair.centre1)
 
 
 def network_ideal(setup: NetworkSetup, times) -> tuple[np.ndarray, np.ndarray]:

@@ -15,6 +15,7 @@ from morphcore.network import (
     constraint_matrix,
     morph_network,
     network_ideal,
+    network_pair,
     prepare_network,
 )
 
@@ -156,6 +157,63 @@ def test_flat_face_or_cusp_is_refused():
 def test_different_turning_numbers():
     with pytest.raises(TurningNumberError, match="different turning numbers"):
         prepare_network(circle(12), circle(12)[::-1], [(0, 6)])
+
+
+def _setup_bits(setup):
+    """Every field of a NetworkSetup as bytes (the network by its faces and signs)."""
+    net = setup.network
+    out = [repr((net.n, net.labels, net.order, net.parent)).encode(), net.diagonals.tobytes()]
+    out += [a.tobytes() for a in [*net.faces, *net.face_edges, *net.face_signs, net.multiplicity]]
+    out += [np.asarray(getattr(setup, f)).tobytes() for f in ("P0", "P1", "a0", "a1", "phi0", "phi1", "face_k",
+                                                            "tau", "face_tau", "diam0", "diam1", "centre0", "centre1")]
+    return out
+
+
+def _message(fn):
+    try:
+        fn()
+    except InputError as exc:
+        return type(exc).__name__, str(exc)
+    return None
+
+
+def test_a_checked_pair_gives_the_same_setups_and_refusals():
+    """prepare_network with the pair's checks done once (network_pair, as the crossing-free
+    search passes them) gives what it gives without: every field to the bit, on the real
+    networks the search tries for undo -> redo (each trial of both choices at two shifts),
+    and the same refusal for each network it refuses."""
+    from pathlib import Path
+
+    from io_svg.inputs import prepare_inputs
+    from morphcore.auto_diagonals import RELAXED, DiagonalSearch
+
+    icons = Path(__file__).resolve().parents[1] / "data" / "icons" / "adwaita"
+    p = prepare_inputs(icons / "actions-edit-undo-symbolic.svg", icons / "actions-edit-redo-symbolic.svg").pairs[0]
+    search = DiagonalSearch(p.P0, p.P1)
+    tried = 0
+    for shift in (0, 5):
+        P1 = np.roll(p.P1, -shift, axis=0)
+        pair = network_pair(p.P0, P1)
+        for tier in ({}, dict(zip(("max_thinness", "fat_face"), RELAXED))):
+            chosen = search.choose(shift, **tier)
+            ends = [(i, j) for i, j, _ in search.candidates(shift)][:12]
+            for trial in [chosen[:k] for k in range(1, len(chosen) + 1)] + [chosen + [d] for d in ends]:
+                plain = _message(lambda: prepare_network(p.P0, P1, trial))
+                checked = _message(lambda: prepare_network(p.P0, P1, trial, pair=pair))
+                assert plain == checked
+                if plain is None:
+                    assert (_setup_bits(prepare_network(p.P0, P1, trial, pair=pair))
+                            == _setup_bits(prepare_network(p.P0, P1, trial)))
+                tried += 1
+            if chosen:
+                assert _setup_bits(search.setup(shift, chosen)) == _setup_bits(prepare_network(p.P0, P1, chosen))
+    assert tried > 40
+
+
+def test_network_pair_refuses_what_prepare_network_refuses():
+    for P0, P1 in ((circle(12), circle(12)[::-1]), (circle(12), circle(13)), (circle(12), np.zeros((12, 2)))):
+        assert _message(lambda: network_pair(P0, P1)) == _message(lambda: prepare_network(P0, P1, [(0, 6)]))
+        assert _message(lambda: network_pair(P0, P1)) is not None
 
 
 # ----------------------------------------------------------------------------- solving
