@@ -8,7 +8,8 @@ Inside :func:`per_file_caches` (each batch worker holds one) two things are kept
   and grouped in layers, keyed by the SHA-256 of the file's bytes, its name (the
   shape's messages name it) and every option of the reading (``select``,
   ``subpath``, ``strokes``); at most :data:`MAX_SHAPES` shapes of at most
-  :data:`MAX_SHAPE_FILE_BYTES` of SVG in all, least recently used dropped first.
+  :data:`MAX_SHAPE_SEGMENTS` path segments in all, least recently used dropped
+  first (files above 1 MB, which the CLI reads by path, are never kept).
 - **curves**: the :class:`io_svg.sample.Curve` of a subpath (arc-length table and
   exact turning number), keyed by the bytes of its segment arrays (what a Curve is
   made of: the same numbers give the same Curve, whichever file and fit they came
@@ -33,14 +34,15 @@ from dataclasses import replace
 
 import numpy as np
 
-__all__ = ["MAX_SHAPES", "MAX_SHAPE_FILE_BYTES", "MAX_CURVES", "MAX_CURVE_BYTES", "LRU", "per_file_caches", "cached_shape",
+__all__ = ["MAX_SHAPES", "MAX_SHAPE_SEGMENTS", "MAX_CURVES", "MAX_CURVE_BYTES", "LRU", "per_file_caches", "cached_shape",
            "cached_curves", "stats"]
 
 #: Most shapes a worker keeps (a shape of an icon is some tens of kB of Python objects).
 MAX_SHAPES = 256
-#: Most bytes of SVG files whose shapes a worker keeps, in all (a parsed shape is
-#: some tens of times its file: about 100 MB of memory at most).
-MAX_SHAPE_FILE_BYTES = 4 << 20
+#: Most path segments of the shapes a worker keeps, in all: a shape takes about 1 kB of
+#: memory per segment (900 subpaths of 15 segments each: 14 MB), so about 50 MB in all;
+#: a shape with more segments alone is not kept (an icon has tens).
+MAX_SHAPE_SEGMENTS = 50_000
 #: Most curves a worker keeps (an icon has a few subpaths).
 MAX_CURVES = 4096
 #: Most bytes of curve arrays (arc-length tables, segments) a worker keeps, in all.
@@ -87,12 +89,12 @@ _curves: LRU | None = None
 
 
 @contextlib.contextmanager
-def per_file_caches(shapes: int = MAX_SHAPES, shape_bytes: int = MAX_SHAPE_FILE_BYTES,
+def per_file_caches(shapes: int = MAX_SHAPES, shape_segments: int = MAX_SHAPE_SEGMENTS,
                     curves: int = MAX_CURVES, curve_bytes: int = MAX_CURVE_BYTES):
     """Keep shapes and curves for the jobs run inside (a batch worker); the bounds as given."""
     global _shapes, _curves
     before = _shapes, _curves
-    _shapes, _curves = LRU(shapes, shape_bytes), LRU(curves, curve_bytes)
+    _shapes, _curves = LRU(shapes, shape_segments), LRU(curves, curve_bytes)
     try:
         yield
     finally:
@@ -116,7 +118,7 @@ def cached_shape(data: bytes, name: str, options: tuple, read):
     shape = _shapes.get(key)
     if shape is None:
         shape = read()
-        _shapes.put(key, shape, len(data))
+        _shapes.put(key, shape, sum(len(p) for p in shape.subpaths))
     return replace(shape)
 
 

@@ -225,3 +225,23 @@ def test_a_free_worker_takes_a_job_of_its_files():
     order, pending = {"next": 0, "passed": 0}, list(range(len(jobs)))
     taken = [_Pool._choose(jobs, pending, {"s.svg": None}, order) for _ in range(AFFINITY_WINDOW + 2)]
     assert taken == [*range(1, AFFINITY_WINDOW + 1), 0, AFFINITY_WINDOW + 1]
+
+
+def test_the_segment_bound_is_honoured(tmp_path, reads):
+    """Shapes are kept up to MAX_SHAPE_SEGMENTS segments in all: with room for one of two
+    icons, the second drops the first; a shape larger than the room alone is never kept."""
+    from io_svg.read import read_shape
+
+    sizes = {f: sum(len(p) for p in read_shape(str(f)).subpaths) for f in (LEFT, HEART)}
+    room = max(sizes.values())
+    with per_file_caches(shape_segments=room):
+        for k, f in enumerate([LEFT, HEART, LEFT, LEFT]):
+            assert run_job([str(f), str(f), "-o", str(tmp_path / f"{k}.svg"), "--frames", "3", "-q"])["status"] == 0
+            assert filecache._shapes.used <= room
+    assert [r[0] for r in reads] == [str(LEFT), str(HEART), str(LEFT)]
+    reads.clear()
+    with per_file_caches(shape_segments=min(sizes.values()) - 1):
+        for k in range(2):
+            assert run_job([str(LEFT), str(HEART), "-o", str(tmp_path / f"{k}.svg"), "-q"])["status"] == 0
+        assert len(filecache._shapes) == 0
+    assert len(reads) == 4
