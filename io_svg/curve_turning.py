@@ -245,6 +245,11 @@ def _wrap(x: np.ndarray) -> np.ndarray:
     return np.pi - np.mod(np.pi - x, 2 * np.pi)
 
 
+#: Directions no longer than this are none (end_directions): 1 / |z| overflows below about
+#: 1e-308, and no drawing is measured in units that small.
+_TINY = 1e-300
+
+
 def end_directions(S: Segments, G: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Unit tangent directions (complex) at the start and the end of every segment.
 
@@ -258,7 +263,8 @@ def end_directions(S: Segments, G: np.ndarray | None = None) -> tuple[np.ndarray
     if arc.size:
         start[arc] = arc_direction(S, arc, np.zeros(arc.size))
         end[arc] = arc_direction(S, arc, np.ones(arc.size))
-    bad = np.flatnonzero(~(np.abs(start) > 0) | ~(np.abs(end) > 0))
+    # a direction of subnormal length (a segment 1e-320 long) is none: dividing by it overflows
+    bad = np.flatnonzero(~(np.abs(start) > _TINY) | ~(np.abs(end) > _TINY))
     if bad.size:
         i = int(bad[0])
         x, y = S.ctrl[i, 0].real, S.ctrl[i, 0].imag
