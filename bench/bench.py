@@ -430,7 +430,8 @@ def main(argv=None):
         print(f"9. Batch: {count} pairs of filled one-contour icons (tests/data corpus and icons, seed 16; "
               f"every job: morph {' '.join(JOB_OPTIONS)}) as {count} processes under make -j2 vs "
               "regmorph batch -j2, alternating in chunks of 100 pairs (one batch per chunk), so that both "
-              "see the same load of the shared machine")
+              "see the same load of the shared machine; and one regmorph batch -j2 of all the pairs, halfway "
+              "through (its workers' per-file caches see every reuse of a file)")
         tab = batch_table(count, workers=2)
         print(tab)
         print(tab.note, end="\n\n")
