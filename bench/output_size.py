@@ -122,7 +122,8 @@ def frame_ious(svg: str, ref: str, soft: bool = False) -> list[float]:
 def output_size_table() -> Table:
     """Before and after bytes, their ratio, the gzipped size and the smallest IoUs per pair.
 
-    "min coverage IoU" is against ``--samples 4000 --precision 8`` (the issue's criterion:
+    "min coverage IoU" is against ``--samples 4000 --precision 8`` (``--precision 8`` alone for
+    ``--bspline``, which is not sampled; the issue's criterion:
     sampling and rounding together, on the pixels' coverage, see :func:`frame_ious`);
     "rounding only" against ``--precision 8`` with the default sampling, which separates
     what the lean number format costs from what the sampling does to the morph itself.
@@ -133,7 +134,8 @@ def output_size_table() -> Table:
     with tempfile.TemporaryDirectory() as tmp:
         for name, src, tgt, extra in PAIRS:
             out = morph(src, tgt, extra, Path(tmp) / f"{name}.svg")
-            ref = morph(src, tgt, [*extra, "--samples", "4000", "--precision", "8"], Path(tmp) / f"{name}-ref.svg")
+            dense = [] if "--bspline" in extra else ["--samples", "4000"]  # B-splines are not sampled
+            ref = morph(src, tgt, [*extra, *dense, "--precision", "8"], Path(tmp) / f"{name}-ref.svg")
             fine = morph(src, tgt, [*extra, "--precision", "8"], Path(tmp) / f"{name}-fine.svg")
             ious = [min(frame_ious(out.decode(), other.decode(), soft)) for soft in (True, False)
                     for other in (ref, fine)]

@@ -188,15 +188,17 @@ def corpus_table(repeats: int = 3, step: int = 1, baseline: Path | None = None, 
             t_new.append(timer.run(a, b)[1])
             if base is not None:
                 t_old.append(base.run(a, b)[1])
-        same = None
+        same, old_vertices = None, 0
         if base is not None:
             old, _ = base.run(a, b)
             same = len(old.pairs) == len(got.pairs) and all(
                 np.array_equal(p.P0, q.P0) and np.array_equal(p.P1, q.P1) for p, q in zip(old.pairs, got.pairs))
+            old_vertices = sum(len(p.P0) for p in old.pairs)
         t_close = median_time(lambda: [close_interpolated(s.L0, s.L1, s.phi0, s.phi1, times) for s in setups],
                               repeats)
         rows.append((fam, f"{src.stem} -> {tgt.stem}", sum(len(p.P0) for p in got.pairs),
-                     float(np.median(t_new)), t_close, float(np.median(t_old)) if t_old else float("nan"), same))
+                     float(np.median(t_new)), t_close, float(np.median(t_old)) if t_old else float("nan"), same,
+                     old_vertices))
     head = ["family", "jobs", "vertices median", "vertices max", "sample median", f"close {FRAMES} median",
             "sample / close median", "max", "jobs > 1"]
     if base is not None:
@@ -220,11 +222,14 @@ def corpus_table(repeats: int = 3, step: int = 1, baseline: Path | None = None, 
                  *([fmt_time(r[5])] if base is not None else []))
     ratio = np.array([r[3] / r[4] for r in rows])
     line = (f"{len(rows)} jobs ({refused} refused by the default morph, not counted): sampling <= closing {FRAMES} "
-            f"frames in {int((ratio <= 1).sum())}, median ratio {np.median(ratio):.2f}")
+            f"frames in {int((ratio <= 1).sum())}, median ratio {np.median(ratio):.2f}; vertices {sum(r[2] for r in rows)} "
+            f"(median {int(np.median([r[2] for r in rows]))})")
     if base is not None:
         old = np.array([r[5] / r[4] for r in rows])
         line += (f"; baseline median ratio {np.median(old):.2f}, speed-up median "
-                 f"{np.median(old / ratio):.1f}x; same vertices in {sum(bool(r[6]) for r in rows)} of {len(rows)}")
+                 f"{np.median(old / ratio):.2f}x; same vertices in {sum(bool(r[6]) for r in rows)} of {len(rows)}; "
+                 f"baseline vertices {sum(r[7] for r in rows)} (median {int(np.median([r[7] for r in rows]))}), "
+                 f"jobs with more {sum(r[2] > r[7] for r in rows)}, fewer {sum(r[2] < r[7] for r in rows)}")
     return fams, tail, line
 
 
