@@ -49,7 +49,8 @@ __all__ = ["batch", "Job", "read_jobs", "run_job"]
 
 #: How many of the next jobs a free worker looks at to find one whose files it has read
 #: already (their shapes and curves are in its caches); a job is passed over at most
-#: this many times, so that results wait at most that long to be emitted in job order.
+#: this many times in a row, so that none waits long to be sent. (Results are emitted in
+#: job order: a finished job's line waits for every job before it, a slow one included.)
 AFFINITY_WINDOW = 8
 #: Seconds the workers get to clean up after an interrupt before SIGTERM.
 INTERRUPT_GRACE_S = 10.0
