@@ -9,18 +9,23 @@ Inside :func:`per_file_caches` (each batch worker holds one) two things are kept
   shape's messages name it) and every option of the reading (``select``,
   ``subpath``, ``strokes``); at most :data:`MAX_SHAPES` shapes of at most
   :data:`MAX_SHAPE_SEGMENTS` path segments in all, least recently used dropped
-  first (files above 1 MB, which the CLI reads by path, are never kept).
+  first (files above 1 MB, which the CLI reads by path, are never kept). A shape
+  counts the outlined versions its reading builds too (``reading.built``, grown by
+  later jobs' ``--strokes``): each is counted when it is added (:func:`built_grown`).
 - **curves**: the :class:`io_svg.sample.Curve` of a subpath (arc-length table and
   exact turning number), keyed by the bytes of its segment arrays (what a Curve is
   made of: the same numbers give the same Curve, whichever file and fit they came
   from), at most :data:`MAX_CURVES` curves of :data:`MAX_CURVE_BYTES` of arrays in all.
+  A kept curve's arrays are copies of their own (a job's curves are views into its
+  shared tables, which one kept curve would otherwise keep alive), all counted.
 
 The key of each is everything its result depends on, so a job gets the very
 object it would have built: outputs stay byte-identical. A file changed between
 two jobs has other bytes, hence another key. A reading that fails is not kept
 (the next job meets the same error again, with the same line). What is handed out
 is shared by later jobs: nothing downstream mutates a Shape or a Curve (a shape is
-handed out as a shallow copy, a curve's arrays are made read-only, so that an
+handed out as a shallow copy, and so is an outlined version of it; a curve's arrays,
+its segments' and its turning's are made read-only, so that an
 in-place change would raise instead of reaching the next job). Outside
 :func:`per_file_caches` (``regmorph morph``, the library) nothing is kept.
 """
@@ -79,6 +84,22 @@ class LRU:
             return
         self._items[key] = (value, size)
         self.used += size
+        self._drop_oldest()
+
+    def resize(self, key, size: float) -> None:
+        """The value at ``key`` now takes ``size`` (it grew): dropped when alone over the
+        bound, else the oldest dropped until the bounds hold again."""
+        found = self._items.get(key)
+        if found is None:
+            return
+        self.used += size - found[1]
+        if size > self.size:
+            self.used -= self._items.pop(key)[1] + size - found[1]
+            return
+        self._items[key] = (found[0], size)
+        self._drop_oldest()
+
+    def _drop_oldest(self) -> None:
         while len(self._items) > self.count or self.used > self.size:
             _, (_, dropped) = self._items.popitem(last=False)
             self.used -= dropped
@@ -118,8 +139,26 @@ def cached_shape(data: bytes, name: str, options: tuple, read):
     shape = _shapes.get(key)
     if shape is None:
         shape = read()
-        _shapes.put(key, shape, sum(len(p) for p in shape.subpaths))
+        _shapes.put(key, shape, shape_segments(shape))
     return replace(shape)
+
+
+def shape_segments(shape) -> int:
+    """Path segments a cached ``shape`` holds: its subpaths and those of every Shape its
+    reading has built (outlined versions, :func:`io_svg.read.outline_strokes`), each path once."""
+    shapes = [shape] + (list(shape.reading.built.values()) if shape.reading is not None else [])
+    paths = {id(p): p for s in shapes for p in s.subpaths}
+    return sum(len(p) for p in paths.values())
+
+
+def built_grown(reading) -> None:
+    """A Shape was added to ``reading.built``: the cached shape of that reading recounted
+    (a later job outlining the strokes of a kept shape makes it hold more)."""
+    if _shapes is None:
+        return
+    for key, (shape, _) in list(_shapes._items.items()):
+        if shape.reading is reading:
+            _shapes.resize(key, shape_segments(shape))
 
 
 def _curve_key(path):
@@ -132,15 +171,42 @@ def _curve_key(path):
     return (S.kind.tobytes(), S.ctrl.tobytes(), S.arc.tobytes(), S.arc_delta.tobytes())
 
 
+def _own(value, done: dict):
+    """``value`` (an array, or a tuple of them) as arrays of their own (a view copied: it
+    would keep the whole array it looks into alive), read-only. ``done``: the arrays met
+    before, by the id of the original (an array held twice is copied and counted once)."""
+    if isinstance(value, tuple):
+        return tuple(_own(v, done) for v in value)
+    if id(value) not in done:
+        owned = value.copy() if value.base is not None else value
+        owned.flags.writeable = False
+        done[id(value)] = (value, owned)  # the original kept alive while ids are compared
+    return done[id(value)][1]
+
+
 def _freeze(curve) -> int:
-    """Make the arrays of ``curve`` (and of its segments) read-only; their bytes."""
-    size = 0
-    for holder in (curve, curve.segments):
-        for value in vars(holder).values():
-            if isinstance(value, np.ndarray):
-                value.flags.writeable = False
-                size += value.nbytes
-    return size
+    """Make ``curve`` keep only arrays of its own, read-only (those of its segments and its
+    turning too, its lazy parts computed first so that nothing is added later); their bytes.
+
+    Only curves that are kept pay for this: a job's curves share its tables (views)."""
+    from morphcore.errors import RegmorphError
+
+    curve.tangents()
+    try:
+        curve.turning
+    except RegmorphError:  # not regular: no turning to keep (asked for again, it raises again)
+        pass
+    S = curve.segments
+    S.beziers, S.columns  # noqa: B018 - cached properties, computed now
+    done: dict = {}
+    for holder in (S, curve._turning, curve):
+        if holder is None:
+            continue
+        for name, value in list(vars(holder).items()):
+            if isinstance(value, np.ndarray) or (isinstance(value, tuple) and value
+                                                 and all(isinstance(v, np.ndarray) for v in value)):
+                object.__setattr__(holder, name, _own(value, done))  # Segments, CurveTurning: frozen
+    return sum(owned.nbytes for _, owned in done.values())
 
 
 def cached_curves(paths: list, make) -> list:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import functools
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from svgpathtools import Path
@@ -268,7 +268,7 @@ def outline_strokes(shape: Shape, keys=None) -> Shape:
     if shape.reading is None:
         return shape
     try:
-        return _build(shape.source, shape.reading, keys)
+        return replace(_build(shape.source, shape.reading, keys))  # a copy: the reading may be a batch's
     except RegmorphError as exc:
         raise exc.with_source(shape.source)
 
@@ -278,6 +278,9 @@ def _build(name: str, r: Reading, keys) -> Shape:
     memo = None if keys is None else frozenset(keys)
     if memo not in r.built:
         r.built[memo] = _assemble(name, r, keys)
+        from .filecache import built_grown
+
+        built_grown(r)  # a batch worker's kept shape holds one more
     return r.built[memo]
 
 

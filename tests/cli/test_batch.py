@@ -259,6 +259,26 @@ def _env():
     return env
 
 
+def _signalled(tmp_path, workers: str, ready, sig, group: bool = False):
+    """Run the batch of ``tmp_path/jobs.txt``, send ``sig`` once ``ready(proc)`` returns (to
+    its process group when ``group``); the process, its stdout and stderr."""
+    proc = subprocess.Popen(REGMORPH + ["batch", str(tmp_path / "jobs.txt"), "-j", workers],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(), cwd=tmp_path,
+                            start_new_session=group)
+    try:
+        ready(proc)
+        if group:
+            os.killpg(proc.pid, sig)
+        else:
+            proc.send_signal(sig)
+        stdout, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return proc, stdout, err
+
+
 @pytest.mark.parametrize("group, workers, sig", [(False, "2", signal.SIGINT), (True, "2", signal.SIGINT),
                                                  (False, "1", signal.SIGINT), (False, "2", signal.SIGTERM)],
                          ids=["batch-only", "process-group", "in-process", "sigterm"])
@@ -269,20 +289,8 @@ def test_ctrl_c_leaves_no_partial_file(tmp_path, group, workers, sig):
     out.mkdir()
     lines = [f"{OK} {CIRCLE} {out / f'j{k}_%04d.svg'} --frames 800 --samples 200 -q" for k in range(4)]
     (tmp_path / "jobs.txt").write_text("\n".join(lines))
-    proc = subprocess.Popen(REGMORPH + ["batch", str(tmp_path / "jobs.txt"), "-j", workers],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=_env(), cwd=tmp_path,
-                            start_new_session=group)
-    try:
-        wait_until_writing(proc, out, "the batch")
-        if group:
-            os.killpg(proc.pid, sig)
-        else:
-            proc.send_signal(sig)
-        stdout, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+    proc, stdout, err = _signalled(tmp_path, workers, lambda proc: wait_until_writing(proc, out, "the batch"),
+                                   sig, group)
     assert proc.returncode == 128 + sig
     lines = err.decode().strip().splitlines()
     assert lines[-1] == f"Error: interrupted ({sig.name}); existing outputs were left as they were"
@@ -314,3 +322,34 @@ def test_each_file_is_fsynced_and_each_folder_once(tmp_path, monkeypatch):
     assert result.exit_code == 0
     assert len(synced) == 5 and synced[-1] == str(tmp_path)
     assert all(Path(p).parent == tmp_path and Path(p).name.startswith(".regmorph-") for p in synced[:4])
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=lambda s: s.name)
+def test_finished_results_are_printed_on_an_interrupt(tmp_path, sig):
+    """Results are printed in job order, so the fast jobs after a slow first one wait: when
+    Ctrl-C, SIGTERM or SIGHUP ends the batch, their lines are printed before it exits."""
+    import time
+
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    fast = [tmp_path / f"{k}.svg" for k in range(3)]
+    lines = [f"{OK} {CIRCLE} {frames / 'f_%04d.svg'} --frames 3000 --samples 200 -q"]
+    lines += [f"{OK} {CIRCLE} {f} --frames 3 --samples 24" for f in fast]
+    (tmp_path / "jobs.txt").write_text("\n".join(lines))
+
+    def fast_done(proc):
+        deadline = time.monotonic() + 60
+        while not all(f.exists() for f in fast) and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.01)
+        time.sleep(0.5)  # the last fast result reaches the batch (it waits for job 1)
+        assert proc.poll() is None, "the batch ended before it could be interrupted"
+
+    proc, stdout, err = _signalled(tmp_path, "2", fast_done, sig)
+    assert proc.returncode == 128 + sig
+    got = [json.loads(line) for line in stdout.decode().splitlines()]
+    assert [(r["job"], r["status"]) for r in got] == [(2, 0), (3, 0), (4, 0)]
+    lines = err.decode().strip().splitlines()
+    assert lines[-1] == f"Error: interrupted ({sig.name}); existing outputs were left as they were"
+    assert re.match(r"^batch: 4 jobs, interrupted after 3: 3 ok, 0 failed, 0 skipped in [0-9.]+ s \(2 workers\)$",
+                    lines[-2])
+    assert os.listdir(frames) == []

@@ -24,6 +24,7 @@ OK, CIRCLE = BAD / "ok-square.svg", BAD / "ok-circle.svg"
 LEFT, RIGHT = ICONS / "mdi" / "arrow-left.svg", ICONS / "mdi" / "arrow-right.svg"
 HEART, MOON = ICONS / "fontawesome" / "regular-heart.svg", ICONS / "fontawesome" / "regular-moon.svg"
 OPTS = ["--frames", "7", "-q"]
+LUCIDE_HEART, LUCIDE_HOUSE = ICONS / "lucide" / "heart.svg", ICONS / "lucide" / "house.svg"
 
 
 def run(args):
@@ -59,7 +60,8 @@ def test_reused_files_give_the_outputs_of_morph(tmp_path, workers):
     into itself, and another option of the same file: every output is morph's, byte for byte."""
     cases = [(LEFT, RIGHT, OPTS), (LEFT, RIGHT, OPTS), (RIGHT, HEART, OPTS), (HEART, LEFT, OPTS),
              (LEFT, LEFT, OPTS), (MOON, HEART, OPTS), (HEART, MOON, [*OPTS, "--fit", "bbox"]),
-             (LEFT, RIGHT, [*OPTS, "--strokes", "outline"]), (MOON, RIGHT, OPTS)]
+             (LEFT, RIGHT, [*OPTS, "--strokes", "outline"]), (MOON, RIGHT, OPTS),
+             (LUCIDE_HEART, LUCIDE_HOUSE, OPTS), (LUCIDE_HOUSE, LUCIDE_HEART, OPTS)]  # outlined kept shapes
     (tmp_path / "batch").mkdir()
     (tmp_path / "morph").mkdir()
     lines = []
@@ -245,3 +247,70 @@ def test_the_segment_bound_is_honoured(tmp_path, reads):
             assert run_job([str(LEFT), str(HEART), "-o", str(tmp_path / f"{k}.svg"), "-q"])["status"] == 0
         assert len(filecache._shapes) == 0
     assert len(reads) == 4
+
+
+LUCIDE = ICONS / "lucide"
+STROKED = [LUCIDE / f"{n}.svg" for n in ("heart", "house", "carrot", "users", "folder-dot", "wifi-cog")]
+
+
+def _held_segments() -> int:
+    """Segments of every path reachable from the kept shapes, outlined versions included."""
+    paths = {}
+    for shape, _ in filecache._shapes._items.values():
+        for s in [shape, *shape.reading.built.values()]:
+            paths.update((id(p), p) for p in s.subpaths)
+    return sum(len(p) for p in paths.values())
+
+
+def test_outlined_strokes_count_in_the_segment_bound():
+    """Outlining a kept shape's strokes (a later job's --strokes auto) makes it hold 10-30
+    times its centreline segments: the bound counts them, so it holds for stroked icon sets."""
+    from io_svg.inputs import choose_strokes, read_input_shape
+
+    def shape(f):
+        return read_input_shape((f.name, f.read_bytes()))
+
+    with per_file_caches():  # no bound reached: heart alone grows from 8 segments to 8 + 195
+        heart, house = shape(LUCIDE / "heart.svg"), shape(LUCIDE / "house.svg")
+        before = filecache._shapes.used
+        a, _ = choose_strokes(heart, house, "outline")
+        assert filecache._shapes.used == _held_segments() > before + sum(len(p) for p in a.subpaths) - 1
+        assert a is not heart.reading.built[None]  # what a job gets is a copy
+    bound = 600
+    with per_file_caches(shape_segments=bound):
+        for k, f in enumerate(STROKED):
+            for g in STROKED[k + 1:k + 3]:
+                for strokes in ("auto", "outline"):
+                    choose_strokes(shape(f), shape(g), strokes)
+                    assert filecache._shapes.used == _held_segments() <= bound, (f.name, g.name)
+        assert len(filecache._shapes) > 0
+
+
+def test_a_kept_curve_holds_only_its_own_arrays():
+    """A kept curve of a drawing of many subpaths holds copies of its arrays, not views into
+    the tables of all the job's curves; every one is read-only and counted."""
+    from svgpathtools import parse_path
+
+    from io_svg.sample import Curve, _curves
+
+    d = " ".join(f"M{3 * k + 2} 0 A1 1 0 0 1 {3 * k} 0 A1 1 0 0 1 {3 * k + 2} 0 Z" for k in range(100))
+    paths = parse_path(d).continuous_subpaths()
+    with per_file_caches(curves=1):
+        got = _curves([dict(path0=p, path1=p) for p in paths])
+        kept = [c for c, _ in filecache._curves._items.values()]
+        assert len(kept) == 1 and isinstance(kept[0], Curve) and kept[0] in got.values()
+        c = kept[0]
+        arrays = {}
+        for holder in (c, c.segments, c.turning):
+            for v in vars(holder).values():
+                for a in (v if isinstance(v, tuple) else (v,)):
+                    if isinstance(a, np.ndarray):
+                        arrays[id(a)] = a
+        assert len(arrays) >= 12
+        for a in arrays.values():
+            assert a.base is None or a.base.nbytes <= a.nbytes
+            assert not a.flags.writeable
+        assert filecache._curves.used == sum(a.nbytes for a in arrays.values()) < 20_000
+    fresh = _curves([dict(path0=p, path1=p) for p in paths])  # outside a batch: the same numbers
+    same = fresh[id(paths[-1])] if id(paths[-1]) in fresh else None
+    assert same is not None and np.array_equal(same.F, got[id(paths[-1])].F)
