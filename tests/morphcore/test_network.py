@@ -169,9 +169,10 @@ def _setup_bits(setup):
     return out
 
 
-def _message(fn):
+def _message(fn, *args, **kwargs):
+    """The refusal (error type and message) of fn(*args, **kwargs), or None."""
     try:
-        fn()
+        fn(*args, **kwargs)
     except InputError as exc:
         return type(exc).__name__, str(exc)
     return None
@@ -198,8 +199,8 @@ def test_a_checked_pair_gives_the_same_setups_and_refusals():
             chosen = search.choose(shift, **tier)
             ends = [(i, j) for i, j, _ in search.candidates(shift)][:12]
             for trial in [chosen[:k] for k in range(1, len(chosen) + 1)] + [chosen + [d] for d in ends]:
-                plain = _message(lambda: prepare_network(p.P0, P1, trial))
-                checked = _message(lambda: prepare_network(p.P0, P1, trial, pair=pair))
+                plain = _message(prepare_network, p.P0, P1, trial)
+                checked = _message(prepare_network, p.P0, P1, trial, pair=pair)
                 assert plain == checked
                 if plain is None:
                     assert (_setup_bits(prepare_network(p.P0, P1, trial, pair=pair))
@@ -212,8 +213,8 @@ def test_a_checked_pair_gives_the_same_setups_and_refusals():
 
 def test_network_pair_refuses_what_prepare_network_refuses():
     for P0, P1 in ((circle(12), circle(12)[::-1]), (circle(12), circle(13)), (circle(12), np.zeros((12, 2)))):
-        assert _message(lambda: network_pair(P0, P1)) == _message(lambda: prepare_network(P0, P1, [(0, 6)]))
-        assert _message(lambda: network_pair(P0, P1)) is not None
+        assert _message(network_pair, P0, P1) == _message(prepare_network, P0, P1, [(0, 6)])
+        assert _message(network_pair, P0, P1) is not None
 
 
 # ----------------------------------------------------------------------------- solving
