@@ -166,9 +166,9 @@ def seeded_parameters(groups, C) -> list:
     lb = _limit(c_key, c_in, eg + 1j * np.where(xb == 1.0, 0.0, xb))  # at its end
     done_a, done_g = [], []
     total = 0
+    i0 = np.searchsorted(starts, eg + 1j * xa, side="right") - 1  # the pieces under each edge: i0 to i1
+    i1 = np.searchsorted(starts, eg + 1j * xb, side="left") - 1
     for _ in range(MAX_LEVELS):
-        i0 = np.searchsorted(starts, eg + 1j * xa, side="right") - 1
-        i1 = np.searchsorted(starts, eg + 1j * xb, side="left") - 1
         top = np.maximum.reduceat(rho, np.stack([i0, np.maximum(i1, i0) + 1], axis=1).ravel())[::2]
         L = xb - xa
         split = ((L * top > SEED_MARGIN) | (L > la) | (L > lb)) & (L > MIN_PIECE)
@@ -177,13 +177,17 @@ def seeded_parameters(groups, C) -> list:
             done_a.append(xa[~split])
             done_g.append(eg[~split])
             total += len(xa) - n
-            xa, xb, eg, la, lb = xa[split], xb[split], eg[split], la[split], lb[split]
+            xa, xb, eg, la, lb, i0, i1 = (x[split] for x in (xa, xb, eg, la, lb, i0, i1))
         if not n or total + 2 * n > MAX_SEEDS:
             break
         m = (xa + xb) / 2
+        key = eg + 1j * m
+        p = np.searchsorted(starts, key, side="right") - 1  # the piece m is in: the right half's first
+        q = p - (starts[p] == key)  # the last piece starting before m: the left half's last
         inf = np.full(n, np.inf)
         xa, xb, eg = np.concatenate([xa, m]), np.concatenate([m, xb]), np.concatenate([eg, eg])
         la, lb = np.concatenate([la, inf]), np.concatenate([inf, lb])
+        i0, i1 = np.concatenate([i0, p]), np.concatenate([q, i1])
     done_a.append(xa)
     done_g.append(eg)
     xa, eg = np.concatenate(done_a), np.concatenate(done_g)
