@@ -193,7 +193,7 @@ def _freeze(curve) -> int:
 
     curve.tangents()
     try:
-        curve.turning
+        curve.turning  # noqa: B018 - a cached property, computed now
     except RegmorphError:  # not regular: no turning to keep (asked for again, it raises again)
         pass
     S = curve.segments

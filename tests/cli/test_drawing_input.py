@@ -115,33 +115,25 @@ def test_error(tmp_path, body, options, error):
     assert not out.exists()
 
 
-def test_fit_that_loses_precision(tmp_path):
+@pytest.mark.parametrize("view_box, body, error", [
+    ("1e300 0 20 20", '<circle cx="10" cy="10" r="8"/>',
+     "--fit viewbox puts the drawing at coordinates up to 1e+300 and 16 units across; "
+     "regmorph needs sizes and coordinates between 1e-100 and 1e+100: check the viewBox, or use --fit bbox"),
+    # 1e23 from the origin: within the coordinate limit, but the 16-unit drawing placed there
+    # keeps no digit of its own (its points coincide): refused, as too far.
+    ("1e23 0 24 24", '<path d="M1 1 H23 V23 A 2 2 0 0 1 21 23 H1 Z"/>',
+     "--fit viewbox puts the drawing 18.6 units across at coordinates up to 8.33e+22, where its "
+     "points lose their precision (a drawing needs to be at least 1e-09 of its coordinates across): check the "
+     "viewBox, or use --fit bbox"),
+])
+def test_fit_that_loses_precision(tmp_path, view_box, body, error):
     far = tmp_path / "far.svg"
-    far.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="1e300 0 20 20"><circle cx="10" cy="10" r="8"/></svg>')
+    far.write_text(f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{view_box}">{body}</svg>')
     src, _ = _files(tmp_path, SQUARE)
     out = tmp_path / "o.svg"
     result = _run(src, far, "-o", out)
     assert result.exit_code == 1
-    assert result.stderr.splitlines() == [
-        f"Error: {far}: --fit viewbox puts the drawing at coordinates up to 1e+300 and 16 units across; "
-        "regmorph needs sizes and coordinates between 1e-100 and 1e+100: check the viewBox, or use --fit bbox"]
-    assert not out.exists()
-
-
-def test_fit_far_from_the_origin_loses_precision(tmp_path):
-    """A viewBox 1e23 from the origin: within the coordinate limit, but the 16-unit drawing
-    placed there keeps no digit of its own (its points coincide): refused, as too far."""
-    far = tmp_path / "far.svg"
-    far.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="1e23 0 24 24">'
-                   '<path d="M1 1 H23 V23 A 2 2 0 0 1 21 23 H1 Z"/></svg>')
-    src, _ = _files(tmp_path, SQUARE)
-    out = tmp_path / "o.svg"
-    result = _run(src, far, "-o", out)
-    assert result.exit_code == 1
-    assert result.stderr.splitlines() == [
-        f"Error: {far}: --fit viewbox puts the drawing 18.6 units across at coordinates up to 8.33e+22, where its "
-        "points lose their precision (a drawing needs to be at least 1e-09 of its coordinates across): check the "
-        "viewBox, or use --fit bbox"]
+    assert result.stderr.splitlines() == [f"Error: {far}: {error}"]
     assert not out.exists()
 
 
