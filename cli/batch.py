@@ -225,18 +225,24 @@ def run_job(args: list, skip_existing: bool = False) -> dict:
     return {"status": status, "error": error, "seconds": seconds, "notes": notes, "skipped": skipped}
 
 
+@contextlib.contextmanager
+def _job_state():
+    """What a process running many jobs keeps: each output folder fsync'ed once, when it
+    ends; each input file's shape and curves computed once (io_svg.filecache)."""
+    from io_svg.atomic import folder_syncs_deferred
+    from io_svg.filecache import per_file_caches
+
+    with folder_syncs_deferred(), per_file_caches():
+        yield
+
+
 def _worker(conn, skip_existing: bool = False) -> None:
     """A worker process: run the jobs sent over ``conn`` until it sends None."""
     try:
         for module in PRELOAD:  # spawned workers import once here; forked ones have them
             with contextlib.suppress(ImportError):
                 __import__(module)
-        from io_svg.atomic import folder_syncs_deferred
-        from io_svg.filecache import per_file_caches
-
-        # Each output folder fsync'ed once, when the worker ends; each input file's
-        # shape and curves computed once per worker (io_svg.filecache).
-        with folder_syncs_deferred(), per_file_caches():
+        with _job_state():
             while True:
                 args = conn.recv()
                 if args is None:
@@ -455,10 +461,7 @@ def batch(jobs_file, workers, shard, skip_existing):
     shown = min(size, max(len(runnable), 1))  # the pool starts no more workers than jobs: say what ran
     try:
         if size == 1:
-            from io_svg.atomic import folder_syncs_deferred
-            from io_svg.filecache import per_file_caches
-
-            with folder_syncs_deferred(), per_file_caches():
+            with _job_state():
                 for job in runnable:
                     emit(job, run_job(job.args, skip_existing))
         else:

@@ -87,17 +87,10 @@ class LRU:
         self._drop_oldest()
 
     def resize(self, key, size: float) -> None:
-        """The value at ``key`` now takes ``size`` (it grew): dropped when alone over the
-        bound, else the oldest dropped until the bounds hold again."""
+        """The value at ``key`` now takes ``size`` (it grew): :meth:`put` again."""
         found = self._items.get(key)
-        if found is None:
-            return
-        self.used += size - found[1]
-        if size > self.size:
-            self.used -= self._items.pop(key)[1] + size - found[1]
-            return
-        self._items[key] = (found[0], size)
-        self._drop_oldest()
+        if found is not None:
+            self.put(key, found[0], size)
 
     def _drop_oldest(self) -> None:
         while len(self._items) > self.count or self.used > self.size:
@@ -162,13 +155,14 @@ def built_grown(reading) -> None:
 
 
 def _curve_key(path):
+    """(the cache key of ``path``'s curve, its segment arrays), or (None, None)."""
     from .curve_turning import segment_arrays
 
     try:
         S = segment_arrays(path)
     except Exception:  # noqa: BLE001 - no curve: built (and refused) as without a cache
-        return None
-    return (S.kind.tobytes(), S.ctrl.tobytes(), S.arc.tobytes(), S.arc_delta.tobytes())
+        return None, None
+    return (S.kind.tobytes(), S.ctrl.tobytes(), S.arc.tobytes(), S.arc_delta.tobytes()), S
 
 
 def _own(value, done: dict):
@@ -210,15 +204,16 @@ def _freeze(curve) -> int:
 
 
 def cached_curves(paths: list, make) -> list:
-    """``make(paths)`` (a list of Curve, or of the error of a path that is none), the curves
-    of paths seen before taken from the cache instead; the new ones kept."""
+    """``make(paths, segments)`` (a list of Curve, or of the error of a path that is none;
+    ``segments``: each path's segment arrays when known, else None), the curves of paths
+    seen before taken from the cache instead; the new ones kept."""
     if _curves is None:
         return make(paths)
-    keys = [_curve_key(p) for p in paths]
+    keys, segs = zip(*(_curve_key(p) for p in paths)) if paths else ((), ())
     out = [_curves.get(k) if k is not None else None for k in keys]
     todo = [i for i, c in enumerate(out) if c is None]
     if todo:
-        for i, c in zip(todo, make([paths[i] for i in todo])):
+        for i, c in zip(todo, make([paths[i] for i in todo], [segs[i] for i in todo])):
             out[i] = c
             if keys[i] is not None and not isinstance(c, Exception):  # a curve, not why there is none
                 _curves.put(keys[i], c, _freeze(c))

@@ -40,6 +40,7 @@ end to end (:func:`_interp`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -49,7 +50,7 @@ from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_
 
 from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
 from .curve_turning import concatenated, segment_points
-from .seeding import seeded_parameters
+from .seeding import seed_tables, seeded_parameters
 
 __all__ = ["CurveSet", "refine_groups"]
 
@@ -119,11 +120,9 @@ class CurveSet:
                 unique.append(c)
         curves = unique
         self.curves = curves
-        self.seed_tables = None  # io_svg.seeding's curvature tables, when asked for
         self.m = np.array([c.m for c in curves], dtype=np.int64)
         self.base = np.cumsum(self.m) - self.m
         self.S = concatenated([c.segments for c in curves])
-        self.beziers = self.S.beziers  # no arcs: chord_bounds.bezier_bounds
         self.hodograph = np.concatenate([c.hodograph for c in curves])
         ends = [c.tangents() for c in curves]
         self.start = np.concatenate([a for a, _ in ends])
@@ -131,6 +130,11 @@ class CurveSet:
         self.turns = np.concatenate([c.turning.turns for c in curves])
         self.length = np.array([c.length for c in curves])
         self.arclength = _tables([(c.F, c.G) for c in curves])
+
+    @cached_property
+    def seed_tables(self) -> tuple:
+        """io_svg.seeding's curvature tables of the curves, made when first asked for."""
+        return seed_tables(self.curves)
 
     def global_params(self, cid: np.ndarray, s: np.ndarray) -> np.ndarray:
         """:meth:`io_svg.sample.Curve.global_params` of curves ``cid`` at ``s``."""
@@ -245,7 +249,7 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     def edge_bounds(cid, eps, ga, gb, za, chord):
         """D and the bound failures of edge-curves (flat arrays)."""
         pieces = sub_pieces(C.m[cid], ga, gb, C.base[cid])
-        if C.beziers:
+        if C.S.beziers:  # no arcs: chord_bounds.bezier_bounds
             return bezier_bounds(C.S, C.hodograph, pieces, za, chord, eps, MAX_CHORD_ANGLE)
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
         bad = D > MAX_CHORD_ANGLE

@@ -88,14 +88,8 @@ class Curve:
         self._G: np.ndarray | None = None
         self._ends: tuple[np.ndarray, np.ndarray] | None = None
         K = _table_points(m)
-        if _table is None:
-            t = np.linspace(0.0, 1.0, K + 1)
-            seg = np.repeat(np.arange(m), K)
-            tt = np.tile(t[:-1], m)
-            G = np.append(seg + tt, float(m))  # global parameter of every table point
-            Z = np.append(self.eval(seg, tt), 0j)
-        else:  # made by Curve.many: G, and Z with room for its last point
-            G, Z = _table
+        # the global parameter and point of every table point, Z with room for its last point
+        G, Z = _table_points_of([S])[0] if _table is None else _table
         Z[-1] = Z[0]  # closed: g = m is the start again
         d = np.abs(np.diff(Z))
         F = np.empty(len(Z))
@@ -112,11 +106,15 @@ class Curve:
         self.size = float(max(np.ptp(pts.real), np.ptp(pts.imag)))
 
     @staticmethod
-    def many(paths) -> list:
+    def many(paths, segments=None) -> list:
         """``Curve(p)`` of every path, the arc-length tables' points evaluated in one call
-        (the same numbers); a path that is no curve gives its RegmorphError instead."""
+        (the same numbers); a path that is no curve gives its RegmorphError instead.
+        ``segments``: the paths' segment arrays where already made (None: made here)."""
         segs: list = []
-        for p in paths:
+        for i, p in enumerate(paths):
+            if segments is not None and segments[i] is not None:
+                segs.append(segments[i])
+                continue
             try:
                 segs.append(segment_arrays(p))
             except RegmorphError as exc:
@@ -534,9 +532,9 @@ def _curves(jobs: list[dict]) -> dict:
     return {k: c for k, c in zip(paths, cached_curves(list(paths.values()), _new_curves)) if isinstance(c, Curve)}
 
 
-def _new_curves(paths: list) -> list:
+def _new_curves(paths: list, segments=None) -> list:
     """Curve.many of ``paths``, with the exact turning numbers of its curves (see :func:`_curves`)."""
-    made = Curve.many(paths)
+    made = Curve.many(paths, segments)
     ok = [c for c in made if isinstance(c, Curve)]
     found = curve_turnings([c.segments for c in ok]) if ok else None
     for c, (turning, G, ends) in zip(ok, found or []):

@@ -32,7 +32,7 @@ from morphcore.tolerances import CORNER_SHARE, CORNER_TOL, MAX_CHORD_ANGLE, MIN_
 from .chord_bounds import phase
 from .curve_turning import KIND_ARC
 
-__all__ = ["SEED_MARGIN", "seeded_parameters"]
+__all__ = ["SEED_MARGIN", "seed_tables", "seeded_parameters"]
 
 #: An edge is split in the prediction when its length times the largest density over it
 #: (predicted edges per unit of u) is above this: above 1 leaves more to the verified
@@ -49,7 +49,7 @@ STRAIGHT = 1e-9
 MAX_SEEDS = 100_000
 
 
-def _blocks(curves) -> tuple:
+def seed_tables(curves) -> tuple:
     """Per block of every curve (BLOCK per segment, laid end to end): its length, the
     Hausdorff factor kappa / 8 (arcs: their own offset) or kappa / 6 (cubics: their control
     points' hull), its curvature kappa, the sign of the curve's bend after its start, and
@@ -79,13 +79,14 @@ def _blocks(curves) -> tuple:
     with np.errstate(invalid="ignore", divide="ignore"):
         bend = phase(d / d[prv])
         kappa = np.abs(bend) / (0.5 * (ell + ell[prv]))  # at block end i
-    kappa = np.where(np.isfinite(kappa) & (np.abs(bend) > STRAIGHT) & (local % per != 0), kappa, 0.0)
+    joint = local % per == 0  # block i starts a segment
+    kappa = np.where(np.isfinite(kappa) & (np.abs(bend) > STRAIGHT) & ~joint, kappa, 0.0)
     bend = np.sign(bend[nxt])  # which way the curve bends after the start of block i
     kappa = np.maximum(kappa, kappa[nxt])
     length = np.repeat(np.array([c.length for c in curves]), sizes)
-    arc = np.repeat(np.concatenate([c.kind for c in curves]) == KIND_ARC, per[local % per == 0])
-    seg_first = np.flatnonzero(local % per == 0)
-    return (s1 - s0) * length, kappa / np.where(arc, 8.0, 6.0), kappa, bend, s0, s1, starts, seg_first
+    arc = np.repeat(np.concatenate([c.kind for c in curves]) == KIND_ARC, per[joint])
+    seg_first = np.flatnonzero(joint)
+    return (s1 - s0) * length, kappa / np.where(arc, 8.0, 6.0), kappa, bend, s0, s1, starts, sizes, seg_first
 
 
 def seeded_parameters(groups, C) -> list:
@@ -101,10 +102,7 @@ def seeded_parameters(groups, C) -> list:
     seeded = np.isfinite(t_eps) & (t_eps > 0)
     if not seeded.any():
         return [u for _, u in groups]
-    if C.seed_tables is None:
-        C.seed_tables = _blocks(C.curves)
-    ell, hull, kappa, _, s0, s1, c_start, seg_first = C.seed_tables
-    c_size = np.diff(np.append(c_start, len(ell)))
+    ell, hull, kappa, _, s0, s1, c_start, c_size, seg_first = C.seed_tables
     tid = np.flatnonzero(seeded)
     cid = np.array([C.index[id(tracks[t].curve)] for t in tid], dtype=np.int64)
     n = c_size[cid]
@@ -212,7 +210,7 @@ def _corners(C, tid, cid, off, plain):
     its sign and CORNER_SHARE of min(|theta|, pi - |theta|): the sides bending as theta
     does share pi - |theta| less that, the others |theta| less that.
     """
-    ell, _, kappa, bend, s0, _, c_start, seg_first = C.seed_tables
+    ell, _, kappa, bend, s0, _, c_start, c_size, seg_first = C.seed_tables
     m = C.m[cid]
     rows = np.repeat(np.arange(len(tid)), m)
     j = np.repeat(C.base[cid] - np.cumsum(m) + m, m) + np.arange(m.sum())
@@ -221,7 +219,7 @@ def _corners(C, tid, cid, off, plain):
     rows, j, theta = rows[corner], j[corner], theta[corner]
     c = cid[rows]
     after = seg_first[j]
-    before = np.where(j == C.base[c], c_start[c] + np.diff(np.append(c_start, len(ell)))[c], after) - 1
+    before = np.where(j == C.base[c], c_start[c] + c_size[c], after) - 1
     k_in, k_out = kappa[before], kappa[after]
     keep = CORNER_SHARE * np.minimum(np.abs(theta), np.pi - np.abs(theta))
     up_in, up_out = bend[before] * np.sign(theta) > 0, bend[after] * np.sign(theta) > 0  # towards +-pi

@@ -146,14 +146,6 @@ def _sweep(x0: np.ndarray, x1: np.ndarray):
     return order, cnt, per_frame
 
 
-def _frame_pairs(frames, order, cnt, frames_wanted):
-    """Materialise the sweep's candidates of the frames in ``frames_wanted``."""
-    B = next_vertices(frames)
-    y0 = np.minimum(frames[..., 1], B[..., 1])
-    y1 = np.maximum(frames[..., 1], B[..., 1])
-    return _y_overlapping(order, cnt, y0, y1, frames_wanted)
-
-
 def _y_overlapping(order, cnt, y0, y1, frames_wanted):
     """The sweep's candidates (flat indices a < b) of the wanted sets whose [y0, y1] (T, n) overlap too."""
     T, n = y0.shape
@@ -191,11 +183,13 @@ def _meeting(work: np.ndarray):
     """Meeting non-adjacent edge pairs of finite frames (T, n, 2): arrays
     (frame, i, j) with i < j."""
     T, n = work.shape[:2]
-    order, cnt, per_frame = _sweep_pairs(work)
+    Bw = next_vertices(work)
+    lo, hi = np.minimum(work, Bw), np.maximum(work, Bw)  # every edge's box, once
+    order, cnt, per_frame = _sweep(lo[..., 0], hi[..., 0])
     dense = (per_frame > SWEEP_PAIRS_PER_EDGE * n)
-    i, j = _frame_pairs(work, order, cnt, ~dense)
+    i, j = _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], ~dense)
     for f in np.flatnonzero(dense):
-        fi, fj, _ = _box_pairs(work[f], next_vertices(work[f]))
+        fi, fj, _ = _box_pairs(work[f], Bw[f])
         i, j = np.concatenate([i, f * n + np.minimum(fi, fj)]), np.concatenate([j, f * n + np.maximum(fi, fj)])
     ei, ej = i % n, j % n
     keep = (ej >= ei + 2) & ~((ei == 0) & (ej == n - 1))  # non-adjacent pairs only
@@ -203,7 +197,7 @@ def _meeting(work: np.ndarray):
     size = np.maximum(np.ptp(work[..., 0], axis=1), np.ptp(work[..., 1], axis=1))
     tol = ORIENTATION_TOL * np.maximum(size, 1e-300) ** 2
     flat = work.reshape(-1, 2)
-    B = next_vertices(work).reshape(-1, 2)
+    B = Bw.reshape(-1, 2)
     hit = _meet(flat, B, flat, B, i, j, tol[i // n])
     i, j = i[hit], j[hit]
     return i // n, i % n, j % n

@@ -113,12 +113,13 @@ def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, int]:
 
 
 def points_in_polygon(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Even-odd test of every point against one closed polygon: (m,) bool."""
+    """Even-odd test of every point against one closed polygon (n, 2): (m,) bool; or, with
+    polygons (T, n, 2), of point f (T, 2) against polygon f, every f at once: (T,) bool."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     x, y = points[:, 0:1], points[:, 1:2]
-    ax, ay = poly[:, 0], poly[:, 1]
+    ax, ay = poly[..., 0], poly[..., 1]
     nxt = next_vertices(poly)
-    bx, by = nxt[:, 0], nxt[:, 1]
+    bx, by = nxt[..., 0], nxt[..., 1]
     straddle = (ay > y) != (by > y)
     with np.errstate(divide="ignore", invalid="ignore"):
         xint = ax + (y - ay) * (bx - ax) / (by - ay)
@@ -319,11 +320,11 @@ def scaled_fits(P: np.ndarray, a: np.ndarray, parent: np.ndarray, siblings: list
             step = max(1, _FIT_BLOCK // (n * int(m[todo].max())))
             for lo_b in range(0, len(todo), step):
                 _edge_hits(todo[lo_b:lo_b + step])
-        out &= _points_in_polygons(Ps[:, 0], parent)
+        out &= points_in_polygon(Ps[:, 0], parent)
         for S, k, l, h in zip(siblings, kept, sib_lo, sib_hi):  # a sibling near the part: inside one another
             near = np.flatnonzero(out & k & np.all(lo <= h, axis=1) & np.all(l <= hi, axis=1))
             if len(near):
-                out[near] &= ~(_points_in_polygons(Ps[near, 0], S[near]) | _points_in_polygons(S[near, 0], Ps[near]))
+                out[near] &= ~(points_in_polygon(Ps[near, 0], S[near]) | points_in_polygon(S[near, 0], Ps[near]))
         for g in np.flatnonzero((m > 0) & ~brute).tolist():  # many edge pairs: scaled_fit's own sweep
             if g not in singles:
                 singles[g] = scaled_fit(P[g], a[g], parent[g], [S[g] for S in siblings])
@@ -522,19 +523,6 @@ _FIT_BLOCK = 1 << 20
 _FRAME_PAD = 1e-9
 
 
-def _points_in_polygons(points: np.ndarray, polys: np.ndarray) -> np.ndarray:
-    """:func:`points_in_polygon` of point f (T, 2) against polygon f (T, n, 2), for every
-    f at once (the same arithmetic, so the same answers): (T,) bool."""
-    x, y = points[:, 0:1], points[:, 1:2]
-    ax, ay = polys[..., 0], polys[..., 1]
-    nxt = next_vertices(polys)
-    bx, by = nxt[..., 0], nxt[..., 1]
-    straddle = (ay > y) != (by > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xint = ax + (y - ay) * (bx - ax) / (by - ay)
-    return np.count_nonzero(straddle & (x < xint), axis=1) % 2 == 1
-
-
 def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     """(T,) bool: the frames in which :func:`nesting_faults` may find a fault, every
     frame tested at once; ``frames[p]`` is part p's (T, n_p, 2).
@@ -582,7 +570,7 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     hit = _meet(A2, B2, a, b, tol[a // m])
     out[a[hit] // m] = True
     for c in np.flatnonzero(parents >= 0):  # a hole's first vertex outside its contour
-        out |= ~_points_in_polygons(frames[c][:, 0], frames[int(parents[c])])
+        out |= ~points_in_polygon(frames[c][:, 0], frames[int(parents[c])])
     if sibs.any():  # two holes of one contour, one inside the other: only boxes that meet
         sib = np.flatnonzero(sibs)
         lo = np.stack([frames[q].min(axis=1) for q in sib], axis=1) - pad
@@ -595,8 +583,8 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
             g = f[(i == u) & (j == v)]
             g = g[~out[g]]
             if len(g):
-                out[g] |= (_points_in_polygons(frames[u][g, 0], frames[v][g])
-                           | _points_in_polygons(frames[v][g, 0], frames[u][g]))
+                out[g] |= (points_in_polygon(frames[u][g, 0], frames[v][g])
+                           | points_in_polygon(frames[v][g, 0], frames[u][g]))
     return out
 
 
