@@ -45,6 +45,7 @@ from functools import cached_property
 import numpy as np
 
 from morphcore.errors import InputError, LimitError, RegmorphError
+from morphcore.polygon import ring_neighbours
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
@@ -285,10 +286,9 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     u = np.concatenate([np.asarray(u, dtype=np.float64) for _, u in groups])
     grp = np.repeat(np.arange(len(groups)), sizes)
     tid, g, z = vertices(grp, u)
-    first = np.cumsum(sizes) - sizes
-    nxt = np.arange(len(u)) + 1
     last = np.cumsum(sizes) - 1
-    nxt[last] = first
+    first = last + 1 - sizes
+    nxt, prev = ring_neighbours(sizes)  # the vertex after each, and the edge into each
     ua, ub = u, u[nxt]
     ub[last] = 1.0
     ga, gb, za, zb = g, g[nxt], z, z[nxt]
@@ -298,8 +298,6 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     splittable = (ub - ua) > MIN_PIECE
     child = np.full(len(u), -1)
     front = np.arange(len(u))
-    prev = np.arange(len(u)) - 1  # the edge into each vertex
-    prev[first] = last
     # corners: vertex v (track k) has edge v out and edge prev[v] in
     v, j = corners(tid, g)
     cv_out, cv_k = np.divmod(v, K)

@@ -544,7 +544,7 @@ def _new_curves(paths: list, segments=None) -> list:
 
 def _polygons(C, done) -> list:
     """The (P0, P1) of every refined plan: points at s(u) of both tracks, all at once; and
-    the turning numbers of both polygons (:func:`_turning_numbers`)."""
+    the turning numbers of both polygons."""
     if not done:
         return []
     tracks = [(tr, u) for p, u in done for tr in p.tracks]
@@ -553,26 +553,9 @@ def _polygons(C, done) -> list:
     cid = np.repeat(np.array([C.index[id(tr.curve)] for tr, _ in tracks], dtype=np.int64), sizes)
     z = C.points(cid, s)
     XY = np.column_stack([z.real, z.imag])
-    taus = _turning_numbers(XY, sizes).tolist()
+    taus = turning_numbers(XY, sizes).tolist()
     P = np.split(XY, np.cumsum(sizes)[:-1])
     return [((P[2 * k], P[2 * k + 1]), (taus[2 * k], taus[2 * k + 1])) for k in range(len(done))]
-
-
-def _turning_numbers(XY: np.ndarray, sizes: np.ndarray) -> np.ndarray:
-    """Turning numbers of polygons laid end to end (``sizes`` vertices each): the turns of
-    :func:`morphcore.polygon.external_angles`, summed per polygon and rounded."""
-    if sizes.min() < 3:
-        return np.array([int(turning_numbers(P)) for P in np.split(XY, np.cumsum(sizes)[:-1])])
-    ends = np.cumsum(sizes)
-    starts = ends - sizes
-    nxt = np.arange(1, len(XY) + 1)
-    nxt[ends - 1] = starts
-    E = XY[nxt] - XY
-    prv = np.arange(-1, len(XY) - 1)
-    prv[starts] = ends - 1
-    Ep = E[prv]
-    theta = np.arctan2(Ep[:, 0] * E[:, 1] - Ep[:, 1] * E[:, 0], Ep[:, 0] * E[:, 0] + Ep[:, 1] * E[:, 1])
-    return np.rint(np.add.reduceat(theta, starts) / (2 * np.pi)).astype(np.int64)
 
 
 @dataclass

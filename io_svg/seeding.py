@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from morphcore.polygon import ring_neighbours
 from morphcore.tolerances import CORNER_SHARE, CORNER_TOL, MAX_CHORD_ANGLE, MIN_PIECE
 
 from .chord_bounds import phase
@@ -67,10 +68,7 @@ def seed_tables(curves) -> tuple:
     per = np.repeat(sizes // np.array([c.m for c in curves], dtype=np.int64), sizes)  # blocks per segment
     ends = np.cumsum(sizes)
     starts = ends - sizes
-    nxt = np.arange(1, len(Z) + 1)
-    nxt[ends - 1] = starts
-    prv = np.arange(-1, len(Z) - 1)
-    prv[starts] = ends - 1
+    nxt, prv = ring_neighbours(sizes)
     s1 = s0[nxt]
     s1[ends - 1] = 1.0
     d = Z[nxt] - Z

@@ -16,6 +16,7 @@ from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
 __all__ = [
     "as_polygon",
     "next_vertices",
+    "ring_neighbours",
     "edge_vectors",
     "edge_lengths",
     "arc_lengths",
@@ -51,6 +52,22 @@ def next_vertices(P: np.ndarray) -> np.ndarray:
     """Each vertex's successor, cyclically: the values of ``np.roll(P, -1, axis=-2)``, in a new
     C-ordered array, without np.roll's overhead. Works on ``(..., n, 2)`` arrays."""
     return np.concatenate([P[..., 1:, :], P[..., :1, :]], axis=-2)
+
+
+def ring_neighbours(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The successor and the predecessor of each item of rings laid end to end (``sizes``
+    items each, at least one): indices into the concatenation, cyclic within each ring.
+
+    >>> [a.tolist() for a in ring_neighbours(np.array([3, 2]))]
+    [[1, 2, 0, 4, 3], [2, 0, 1, 4, 3]]
+    """
+    ends = np.cumsum(sizes)
+    starts = ends - sizes
+    nxt = np.arange(1, ends[-1] + 1)
+    nxt[ends - 1] = starts
+    prv = np.arange(-1, ends[-1] - 1)
+    prv[starts] = ends - 1
+    return nxt, prv
 
 
 def edge_vectors(P: np.ndarray) -> np.ndarray:
@@ -118,7 +135,11 @@ def external_angles(P: np.ndarray) -> np.ndarray:
     Works on ``(..., n, 2)``.
     """
     E = edge_vectors(P)
-    Eprev = np.roll(E, 1, axis=-2)  # edge j-1 arrives at vertex j
+    return _turns(np.roll(E, 1, axis=-2), E)  # edge j-1 arrives at vertex j
+
+
+def _turns(Eprev: np.ndarray, E: np.ndarray) -> np.ndarray:
+    """The angle from each edge of ``Eprev`` to the edge of ``E`` after it, in [-pi, pi]."""
     cross = Eprev[..., 0] * E[..., 1] - Eprev[..., 1] * E[..., 0]
     dot = Eprev[..., 0] * E[..., 0] + Eprev[..., 1] * E[..., 1]
     return np.arctan2(cross, dot)
@@ -156,21 +177,31 @@ def turning_number(P: ArrayLike) -> int:
     return int(turning_numbers(P))
 
 
-def turning_numbers(P: np.ndarray) -> np.ndarray:
-    """sum(theta_j) / 2pi rounded, per polygon of ``(..., n, 2)``, without checks.
+def turning_numbers(P: np.ndarray, sizes: np.ndarray | None = None) -> np.ndarray:
+    """sum(theta_j) / 2pi rounded, per polygon of ``(..., n, 2)``, without checks; with
+    ``sizes``, per polygon of ``(N, 2)`` vertices laid end to end (``sizes`` vertices each,
+    at least one).
 
     The one place the formula is written; :func:`turning_number` is the checked
     form for one polygon.
 
     >>> turning_numbers(np.array([[[0, 0], [1, 0], [0, 1]], [[0, 0], [0, 1], [1, 0]]], float)).tolist()
     [1, -1]
+    >>> turning_numbers(np.array([[0, 0], [1, 0], [0, 1], [0, 0], [0, 1], [1, 0]], float), np.array([3, 3])).tolist()
+    [1, -1]
     """
-    return turns_to_turning_number(external_angles(P))
+    if sizes is None:
+        return turns_to_turning_number(external_angles(P))
+    nxt, prv = ring_neighbours(sizes)
+    E = P[nxt] - P
+    return turns_to_turning_number(_turns(E[prv], E), np.cumsum(sizes) - sizes)
 
 
-def turns_to_turning_number(theta: np.ndarray) -> np.ndarray:
-    """sum_j theta_j / 2 pi, rounded, over the last axis of external angles ``theta``."""
-    return np.rint(theta.sum(axis=-1) / (2 * np.pi)).astype(np.int64)
+def turns_to_turning_number(theta: np.ndarray, starts: np.ndarray | None = None) -> np.ndarray:
+    """sum_j theta_j / 2 pi, rounded, over the last axis of external angles ``theta``; with
+    ``starts``, over each run of a 1-d ``theta`` from one start to the next."""
+    total = theta.sum(axis=-1) if starts is None else np.add.reduceat(theta, starts)
+    return np.rint(total / (2 * np.pi)).astype(np.int64)
 
 
 def winding_numbers(P: np.ndarray, q: np.ndarray) -> np.ndarray:
