@@ -72,7 +72,7 @@ def ring_neighbours(sizes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def edge_vectors(P: np.ndarray) -> np.ndarray:
     """Edge j = P[j+1] - P[j] (mod n). Works on ``(..., n, 2)``."""
-    return np.roll(P, -1, axis=-2) - P
+    return next_vertices(P) - P
 
 
 def edge_lengths(P: np.ndarray) -> np.ndarray:
