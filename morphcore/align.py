@@ -46,14 +46,22 @@ def _corr(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def shift_cost(phi0, phi1, tau1: int, shift: int, k: int, w=None) -> float:
     """The angle cost of one (shift, k), computed directly in O(n)."""
-    phi0 = np.asarray(phi0, dtype=np.float64)
-    phi1 = np.asarray(phi1, dtype=np.float64)
-    n = len(phi0)
-    w = np.ones(n) if w is None else np.asarray(w, dtype=np.float64)
-    idx = np.arange(n) + shift
+    phi0, phi1, w = _pairs(phi0, phi1, w, "length n > 0")
+    return float(_exact_costs(phi0[None], phi1[None], [tau1], np.array([[shift]]), np.array([[[k]]]), w)[0, 0, 0])
+
+
+def _exact_costs(phi0: np.ndarray, phi1: np.ndarray, tau1: list, shifts: np.ndarray, ks: np.ndarray,
+                 w: np.ndarray) -> np.ndarray:
+    """sum_j w_j (phi1_{j+delta} + 2 pi k - phi0_j)^2 of every row of ``phi0`` and ``phi1``
+    ((p, n), target turning numbers ``tau1``) at its shifts delta ``shifts`` (p, s), each
+    with its values of k ``ks`` (p, s, c): (p, s, c), every one in one array operation."""
+    n = phi0.shape[1]
+    idx = np.arange(n) + shifts[:, :, None]
     wraps = idx // n  # how many laps past the end: each adds 2 pi tau1
-    psi = phi1[idx % n] + 2 * np.pi * tau1 * wraps
-    return float(np.sum(w * (psi + 2 * np.pi * k - phi0) ** 2))
+    psi = np.take_along_axis(phi1[:, None, :], idx % n, axis=2) + (np.array([2 * np.pi * t for t in tau1])
+                                                                    [:, None, None] * wraps)
+    terms = w * (psi[:, :, None, :] + (2 * np.pi * ks)[:, :, :, None] - phi0[:, None, None, :]) ** 2
+    return np.sum(terms, axis=-1)
 
 
 def _costs(phi0: np.ndarray, phi1: np.ndarray, tau1: list[int], w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -158,12 +166,7 @@ def _best(phi0: np.ndarray, phi1: np.ndarray, tau1: list[int], w: np.ndarray) ->
     order = np.argsort(cost, axis=1)[:, : min(_RESCORE, n)]
     kk = np.take_along_axis(k, order, axis=1).astype(np.int64)
     ks = kk[:, :, None] + np.array([0, -1, 1])
-    idx = np.arange(n) + order[:, :, None]
-    wraps = idx // n  # how many laps past the end: each adds 2 pi tau1 (as in shift_cost)
-    psi = np.take_along_axis(phi1[:, None, :], idx % n, axis=2) + (np.array([2 * np.pi * t for t in tau1])
-                                                                    [:, None, None] * wraps)
-    terms = w * (psi[:, :, None, :] + (2 * np.pi * ks)[:, :, :, None] - phi0[:, None, None, :]) ** 2
-    exact = np.sum(terms, axis=-1).tolist()
+    exact = _exact_costs(phi0, phi1, tau1, order, ks, w).tolist()
     out = []
     for r in range(len(tau1)):
         best = None
