@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError, LimitError, NotRegularError
-from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO
+from .tolerances import ANGLE_MARGIN, COORDINATE_LIMIT, MIN_EDGE_RATIO, WINDING_CHUNK_VALUES
 
 __all__ = [
     "as_polygon",
@@ -209,15 +209,22 @@ def winding_numbers(P: np.ndarray, q: np.ndarray) -> np.ndarray:
 
     The turning-number formula applied to the turns of the direction from
     each point to the polygon's vertices, each turn taken in [-pi, pi).
+    Points go in blocks of about :data:`~morphcore.tolerances.WINDING_CHUNK_VALUES`
+    point x vertex pairs, so the temporaries stay bounded (each point's sum is
+    the same as in one block).
 
     >>> sq = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
     >>> winding_numbers(sq, np.array([[1, 1], [3, 1]], float)).tolist()
     [1, 0]
     """
-    d = P[None, :, :] - q[:, None, :]
-    ang = np.arctan2(d[..., 1], d[..., 0])
-    turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
-    return turns_to_turning_number((turn + np.pi) % (2 * np.pi) - np.pi)
+    step = max(1, WINDING_CHUNK_VALUES // max(1, len(P)))  # points per block: bounded temporaries
+    out = np.empty(len(q), dtype=np.int64)
+    for i in range(0, len(q), step):
+        d = P[None, :, :] - q[i:i + step, None, :]
+        ang = np.arctan2(d[..., 1], d[..., 0])
+        turn = np.diff(np.concatenate([ang, ang[:, :1]], axis=1), axis=1)
+        out[i:i + step] = turns_to_turning_number((turn + np.pi) % (2 * np.pi) - np.pi)
+    return out
 
 
 def check_regular(P: np.ndarray, name: str = "polygon") -> None:

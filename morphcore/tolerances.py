@@ -43,6 +43,7 @@ __all__ = [
     "CLOSING_CHUNK_VALUES",
     "NETWORK_CHUNK_VALUES",
     "STREAM_VALUES",
+    "WINDING_CHUNK_VALUES",
     "TABLE",
 ]
 
@@ -153,6 +154,10 @@ NETWORK_CHUNK_VALUES = 1 << 22
 #: Above this many vertices (frames x n) per job, frames are produced in blocks
 #: of about this many vertices (64 MiB of float64 x, y).
 STREAM_VALUES = 1 << 22
+#: Point x vertex pairs per block of a winding-number count (polygon.winding_numbers):
+#: its half a dozen float64 temporaries stay near 12 MiB whatever the sizes (one
+#: 54 KB logo asked 94 subpaths at once for 333 MB).
+WINDING_CHUNK_VALUES = 1 << 18
 
 #: The table: name -> (value, what it bounds), for documentation and tests.
 TABLE = {name: globals()[name] for name in __all__ if name != "TABLE"}

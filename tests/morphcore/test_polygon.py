@@ -60,3 +60,23 @@ def test_common_duplicates_are_removed_one_sided_are_refused():
     R = np.array([[0, 0], [1, 0], [1, 0.5], [1, 1], [0, 1]], float)
     with pytest.raises(NotRegularError, match="source has a zero-length edge from vertex 1"):
         remove_common_duplicates(P, R)
+
+
+def test_winding_numbers_in_blocks_are_those_of_one_block(monkeypatch):
+    """Points go in blocks of WINDING_CHUNK_VALUES point x vertex pairs (a 54 KB logo asked 94
+    subpaths at once for 333 MB): blocks of 3 points and of all of them give the same integers,
+    the exact ones for a circle wound twice (2 inside, 0 outside)."""
+    from morphcore import polygon
+
+    t = np.linspace(0, 4 * np.pi, 3000, endpoint=False)
+    P = np.c_[np.cos(t), np.sin(t)] * (1 + 0.2 * np.cos(7 * t))[:, None]
+    rng = np.random.default_rng(5)
+    q = rng.uniform(-1.5, 1.5, (500, 2))
+    monkeypatch.setattr(polygon, "WINDING_CHUNK_VALUES", 3 * len(P))
+    blocks = polygon.winding_numbers(P, q)
+    monkeypatch.setattr(polygon, "WINDING_CHUNK_VALUES", len(P) * len(q))
+    whole = polygon.winding_numbers(P, q)
+    assert np.array_equal(blocks, whole) and blocks.dtype == np.int64
+    r = np.hypot(*q.T)
+    assert set(blocks[r < 0.75]) == {2} and set(blocks[r > 1.25]) == {0}
+    assert polygon.winding_numbers(P, q[:0]).shape == (0,)
