@@ -29,7 +29,7 @@ import numpy as np
 
 from .curve_turning import KIND_ARC, Segments, arc_direction, arc_sweep, restrict
 
-__all__ = ["bezier_bounds", "chord_deviation", "hausdorff_bound", "phase", "sub_pieces", "tent_bound"]
+__all__ = ["bezier_bounds", "chord_deviation", "hausdorff_bound", "phase", "sub_pieces", "tent_bound", "tent_tests"]
 
 
 def sub_pieces(m, ga: np.ndarray, gb: np.ndarray, base=0):
@@ -113,7 +113,7 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
         with np.errstate(invalid="ignore", divide="ignore"):
             ang = np.abs(phase(C / c[:, None]))
         dev = np.where((C != 0).all(axis=1) & (c != 0), ang.max(axis=1), np.inf)
-        return _per_chord(dev, piece, len(ga))
+        return _right_angle(_per_chord(dev, piece, len(ga)))
     dev = np.full(len(piece), np.inf)
     cub = ~arc
     if cub.any():
@@ -128,7 +128,7 @@ def chord_deviation(S: Segments, G: np.ndarray, ga: np.ndarray, gb: np.ndarray,
             d0 = np.angle(arc_direction(S, s, ta[arc]) / c[arc])
         d1 = d0 + arc_sweep(S, s, ta[arc], tb[arc])
         dev[arc] = np.where(c[arc] != 0, np.maximum(np.abs(d0), np.abs(d1)), np.inf)
-    return _per_chord(dev, piece, len(ga))
+    return _right_angle(_per_chord(dev, piece, len(ga)))
 
 
 def phase(z: np.ndarray) -> np.ndarray:
@@ -136,16 +136,38 @@ def phase(z: np.ndarray) -> np.ndarray:
     return np.arctan2(z.imag, z.real)
 
 
-def _per_chord(dev: np.ndarray, piece: np.ndarray, n: int) -> np.ndarray:
-    """D per chord: the largest deviation over its sub-pieces (inf where one is not
-    finite or D reaches pi/2)."""
-    dev = np.where(np.isfinite(dev), dev, np.inf)
+def _per_chord(values: np.ndarray, piece: np.ndarray, n: int) -> np.ndarray:
+    """The largest of ``values`` over each of ``n`` chords' sub-pieces (``piece``: the chord of
+    each; every chord has one at least), at least 0; inf where one is not finite. A maximum
+    is exact: the same numbers in whatever order (``maximum.at``: faster than
+    ``maximum.reduceat`` and the search for each chord's first sub-piece)."""
+    values = np.where(np.isfinite(values), values, np.inf)
     if len(piece) == n:  # one sub-piece per chord (piece is arange(n))
-        D = np.maximum(0.0, dev)
-    else:
-        D = np.zeros(n)
-        np.maximum.at(D, piece, dev)
+        return np.maximum(0.0, values)
+    out = np.zeros(n)
+    np.maximum.at(out, piece, values)
+    return out
+
+
+def _right_angle(D: np.ndarray) -> np.ndarray:
+    """D where it is below pi/2, else inf (no bound)."""
     return np.where(D < np.pi / 2, D, np.inf)
+
+
+def _capped(dist: np.ndarray, tent: np.ndarray, D: np.ndarray, norm: np.ndarray) -> np.ndarray:
+    """The Hausdorff bound of chords: their pieces' largest distance ``dist`` capped by the
+    tent bound; inf where D has no bound or the chord has no length."""
+    return np.where(np.isfinite(D) & (norm > 0), np.minimum(dist, tent), np.inf)
+
+
+def tent_tests(D: np.ndarray, norm: np.ndarray, tent: np.ndarray, eps: np.ndarray, max_angle: float):
+    """``(bad, test)``: the chords whose D is above ``max_angle`` (they miss a bound), and of
+    the others those with a tolerance (finite ``eps``) that the tent bound ``tent``
+    (:func:`tent_bound` of chord lengths ``norm`` and D) does not settle: the chords whose
+    Hausdorff bound is to be computed. H <= tent, so where the tent is within the tolerance
+    (most short edges), the chord passes without its control points' distances."""
+    bad = D > max_angle
+    return bad, ~bad & np.isfinite(eps) & ~((tent <= eps) & (norm > 0))
 
 
 def _arc_offset(S: Segments, seg, ta, tb, a, c) -> np.ndarray:
@@ -216,13 +238,7 @@ def hausdorff_bound(S: Segments, ga: np.ndarray, gb: np.ndarray, start: np.ndarr
             C = _cubic_restrict(S.ctrl[seg[cub]], ta[cub], tb[cub])
             off = np.abs(((C - start[piece[cub], None]) * np.conj(c[cub, None])).imag) / norm[piece[cub], None]
             dist[cub] = off.max(axis=1)
-    dist = np.where(np.isnan(dist), np.inf, dist)
-    if len(piece) == len(chord):  # one sub-piece per chord
-        out = np.maximum(0.0, dist)
-    else:
-        out = np.zeros(len(chord))
-        np.maximum.at(out, piece, dist)
-    return np.where(np.isfinite(D) & (norm > 0), np.minimum(out, tent), np.inf)
+    return _capped(_per_chord(dist, piece, len(chord)), tent, D, norm)
 
 
 def bezier_bounds(S: Segments, G: np.ndarray, pieces, start: np.ndarray, chord: np.ndarray, eps: np.ndarray,
@@ -232,25 +248,19 @@ def bezier_bounds(S: Segments, G: np.ndarray, pieces, start: np.ndarray, chord: 
     (:func:`hausdorff_bound`) above its ``eps``, tested only where the tent bound
     (:func:`tent_bound`) does not settle it. ``pieces``: :func:`sub_pieces` of the chords.
 
-    The same operations on the same numbers as those functions, in fewer calls; the
-    largest value over a chord's sub-pieces by ``maximum.reduceat`` (a maximum is exact).
+    The same operations on the same numbers as those functions, in fewer calls.
     """
     piece, seg, ta, tb = pieces
-    n = len(chord)
-    one = len(piece) == n  # one sub-piece per chord (piece is arange(n))
-    starts = None if one else np.searchsorted(piece, np.arange(n))  # each chord's first sub-piece
+    one = len(piece) == len(chord)  # one sub-piece per chord (piece is arange(n))
     with np.errstate(invalid="ignore", divide="ignore"):
         c = chord if one else chord[piece]
         C = restrict(G[seg], ta, tb)
         ang = np.abs(phase(C / c[:, None]))
         dev = np.where((C != 0).all(axis=1) & (c != 0), ang.max(axis=1), np.inf)
-        dev = np.where(np.isfinite(dev), dev, np.inf)
-        D = np.maximum(0.0, dev if one else np.maximum.reduceat(dev, starts))
-        D = np.where(D < np.pi / 2, D, np.inf)
-        bad = D > max_angle
+        D = _right_angle(_per_chord(dev, piece, len(chord)))
         norm = np.abs(chord)
         tent = tent_bound(norm, D)
-        test = ~bad & np.isfinite(eps) & ~((tent <= eps) & (norm > 0))
+        bad, test = tent_tests(D, norm, tent, eps, max_angle)
         near = np.flatnonzero(test)
         if near.size:
             if one:
@@ -260,11 +270,6 @@ def bezier_bounds(S: Segments, G: np.ndarray, pieces, start: np.ndarray, chord: 
                 at = piece[sub]
             Q = _cubic_restrict(S.ctrl[seg[sub]], ta[sub], tb[sub])
             off = np.abs(((Q - start[at, None]) * np.conj(chord[at, None])).imag) / norm[at, None]
-            dist = off.max(axis=1)
-            dist = np.where(np.isnan(dist), np.inf, dist)
-            if not one:
-                dist = np.maximum.reduceat(dist, np.searchsorted(at, near))
-            Dn, nn = D[near], norm[near]
-            H = np.where(np.isfinite(Dn) & (nn > 0), np.minimum(np.maximum(0.0, dist), tent[near]), np.inf)
-            bad[near] = H > eps[near]
+            dist = _per_chord(off.max(axis=1), at if one else (np.cumsum(test) - 1)[at], near.size)
+            bad[near] = _capped(dist, tent[near], D[near], norm[near]) > eps[near]
     return D, bad

@@ -49,7 +49,7 @@ from morphcore.polygon import ring_neighbours
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
-from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
+from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound, tent_tests
 from .curve_turning import concatenated, segment_points
 from .seeding import seed_tables, seeded_parameters
 
@@ -253,12 +253,8 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
         if C.S.beziers:  # no arcs: chord_bounds.bezier_bounds
             return bezier_bounds(C.S, C.hodograph, pieces, za, chord, eps, MAX_CHORD_ANGLE)
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
-        bad = D > MAX_CHORD_ANGLE
-        test = ~bad & np.isfinite(eps)  # the others fail already
-        # H <= (|c| / 2) tan D (chord_bounds.tent_bound): where that is within the tolerance
-        # already (most short edges), the edge passes without the control points' distances.
         norm = np.abs(chord)
-        test &= ~((tent_bound(norm, D) <= eps) & (norm > 0))
+        bad, test = tent_tests(D, norm, tent_bound(norm, D), eps, MAX_CHORD_ANGLE)
         if test.any():
             near = np.flatnonzero(test)
             piece, seg, ta, tb = pieces
