@@ -23,7 +23,8 @@ import numpy as np
 
 from morphcore.errors import InputError
 
-__all__ = ["DEFAULTS", "Paint", "StyleSheet", "cascade", "hex_colour", "paint_frames", "parse_colour", "paint_of"]
+__all__ = ["DEFAULTS", "Paint", "StyleSheet", "cascade", "hex_colour", "hex_colours", "paint_frames", "parse_colour",
+           "paint_of"]
 
 #: Initial values of the properties regmorph reads (SVG 2 / CSS).
 DEFAULTS = {
@@ -284,11 +285,17 @@ class Paint:
 
 
 def hex_colour(rgb) -> str:
-    """``#rrggbb`` for (r, g, b) in 0..255; ``none`` for None."""
+    """``#rrggbb`` for (r, g, b) in 0..255 (:func:`hex_colours` of one colour); ``none`` for None."""
     if rgb is None:
         return "none"
-    r, g, b = (int(round(min(max(v, 0.0), 255.0))) for v in rgb)
-    return f"#{r:02x}{g:02x}{b:02x}"
+    return hex_colours(np.array(rgb, dtype=np.float64)[:, None])[0]
+
+
+def hex_colours(rgb: np.ndarray) -> list[str]:
+    """``#rrggbb`` of each column (r, g, b) of ``rgb`` (3, k): each channel clamped to 0..255
+    and rounded half to even; each distinct colour formatted once."""
+    v = np.rint(np.minimum(np.maximum(rgb, 0.0), 255.0)).astype(np.int64)
+    return _texts(v[0] * 65536 + v[1] * 256 + v[2], "#{:06x}")
 
 
 def paint_of(props: dict[str, str], resolve_url=None) -> Paint:
@@ -386,8 +393,7 @@ def paint_frames(p0: Paint, p1: Paint, times) -> tuple[dict[str, str], dict[str,
         if getattr(p0, f"{what}_current") and getattr(p1, f"{what}_current"):
             columns[what] = ["currentColor"] * len(t)
         else:
-            rgb = np.rint(np.clip(np.stack([u * x + t * y for x, y in zip(c0, c1)]), 0.0, 255.0)).astype(np.int64)
-            columns[what] = _texts(rgb[0] * 65536 + rgb[1] * 256 + rgb[2], "#{:06x}")
+            columns[what] = hex_colours(np.stack([u * x + t * y for x, y in zip(c0, c1)]))
         columns[f"{what}-opacity"] = mixed(o0, o1, "{:.4g}")
         if what == "stroke":
             w0 = p0.stroke_width if p0.strokes else p1.stroke_width

@@ -1,5 +1,6 @@
 """Styles as a browser reads them (issue 11): the cascade, inheritance, colours, opacities."""
 
+import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
@@ -94,6 +95,18 @@ def test_paint_frames_animate_only_what_differs():
     const, varying = paint_frames(Paint(fill=(255, 0, 0)), Paint(fill=(0, 0, 255), fill_opacity=0.5), [0, 0.5, 1])
     assert const == {"fill": "#ff0000", "fill-opacity": "1", "fill-rule": "nonzero"}
     assert varying == {"fill": ["#ff0000", "#800080", "#0000ff"], "fill-opacity": ["1", "0.75", "0.5"]}
+
+
+def test_hex_colour_clamps_and_rounds_half_to_even():
+    """One colour and many (paint_frames' columns) are the one formula: clamped to 0..255,
+    rounded half to even (as Python's round and np.rint), two hex digits a channel."""
+    from io_svg.styles import hex_colour, hex_colours
+
+    assert hex_colour((254.5, 0.5, 1.5)) == "#fe0002"
+    assert hex_colour([-3.0, 300.0, 127.5]) == "#00ff80"
+    assert hex_colour((float("inf"), -float("inf"), 15.499999999999998)) == "#ff000f"
+    assert hex_colour(None) == "none"
+    assert hex_colours(np.array([[254.5, 0.0], [0.5, 16.0], [1.5, 255.0]])) == ["#fe0002", "#0010ff"]
 
 
 def frame_by_frame(p0, p1, times):
