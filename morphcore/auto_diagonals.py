@@ -127,7 +127,7 @@ class _Polygon:
         self.known: dict[int, bool] = {}
 
     def inside(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-        """(k,) bool: :func:`_inside` of the chords (i, j), each computed once."""
+        """(k,) bool: :meth:`_inside` of the chords (i, j), each computed once."""
         n = len(self.P)
         key = np.minimum(i, j) * n + np.maximum(i, j)
         out = np.fromiter((self.known.get(k, False) for k in key.tolist()), dtype=bool, count=len(key))
@@ -140,6 +140,10 @@ class _Polygon:
         return out
 
     def _inside(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        """(k,) bool: segment P_i P_j meets no edge of P but the four at its ends, and
+        its midpoint is inside P (non-zero winding). Edges a segment may meet come from
+        GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers; the
+        meeting test is exact (:func:`_meeting`)."""
         import shapely  # GEOS, as morphcore.intersections uses it
 
         P = self.P
@@ -158,14 +162,6 @@ class _Polygon:
         ok[c[rows[hit]]] = False
         ok[ok] = _winding(P, 0.5 * (P[i[ok]] + P[j[ok]])) != 0  # only for the chords that cross nothing
         return ok
-
-
-def _inside(P: np.ndarray, i: np.ndarray, j: np.ndarray) -> np.ndarray:
-    """(k,) bool: segment P_i P_j meets no edge of P but the four at its ends, and
-    its midpoint is inside P (non-zero winding). Edges a segment may meet come from
-    GEOS's STRtree (shapely), so the cost is O((k + n) log n) plus the answers; the
-    meeting test is exact (:func:`_meeting`)."""
-    return _Polygon(P)._inside(i, j)
 
 
 def _winding(P: np.ndarray, q: np.ndarray) -> np.ndarray:

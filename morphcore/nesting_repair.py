@@ -71,22 +71,16 @@ def _subtree(c, kids):
     return out
 
 
-def _settle_frame(polys, parents, order, kids, faulty) -> bool:
-    """Shrink the parts of one frame (in place) until the nesting holds; True if any moved.
-
-    ``faulty``: the parts named in the frame's faults. Any other part is fine as
-    it is unless a sibling settled before it was shrunk (a homothety of its
-    parent moves it with its parent and siblings, which keeps their relations),
-    so only those parts are tested.
-    """
-    return bool(_settle_frames([polys], parents, order, kids, [faulty])[0])
-
-
 def _settle_frames(frames, parents, order, kids, faulty) -> np.ndarray:
-    """:func:`_settle_frame` of several frames (``frames[g]``: frame g's parts, changed in
-    place; ``faulty[g]`` its faulty parts), each exactly as on its own: the frames that
-    shrink a part bisect together, every step testing all of them at once
-    (:func:`morphcore.nesting.scaled_fits`). Returns (G,) bool, the frames that moved."""
+    """Shrink the parts of each frame (``frames[g]``: frame g's parts, changed in place)
+    until its nesting holds; returns (G,) bool, the frames in which a part moved.
+
+    ``faulty[g]``: the parts named in frame g's faults. Any other part is fine as it is
+    unless a sibling settled before it was shrunk (a homothety of its parent moves it
+    with its parent and siblings, which keeps their relations), so only those parts are
+    tested. Each frame settles exactly as on its own: the frames that shrink a part
+    bisect together, every step testing all of them at once
+    (:func:`morphcore.nesting.scaled_fits`)."""
     G = len(frames)
     moved = np.zeros(G, dtype=bool)
     shrunk: list[set[int]] = [set() for _ in range(G)]

@@ -108,7 +108,7 @@ def test_keep_nested_tests_only_what_can_fail_and_repairs_alike(monkeypatch):
 
 def test_frames_settled_together_settle_as_each_alone():
     """keep_nested settles the faulty frames together (their bisections in step,
-    scaled_fits); each frame alone (_settle_frame) moves to the same bytes."""
+    scaled_fits); each frame alone (_settle_frames of that frame) moves to the same bytes."""
     frames, parents = _drifting_holes()
     together = [F.copy() for F in frames]
     res = keep_nested(together, parents)
@@ -119,7 +119,7 @@ def test_frames_settled_together_settle_as_each_alone():
         polys = [F[f] for F in alone]
         faults = nesting_faults(polys, parents)
         if faults:
-            moved = repair._settle_frame(polys, parents, order, kids, {int(x) for y in faults for x in y[:2]})
+            moved = repair._settle_frames([polys], parents, order, kids, [{int(x) for y in faults for x in y[:2]}])[0]
             assert moved == bool(res.adjusted[f])
             for F, P in zip(alone, polys):
                 F[f] = P

@@ -16,7 +16,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from morphcore.auto_diagonals import (RELAXED, DiagonalSearch, _inside, _winding, auto_diagonals,
+from morphcore.auto_diagonals import (RELAXED, DiagonalSearch, _Polygon, _winding, auto_diagonals,
                                       candidate_diagonals)
 from morphcore.nesting import fault_frames, frame_faults, nesting_faults, nesting_ok_frames
 
@@ -50,7 +50,7 @@ def test_property_insideness_is_geos(points, seed):
     i, j = rng.integers(0, n, 60), rng.integers(0, n, 60)
     keep = ((j - i) % n > 1) & ((i - j) % n > 1)
     i, j = i[keep], j[keep]
-    assert _inside(P, i, j).tolist() == _geos_inside(P, i, j).tolist()
+    assert _Polygon(P).inside(i, j).tolist() == _geos_inside(P, i, j).tolist()
 
 
 def _blob(rng, n, necks):
