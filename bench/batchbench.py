@@ -108,9 +108,7 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
         wholes = {"whole": REGMORPH, "whole-baseline": baseline} if baseline else {"whole": REGMORPH}
         for way in wholes:
             (tmp / way).mkdir()
-            (tmp / f"{way}.txt").write_text("".join(
-                " ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / way / names[k])) + f" {opts}\n"
-                for k in range(count)))
+            _write_jobs(tmp / f"{way}.txt", pairs, tmp / way, names, range(count), opts)
         halfway = (count + chunk - 1) // chunk // 2
         # Warm the bytecode cache and the file cache once, outside the timings.
         subprocess.run([REGMORPH, "morph", str(pairs[0][0]), str(pairs[0][1]), "-o",
@@ -122,9 +120,7 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
             (tmp / "make" / "Makefile").write_text(
                 "all: " + " ".join(names[k] for k in part) + "\n\n" + "\n".join(rules))
             for way in ("batch", "baseline"):
-                jobs = [" ".join(shlex.quote(str(x)) for x in (*pairs[k], tmp / way / names[k])) + " " + opts
-                        for k in part]
-                (tmp / f"{way}.txt").write_text("\n".join(jobs) + "\n")
+                _write_jobs(tmp / f"{way}.txt", pairs, tmp / way, names, part, opts)
             runs = {
                 "make": (["make", f"-j{workers}", "-k", "-s", f"R={REGMORPH}"], tmp / "make"),
                 "batch": ([REGMORPH, "batch", str(tmp / "batch.txt"), "-j", str(workers)], tmp),
@@ -149,35 +145,22 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
                     stdout.append(res.stdout)
                     summaries += res.stderr.strip().splitlines()[-1:]
         loads.append(os.getloadavg()[0])
-        made = {p.name for p in (tmp / "make").glob("*.svg")}
-        batched = {p.name for p in (tmp / "batch").glob("*.svg")}
-        same = sum((tmp / "make" / n).read_bytes() == (tmp / "batch" / n).read_bytes()
-                   for n in made & batched)
-        base = {p.name for p in (tmp / "baseline").glob("*.svg")}
-        same_base = sum((tmp / "make" / n).read_bytes() == (tmp / "baseline" / n).read_bytes()
-                        for n in made & base)
-        whole = {way: {p.name for p in (tmp / way).glob("*.svg")} for way in wholes}
-        same_whole = {way: sum((tmp / "make" / n).read_bytes() == (tmp / way / n).read_bytes() for n in made & w)
-                      for way, w in whole.items()}
-    (t_make, c_make), (t_batch, c_batch) = times["make"], times["batch"]
+        made, batched, base = (_written(tmp / way) for way in ("make", "batch", "baseline"))
+        same = _same(tmp / "make", tmp / "batch", made & batched)
+        same_base = _same(tmp / "make", tmp / "baseline", made & base)
+        whole = {way: _written(tmp / way) for way in wholes}
+        same_whole = {way: _same(tmp / "make", tmp / way, made & w) for way, w in whole.items()}
+    t_make, (t_batch, c_batch) = times["make"][0], times["batch"]
     tab = Table(["run", "pairs", "wall", "per pair", "CPU", "CPU per pair", "written", "ratio (wall)",
                  "ratio (CPU)"])
-    tab.row(f"{count} x regmorph morph, make -j{workers}", count, fmt_time(t_make),
-            fmt_time(t_make / count), fmt_time(c_make), fmt_time(c_make / count), len(made), "1", "1")
-    tab.row(f"regmorph batch -j{workers}", count, fmt_time(t_batch), fmt_time(t_batch / count),
-            fmt_time(c_batch), fmt_time(c_batch / count), len(batched), f"{t_make / t_batch:.1f}x faster",
-            f"{c_make / c_batch:.1f}x less")
+    _row(tab, f"{count} x regmorph morph, make -j{workers}", count, times["make"], len(made))
+    _row(tab, f"regmorph batch -j{workers}", count, times["batch"], len(batched), times["make"])
     if baseline:
-        t_base, c_base = times["baseline"]
-        tab.row(f"baseline: {baseline} batch -j{workers}", count, fmt_time(t_base), fmt_time(t_base / count),
-                fmt_time(c_base), fmt_time(c_base / count), len(base), f"{t_make / t_base:.1f}x faster",
-                f"{c_make / c_base:.1f}x less")
+        _row(tab, f"baseline: {baseline} batch -j{workers}", count, times["baseline"], len(base), times["make"])
     for way in wholes:
-        t_w, c_w = times[way]
         who = "this tree" if way == "whole" else f"baseline {baseline}"
-        tab.row(f"one regmorph batch -j{workers} of all {count} ({who})", count, fmt_time(t_w),
-                fmt_time(t_w / count), fmt_time(c_w), fmt_time(c_w / count), len(whole[way]),
-                f"{t_make / t_w:.1f}x faster", f"{c_make / c_w:.1f}x less")
+        _row(tab, f"one regmorph batch -j{workers} of all {count} ({who})", count, times[way], len(whole[way]),
+             times["make"])
     verdict = "met" if t_make / t_batch >= 20 else "not met"
     t_whole = times["whole"][0]
     verdict_whole = "met" if t_make / t_whole >= 20 else "not met"
@@ -196,6 +179,31 @@ def batch_table(count: int, workers: int = 2, chunk: int = CHUNK, baseline: str 
                    f"against it: {times['baseline'][0] / t_batch:.2f}x the wall time, "
                    f"{times['baseline'][1] / c_batch:.2f}x the CPU" if baseline else ""))
     return tab
+
+
+def _write_jobs(path: Path, pairs, folder: Path, names: list[str], ks, opts: str) -> None:
+    """A job file of pairs ``ks``: a line each, source, target and output in ``folder``
+    (shell-quoted), then ``opts``."""
+    path.write_text("".join(" ".join(shlex.quote(str(x)) for x in (*pairs[k], folder / names[k])) + f" {opts}\n"
+                            for k in ks))
+
+
+def _written(folder: Path) -> set[str]:
+    """The names of the SVG files in ``folder``."""
+    return {p.name for p in folder.glob("*.svg")}
+
+
+def _same(a: Path, b: Path, names) -> int:
+    """How many of the files ``names`` are byte-identical in folders ``a`` and ``b``."""
+    return sum((a / n).read_bytes() == (b / n).read_bytes() for n in names)
+
+
+def _row(tab: Table, label: str, count: int, wall_cpu, written: int, against=None) -> None:
+    """A row of the batch table: wall and CPU times (``wall_cpu``), in all and per pair, the
+    outputs written, and the ratios of ``against``'s (make's) times to these ("1" without)."""
+    t, c = wall_cpu
+    ratios = ("1", "1") if against is None else (f"{against[0] / t:.1f}x faster", f"{against[1] / c:.1f}x less")
+    tab.row(label, count, fmt_time(t), fmt_time(t / count), fmt_time(c), fmt_time(c / count), written, *ratios)
 
 
 def _children_cpu() -> float:
