@@ -59,7 +59,8 @@ INTERRUPT_GRACE_S = 10.0
 #: imports it where it needs it (once per worker), a one-contour job never does.
 PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
            "regmorph_cli.parts", "regmorph_cli.collisions", "regmorph_cli.progress",
-           "io_svg.inputs", "io_svg.fit", "io_svg.stroke_outline", "io_svg.write", "io_svg.clearance", "io_svg.numbers",
+           "io_svg.inputs", "io_svg.fit", "io_svg.stroke_outline", "io_svg.write", "io_svg.clearance",
+           "io_svg.vertex_clearance", "io_svg.numbers",
            "io_svg.raster", "io_svg.atomic", "io_svg.filecache", "morphcore.pipeline", "morphcore.nesting_repair",
            "difflib")  # click's suggestions for a mistyped option
 

@@ -162,6 +162,10 @@ MAX_EXTRA_DECIMALS = 9
 #: bigger job is written with :data:`UNCHECKED_EXTRA` more decimals instead, unchecked.
 MAX_CHECKED_VERTICES = 2_000_000
 UNCHECKED_EXTRA = 3
+#: Frame vertices of a job above which :func:`safe_decimals` tries the block bounds before the
+#: vertex bounds: below, both are a few dozen array passes of a few microseconds each, and the
+#: vertex bounds alone cost about what the block bounds do (and leave the grid less to do).
+BLOCK_BOUNDS_VERTICES = 1 << 15
 
 
 def safe_decimals(arrays, decimals: int) -> np.ndarray:
@@ -176,12 +180,17 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     nearer gets one more decimal until it is safe (at most
     :data:`MAX_EXTRA_DECIMALS`).
 
-    Most frames are decided at once for every step by bounds on their clearance
-    (:func:`io_svg.clearance.block_clearance`). Each other frame is decided from
-    the step the bounds leave open on by its least vertex-edge gap (``g``): it
-    is near for 2r exactly when ``g < (2r)**2``, ``g`` found by one grid
-    (:func:`_least_gaps`) of the vertices and edges of the blocks the bounds do
-    not clear, every such frame side by side, the same exact test for every step.
+    Most frames are decided at once for every step by bounds on their clearance:
+    in a job of more than :data:`BLOCK_BOUNDS_VERTICES` frame vertices the block
+    bounds first (:func:`io_svg.clearance.block_clearance`, which decide smooth
+    frames whole), then per vertex (:func:`io_svg.vertex_clearance.vertex_clearance`)
+    on the frames they leave open; in a smaller one (a morph of two icons, whose
+    sharp corners leave most frames open to the block bounds) the vertex bounds
+    alone. Each other frame is decided from the step the bounds leave open on by
+    its least vertex-edge gap (``g``): it is near for 2r exactly when ``g < (2r)**2``,
+    ``g`` found by one grid (:func:`_least_gaps`) of the vertices and edges the
+    bounds do not clear, every such frame side by side, the same exact test for
+    every step.
     """
     T = arrays[0].shape[0]
     dec = np.full(T, decimals, dtype=np.int64)
@@ -189,9 +198,14 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
     if T * total > MAX_CHECKED_VERTICES:
         return dec + UNCHECKED_EXTRA
     from .clearance import block_clearance
+    from .vertex_clearance import vertex_clearance
 
-    safe, unsafe, block_safe, block_sizes = block_clearance(arrays)
     reach = [math.sqrt(2) * 10.0 ** -(decimals + extra) for extra in range(MAX_EXTRA_DECIMALS + 1)]  # 2r
+    by_blocks = T * total > BLOCK_BOUNDS_VERTICES
+    if by_blocks:
+        safe, unsafe, block_safe, block_sizes = block_clearance(arrays)
+    else:  # reach[0], the largest step, bounds every step's pairs
+        safe, unsafe, vertex_safe = vertex_clearance(arrays, reach[0])
     todo = np.arange(T)
     opened, since = [], []  # frames the bounds leave open, and the step from which
     for extra, r in enumerate(reach):
@@ -209,8 +223,13 @@ def safe_decimals(arrays, decimals: int) -> np.ndarray:
         order = np.argsort(frames)
         frames, since = frames[order], since[order]
         r_open = np.asarray(reach)[since]
-        keep = block_safe[frames] < r_open[:, None]  # the blocks whose pairs the bounds do not clear
-        gaps = _least_gaps(arrays, frames, float(r_open.max()), np.repeat(keep, block_sizes, axis=1))
+        if by_blocks:
+            keep = np.repeat(block_safe[frames] < r_open[:, None], block_sizes, axis=1)  # blocks not cleared
+            if keep.any():  # of those, the vertices whose own bounds do not clear them either
+                keep &= vertex_clearance([F[frames] for F in arrays], float(r_open.max()))[2] < r_open[:, None]
+        else:
+            keep = vertex_safe[frames] < r_open[:, None]  # the vertices whose bounds do not clear them
+        gaps = _least_gaps(arrays, frames, float(r_open.max()), keep)
         # One more decimal for each step from `since` on (all but the last) at which the frame is near.
         steps = np.asarray(reach[:-1])
         dec[frames] += ((gaps[:, None] < steps * steps) & (np.arange(len(steps)) >= since[:, None])).sum(axis=1)

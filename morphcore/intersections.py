@@ -161,12 +161,14 @@ def _y_overlapping(order, cnt, y0, y1, frames_wanted):
     return np.minimum(a, b), np.maximum(a, b)
 
 
-def box_pairs_per_frame(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def box_pairs_per_frame(lo: np.ndarray, hi: np.ndarray, limit: int | None = None):
     """Pairs of boxes that overlap (closed) within each of T sets of n boxes, all sets in
     one sort-and-sweep: flat indices ``a < b`` (set ``a // n``, boxes ``a % n`` and
     ``b % n``). ``lo``, ``hi`` (T, n, 2): the corners. Every overlapping pair is
     reported; a pair whose x-intervals miss by a rounding of the sweep's key may be
     too (a caller that needs exact overlaps tests them). O(Tn log(Tn)) plus the pairs.
+    With ``limit``: None instead when more than ``limit`` pairs overlap in x (counted
+    before any is made).
 
     >>> lo = np.array([[[0, 0], [1, 1], [5, 5]]], float)
     >>> [v.tolist() for v in box_pairs_per_frame(lo, lo + 2)]
@@ -175,7 +177,9 @@ def box_pairs_per_frame(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.
     T, n = lo.shape[:2]
     if n < 2:
         return np.empty(0, np.int64), np.empty(0, np.int64)
-    order, cnt, _ = _sweep(lo[..., 0], hi[..., 0])
+    order, cnt, per_frame = _sweep(lo[..., 0], hi[..., 0])
+    if limit is not None and float(per_frame.sum()) > limit:
+        return None
     return _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], np.ones(T, dtype=bool))
 
 
