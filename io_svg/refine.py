@@ -45,10 +45,11 @@ from functools import cached_property
 import numpy as np
 
 from morphcore.errors import InputError, LimitError, RegmorphError
+from morphcore.polygon import ring_neighbours
 from morphcore.tolerances import (CORNER_SHARE, CORNER_TOL, JOINT_SNAP_TOL, MAX_CHORD_ANGLE, MAX_SAMPLED_VERTICES,
                                   MIN_PIECE, REFINE_ROUNDS)
 
-from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound
+from .chord_bounds import bezier_bounds, chord_deviation, hausdorff_bound, phase, sub_pieces, tent_bound, tent_tests
 from .curve_turning import concatenated, segment_points
 from .seeding import seed_tables, seeded_parameters
 
@@ -252,12 +253,8 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
         if C.S.beziers:  # no arcs: chord_bounds.bezier_bounds
             return bezier_bounds(C.S, C.hodograph, pieces, za, chord, eps, MAX_CHORD_ANGLE)
         D = chord_deviation(C.S, C.hodograph, ga, gb, chord, pieces=pieces)
-        bad = D > MAX_CHORD_ANGLE
-        test = ~bad & np.isfinite(eps)  # the others fail already
-        # H <= (|c| / 2) tan D (chord_bounds.tent_bound): where that is within the tolerance
-        # already (most short edges), the edge passes without the control points' distances.
         norm = np.abs(chord)
-        test &= ~((tent_bound(norm, D) <= eps) & (norm > 0))
+        bad, test = tent_tests(D, norm, tent_bound(norm, D), eps, MAX_CHORD_ANGLE)
         if test.any():
             near = np.flatnonzero(test)
             piece, seg, ta, tb = pieces
@@ -285,10 +282,9 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     u = np.concatenate([np.asarray(u, dtype=np.float64) for _, u in groups])
     grp = np.repeat(np.arange(len(groups)), sizes)
     tid, g, z = vertices(grp, u)
-    first = np.cumsum(sizes) - sizes
-    nxt = np.arange(len(u)) + 1
     last = np.cumsum(sizes) - 1
-    nxt[last] = first
+    first = last + 1 - sizes
+    nxt, prev = ring_neighbours(sizes)  # the vertex after each, and the edge into each
     ua, ub = u, u[nxt]
     ub[last] = 1.0
     ga, gb, za, zb = g, g[nxt], z, z[nxt]
@@ -298,8 +294,6 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     splittable = (ub - ua) > MIN_PIECE
     child = np.full(len(u), -1)
     front = np.arange(len(u))
-    prev = np.arange(len(u)) - 1  # the edge into each vertex
-    prev[first] = last
     # corners: vertex v (track k) has edge v out and edge prev[v] in
     v, j = corners(tid, g)
     cv_out, cv_k = np.divmod(v, K)
