@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from morphcore.distinct import distinct, median
+from morphcore.tolerances import GAP_CHUNK_PAIRS, GAP_CHUNK_VERTICES
 
 from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
 
@@ -244,12 +245,20 @@ def _least_gaps(arrays, frames: np.ndarray, reach: float, keep: np.ndarray | Non
     ones it marks. A uniform grid (cells about an edge long): each vertex in its
     cell, each edge in the cells its box (grown by ``reach``) covers; the pairs
     that share a cell get the exact point-segment distance. All in arrays,
-    O(vertices + covered cells) and a sort of the vertices.
+    O(vertices + covered cells) and a sort of the vertices. Frames go in blocks of about
+    :data:`~morphcore.tolerances.GAP_CHUNK_VERTICES` such vertices (one grid each), so the
+    temporaries stay bounded; each frame's pairs within ``reach`` are the same in any block.
     """
     k = frames.size
     out = np.full(k, np.inf)
     if not k:
         return out
+    kept = np.full(k, sum(F.shape[1] for F in arrays)) if keep is None else keep.sum(axis=1)
+    cuts = np.flatnonzero(np.diff(np.cumsum(kept) // GAP_CHUNK_VERTICES)) + 1
+    if cuts.size:
+        parts = np.split(np.arange(k), cuts)
+        return np.concatenate([_least_gaps(arrays, frames[i], reach, None if keep is None else keep[i])
+                               for i in parts])
     V = np.concatenate([F[frames] for F in arrays], axis=1) if len(arrays) > 1 else arrays[0][frames]
     N = V.shape[1]
     offs = np.cumsum([0] + [F.shape[1] for F in arrays])
@@ -297,23 +306,28 @@ def _least_gaps(arrays, frames: np.ndarray, reach: float, keep: np.ndarray | Non
     first = np.cumsum(count) - count
     he = ekey & (size - 1)
     hits = count[he]
-    cell = np.repeat(np.arange(cells), hits)
-    pv = order[np.repeat(first[he] - np.cumsum(hits) + hits, hits) + np.arange(cell.size)]
-    pe = eid[cell]
-    ok = vkey[pv] == ekey[cell]
-    ov, oe = own[pv], own[pe]
-    ok &= (ov != oe) & (ov != nxt[oe])
-    pv, pe = pv[ok], pe[ok]
-    a, d, p = A[pe], B[pe] - A[pe], A[pv]
-    dd = np.einsum("ij,ij->i", d, d)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.clip(np.where(dd > 0, np.einsum("ij,ij->i", p - a, d) / dd, 0.0), 0.0, 1.0)
-    gap = p - a - t[:, None] * d
-    gap2 = np.einsum("ij,ij->i", gap, gap)
-    if gap2.size:  # pairs in the order of their edges, so of their frames
-        f = frame[pe]
-        starts = np.flatnonzero(np.concatenate([[True], f[1:] != f[:-1]]))
-        out[f[starts]] = np.minimum.reduceat(gap2, starts)
+    run = (np.cumsum(hits) - hits) // GAP_CHUNK_PAIRS  # cells in runs of about that many candidate pairs
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(run)) + 1, [cells]])
+    for c0, c1 in zip(cuts[:-1].tolist(), cuts[1:].tolist()):
+        h_ = hits[c0:c1]
+        cell = c0 + np.repeat(np.arange(c1 - c0), h_)
+        pv = order[np.repeat(first[he[c0:c1]] - np.cumsum(h_) + h_, h_) + np.arange(cell.size)]
+        pe = eid[cell]
+        ok = vkey[pv] == ekey[cell]
+        ov, oe = own[pv], own[pe]
+        ok &= (ov != oe) & (ov != nxt[oe])
+        pv, pe = pv[ok], pe[ok]
+        a, d, p = A[pe], B[pe] - A[pe], A[pv]
+        dd = np.einsum("ij,ij->i", d, d)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = np.clip(np.where(dd > 0, np.einsum("ij,ij->i", p - a, d) / dd, 0.0), 0.0, 1.0)
+        gap = p - a - t[:, None] * d
+        gap2 = np.einsum("ij,ij->i", gap, gap)
+        if gap2.size:  # pairs in the order of their edges, so of their frames
+            f = frame[pe]
+            starts = np.flatnonzero(np.concatenate([[True], f[1:] != f[:-1]]))
+            f = f[starts]
+            out[f] = np.minimum(out[f], np.minimum.reduceat(gap2, starts))
     return out
 
 

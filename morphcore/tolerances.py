@@ -44,6 +44,8 @@ __all__ = [
     "NETWORK_CHUNK_VALUES",
     "STREAM_VALUES",
     "WINDING_CHUNK_VALUES",
+    "GAP_CHUNK_VERTICES",
+    "GAP_CHUNK_PAIRS",
     "TABLE",
 ]
 
@@ -158,6 +160,15 @@ STREAM_VALUES = 1 << 22
 #: its half a dozen float64 temporaries stay near 12 MiB whatever the sizes (one
 #: 54 KB logo asked 94 subpaths at once for 333 MB).
 WINDING_CHUNK_VALUES = 1 << 18
+#: Vertices (over frames) per grid of the rounding check's exact vertex-edge gaps
+#: (io_svg.write._least_gaps): a grid costs about 4.5 KB per vertex at its peak, so
+#: about 75 MB (all 227 000 open vertices of one 6 500-vertex logo's morph in one
+#: grid took 1.1 GB).
+GAP_CHUNK_VERTICES = 1 << 14
+#: Candidate vertex-edge pairs (sharing a grid cell) per run of that check's exact
+#: distances, about 150 bytes each: about 40 MB. A subpath shrinking to a point puts
+#: all its vertices in one cell, so a grid of 16 000 vertices had 3.6 million pairs.
+GAP_CHUNK_PAIRS = 1 << 18
 
 #: The table: name -> (value, what it bounds), for documentation and tests.
 TABLE = {name: globals()[name] for name in __all__ if name != "TABLE"}
