@@ -79,7 +79,7 @@ class Job:
     @property
     def args(self) -> list:
         """The arguments of ``regmorph morph`` for this job."""
-        return [self.source, self.target, "-o", self.output, *self.options]
+        return [self.source, self.target, "--output", self.output, *self.options]  # long: click tries a short one as long first
 
     def result(self, status: int, error: str | None = None, seconds: float = 0.0,
                notes: list | None = None, skipped: bool = False) -> dict:

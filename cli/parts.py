@@ -83,9 +83,16 @@ def _new_crossings(m, adjusted, T: int) -> np.ndarray:
         new[list(rep.frames)] = True
         ends = rep.end_crossings
     if len(redo):
-        if ends is None:
-            ends = int(self_intersections(np.stack([m.setup.P0, m.setup.P1])).max())
-        new[redo] = self_intersections(m.frames[redo]) > ends  # more crossings than either input has
+        frames = m.frames[redo]
+        if ends is None and m.setup.P0.shape == m.setup.P1.shape == frames.shape[1:]:
+            # The inputs counted with the frames, in one call: each frame's count is its own.
+            counts = self_intersections(np.concatenate([np.stack([m.setup.P0, m.setup.P1]), frames]))
+            ends, counts = int(counts[:2].max()), counts[2:]
+        else:
+            if ends is None:
+                ends = int(self_intersections(np.stack([m.setup.P0, m.setup.P1])).max())
+            counts = self_intersections(frames)
+        new[redo] = counts > ends  # more crossings than either input has
     return new
 
 

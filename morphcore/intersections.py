@@ -215,7 +215,8 @@ def self_intersections(frames: np.ndarray) -> np.ndarray:
     :data:`SWEEP_PAIRS_PER_EDGE` x-overlapping pairs per edge (long edges
     stacked over each other) gets its candidates from an R-tree instead, so the
     work stays O(n log n) plus the answers whatever the shape. The exact test
-    runs once on the candidates of all frames together.
+    runs once on the candidates of all frames together. Each frame's count is its
+    own: the same whichever frames come with it.
 
     Parameters
     ----------
