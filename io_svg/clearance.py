@@ -85,12 +85,7 @@ def block_clearance(arrays):
     lay = _blocks(tuple(sizes))
     if lay.far[0].size > _MAX_PAIRS_PER_VERTEX * N:
         return none
-    if len(arrays) > 1:
-        x = np.concatenate([F[:, :, 0] for F in arrays], axis=1)
-        y = np.concatenate([F[:, :, 1] for F in arrays], axis=1)
-    else:
-        x, y = np.ascontiguousarray(arrays[0][:, :, 0]), np.ascontiguousarray(arrays[0][:, :, 1])
-    big = max(float(np.abs(x).max()), float(np.abs(y).max()))
+    x, y, big = _planes(arrays)
     if not big < _MAX_COORDINATE:
         return none
     step = max(1, _CHUNK_VALUES // N)  # frames at a time: the temporaries stay in cache
@@ -102,13 +97,25 @@ def block_clearance(arrays):
             np.concatenate([p[2] for p in parts]), parts[0][3])
 
 
+def _planes(arrays):
+    """The x and y planes (T, N) of the polygons ``arrays`` side by side, and the largest |coordinate|."""
+    if len(arrays) > 1:
+        x = np.concatenate([F[:, :, 0] for F in arrays], axis=1)
+        y = np.concatenate([F[:, :, 1] for F in arrays], axis=1)
+    else:
+        x, y = np.ascontiguousarray(arrays[0][:, :, 0]), np.ascontiguousarray(arrays[0][:, :, 1])
+    return x, y, max(float(np.abs(x).max()), float(np.abs(y).max()))
+
+
 #: Vertices (frames x vertices) that :func:`_bounds` works on at a time.
 _CHUNK_VALUES = 1 << 15
 
 
-def _bounds(x, y, lay, sizes, big):
-    """:func:`block_clearance` of the vertex planes ``x``, ``y`` (T, N)."""
-    offs = lay.offs
+def _corners(x, y, offs, sizes):
+    """The edges (``ex``, ``ey``, lengths ``L``, the next edge's ``Ln``), the dot and absolute
+    cross products of each edge and the next (``dot``, ``cross``), ``unsafe`` (module notes)
+    and kind 1 per corner k + 1 (its pairs: vertex k and edge k + 1, vertex k + 2 and edge k)
+    of the vertex planes ``x``, ``y`` (T, N) of polygons of ``sizes`` vertices (``offs``)."""
     ex, ey = _shifted_minus(x, offs), _shifted_minus(y, offs)  # edge k = p_{k+1} - p_k
     L2 = ex * ex
     L2 += ey * ey
@@ -126,6 +133,12 @@ def _bounds(x, y, lay, sizes, big):
     cross -= ey * exn
     np.abs(cross, out=cross)
     local = np.where(acute, np.minimum(L, Ln), cross / np.maximum(L, Ln))  # per corner k + 1
+    return ex, ey, L, Ln, dot, cross, unsafe, local
+
+
+def _bounds(x, y, lay, sizes, big):
+    """:func:`block_clearance` of the vertex planes ``x``, ``y`` (T, N)."""
+    ex, ey, L, Ln, dot, cross, unsafe, local = _corners(x, y, lay.offs, sizes)
     bound = local.min(axis=1)
     # Its pairs (vertex k, edge k + 1; vertex k + 2, edge k) touch the blocks of k, k + 1 and k + 2.
     local = np.minimum(local, _shifted(local, lay.offs, -1))
@@ -136,7 +149,7 @@ def _bounds(x, y, lay, sizes, big):
     # w the chain's turning, or else monotone along the blocks' chords.
     if lay.union_first.size:
         turn = np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
-        del cross, dot, exn, eyn
+        del cross, dot
         L += Ln  # |e_k| + |e_{k+1}|
         chain = _turn_bounds(turn, L, lay)
         del turn, L

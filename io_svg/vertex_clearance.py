@@ -54,7 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .clearance import _shifted, _shifted_minus
+from .clearance import _corners, _planes, _shifted
 
 __all__ = ["vertex_clearance"]
 
@@ -93,12 +93,7 @@ def vertex_clearance(arrays, reach: float):
     if T == 0 or N == 0 or not reach > 0:
         return none
     lay = _small_blocks(tuple(sizes))
-    if len(arrays) > 1:
-        x = np.concatenate([F[:, :, 0] for F in arrays], axis=1)
-        y = np.concatenate([F[:, :, 1] for F in arrays], axis=1)
-    else:
-        x, y = np.ascontiguousarray(arrays[0][:, :, 0]), np.ascontiguousarray(arrays[0][:, :, 1])
-    big = max(float(np.abs(x).max()), float(np.abs(y).max()))
+    x, y, big = _planes(arrays)
     if not (big < _MAX_COORDINATE and reach < _MAX_COORDINATE):
         return none
     step = max(1, _CHUNK_VALUES // N)  # frames at a time: the temporaries stay in cache
@@ -124,23 +119,7 @@ def _kinds(x, y, lay, sizes, reach):
     """``unsafe`` and, per frame and vertex, the bounds of the three kinds of the module notes
     on the pairs of each kind it is in (inf: none; kind 3 None when the bounds give up)."""
     offs = lay.offs
-    ex, ey = _shifted_minus(x, offs), _shifted_minus(y, offs)  # edge k = p_{k+1} - p_k
-    L2 = ex * ex
-    L2 += ey * ey
-    L = np.sqrt(L2)
-    exn, eyn, Ln = _shifted(ex, offs), _shifted(ey, offs), _shifted(L, offs)  # edge k+1
-    dot = ex * exn
-    dot += ey * eyn
-    acute = dot >= 0
-    # The exact test's value for vertex k and edge k+1 where the turn at k+1 is at most 90 degrees.
-    if min(sizes) < 3:  # in a polygon of 1 or 2 vertices, edge k+1 ends at vertex k
-        acute[:, np.repeat(np.asarray(sizes) < 3, sizes)] = False
-    unsafe = np.where(acute, L2, np.inf).min(axis=1)
-    # 1. The nearest non-incident pairs.
-    cross = ex * eyn
-    cross -= ey * exn
-    np.abs(cross, out=cross)
-    nearest = np.where(acute, np.minimum(L, Ln), cross / np.maximum(L, Ln))  # per corner k + 1
+    _, _, L, Ln, dot, cross, unsafe, nearest = _corners(x, y, offs, sizes)  # kind 1 per corner
     # Its pairs (vertex k, edge k + 1; vertex k + 2, edge k) touch vertices k, k + 1 and k + 2.
     nearest = np.minimum(nearest, _shifted(nearest, offs, -1))
     nearest = np.minimum(nearest, _shifted(nearest, offs, -1))
@@ -148,7 +127,7 @@ def _kinds(x, y, lay, sizes, reach):
     chains = np.full_like(nearest, np.inf)
     if lay.first.size:
         turn = np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
-        del cross, dot, exn, eyn
+        del cross, dot
         L += Ln  # |e_k| + |e_{k+1}|
         near = _near_pairs(L, offs)
         del L

@@ -21,20 +21,7 @@ from io_svg.vertex_clearance import vertex_clearance
 
 def brute_clearance(polys: list[np.ndarray]) -> float:
     """Least distance from a vertex to an edge not ending at it (all polygons of one frame)."""
-    V = np.concatenate(polys)
-    offs = np.cumsum([0] + [len(P) for P in polys])
-    nxt = np.concatenate([np.roll(np.arange(a, b), -1) for a, b in zip(offs[:-1], offs[1:])])
-    A, B = V, V[nxt]
-    d = B - A
-    dd = np.einsum("ij,ij->i", d, d)
-    p = V[:, None, :] - A[None, :, :]  # (vertex, edge, 2)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.clip(np.where(dd > 0, np.einsum("vej,ej->ve", p, d) / dd, 0.0), 0.0, 1.0)
-    gap = np.hypot(*np.moveaxis(p - t[..., None] * d, -1, 0))
-    idx = np.arange(len(V))
-    gap[idx, idx] = np.inf  # the edge starting at the vertex
-    gap[nxt, idx] = np.inf  # the edge ending at it
-    return float(gap.min())
+    return float(brute_gaps(polys).min())
 
 
 def brute_vertex_clearance(polys: list[np.ndarray]) -> np.ndarray:
@@ -57,8 +44,8 @@ def brute_gaps(polys: list[np.ndarray]) -> np.ndarray:
         t = np.clip(np.where(dd > 0, np.einsum("vej,ej->ve", p, d) / dd, 0.0), 0.0, 1.0)
     gap = np.hypot(*np.moveaxis(p - t[..., None] * d, -1, 0))
     idx = np.arange(len(V))
-    gap[idx, idx] = np.inf
-    gap[nxt, idx] = np.inf
+    gap[idx, idx] = np.inf  # the edge starting at the vertex
+    gap[nxt, idx] = np.inf  # the edge ending at it
     return gap
 
 
