@@ -328,8 +328,16 @@ def segment_sweeps(S: Segments, G: np.ndarray | None = None) -> np.ndarray:
     P = S.ctrl[i]
     v = 1 - t
     z = v ** 3 * P[0] + 3 * v * v * t * P[1] + 3 * v * t * t * P[2] + t ** 3 * P[3]
-    raise NotRegularError(f"segment {i} has a cusp at ({z.real:.6g}, {z.imag:.6g}): its direction reverses "
-                          f"inside the segment; smooth it or split it there")
+    raise _located(NotRegularError(f"segment {i} has a cusp at ({z.real:.6g}, {z.imag:.6g}): its direction "
+                                   f"reverses inside the segment; smooth it or split it there"), i, z, inside=True)
+
+
+def _located(exc: NotRegularError, segment: int, point: complex, *, inside: bool) -> NotRegularError:
+    """``exc`` with where the curve stops being regular: ``exc.segment`` (index in the path),
+    ``exc.point`` (document coordinates) and ``exc.inside`` (inside the segment, not at its
+    start), so that a caller holding the file's outline can name it as the file does."""
+    exc.segment, exc.point, exc.inside = int(segment), complex(point), inside
+    return exc
 
 
 def corner_turns(S: Segments, ends: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
@@ -394,10 +402,10 @@ def curve_turning(path, G: np.ndarray | None = None, ends: tuple[np.ndarray, np.
         i = int(cusp[0])
         z = S.ctrl[i, 0]
         prev = (i - 1) % S.m
-        raise NotRegularError(
+        raise _located(NotRegularError(
             f"cusp at the start of segment {i} ({z.real:.6g}, {z.imag:.6g}): segment {prev} arrives "
             f"there in the opposite direction (turn within {CUSP_MARGIN:g} rad of pi); remove the spike"
-        )
+        ), i, z, inside=False)
     sweeps = segment_sweeps(S, G)
     tau = int(turns_to_turning_number(np.concatenate([sweeps, turns])))
     return CurveTurning(tau, sweeps, turns)

@@ -404,6 +404,10 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
         _refuse_cusps(shape, group)
     try:
         matching = matched_parts([x.path for x in g0], [x.path for x in g1], unpaired=unpaired)
+    except NotRegularError:  # a cusp inside a segment: name the file and the place that have it
+        _refuse_irregular(shape0, g0)
+        _refuse_irregular(shape1, g1)
+        raise
     except RegmorphError as exc:
         raise exc.with_source(n1)
     out: list[Pair] = []
@@ -439,6 +443,9 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
             i, j = a.index, b.index
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
             tlabel = job["label"]
+            if isinstance(smp, NotRegularError):
+                _refuse_irregular(shape0, [a])
+                _refuse_irregular(shape1, [b])
             if isinstance(smp, RegmorphError):  # the source's own problems name the source
                 raise smp.with_source(shape0.source if smp.message.startswith("source ") else shape1.source)
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
@@ -483,6 +490,7 @@ def _born_or_dying(part, sub: _Sub, shape: Shape, smp, layer: int) -> Pair:
     dying = part.target is None
     idx = sub.index
     if isinstance(smp, RegmorphError):
+        _refuse_irregular(shape, [sub])
         raise smp
     P = smp.P0
     _check(P, f"{'source' if dying else 'target'} subpath {idx}", shape.source, sub.outline)
@@ -506,6 +514,34 @@ def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:
                                   f"back-and-forth", source=shape.source)
 
 
+def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
+    """NotRegularError, named as in ``shape``'s file, for the first subpath of ``group`` whose
+    curve is not regular (a cusp inside a segment, found by its exact turning number).
+
+    Only for a morph that has already failed so: the matching and the sampler meet the cusp
+    on paths of either file, and this says which file, element and segment (numbered as in
+    the file's path data, whichever way round the subpath is morphed)."""
+    from .curve_turning import curve_turning
+    from .outline import where_is
+
+    for sub in group:
+        try:
+            curve_turning(sub.path)
+        except NotRegularError as exc:
+            seg, z = getattr(exc, "segment", None), getattr(exc, "point", None)
+            if sub.outline is None or seg is None:
+                raise NotRegularError(f"subpath {sub.index} is not regular: {exc.message}",
+                                      source=shape.source) from None
+            where = where_is(sub.outline, seg, z)
+            if getattr(exc, "inside", False):
+                raise NotRegularError(f"{where} has a cusp inside the segment: its direction reverses there; "
+                                      f"regmorph morphs outlines without cusps: smooth it or split it there",
+                                      source=shape.source) from None
+            raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
+                                  f"morphs outlines without cusps: round the point or remove the "
+                                  f"back-and-forth", source=shape.source) from None
+
+
 def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer: int) -> list[Pair]:
     """A layer without partner: every subpath shrinks into (or grows from) the layer's centre."""
     _refuse_cusps(shape, group)
@@ -513,6 +549,7 @@ def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer:
     jobs = [dict(path0=sub.path, path1=sub.path, samples=samples, align="none") for sub in group]
     for sub, smp in zip(group, sample_pairs(jobs)):
         if isinstance(smp, RegmorphError):
+            _refuse_irregular(shape, [sub])
             raise smp
         _check(smp.P0, f"{'source' if side == 0 else 'target'} subpath {sub.index}", shape.source, sub.outline)
         polys.append((sub.index, smp))

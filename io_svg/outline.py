@@ -436,10 +436,24 @@ def remove_spikes(outline: Outline, drawing_size: float) -> tuple[Outline, list[
     reversal between two longer pieces is a real cusp: it stays (see
     :func:`find_cusp`).
     """
+    from .retrace import inner_spike, retrace_cut, slow_cubics
+
     segs = list(outline.path)
     origin = list(outline.origin)
     notes: list[str] = []
     tol = SPIKE_TOL * drawing_size
+    kept, kept_origin = [], []
+    slow = set(slow_cubics(segs))
+    for i, (seg, num) in enumerate(zip(segs, origin)):  # a cubic whose tangent vanishes inside it
+        cut = inner_spike(seg, tol) if i in slow else None
+        if cut is not None and not isinstance(cut[0], Line):
+            x, y = file_point(outline, seg.start)
+            notes.append(f"{outline.label}: removed a spike inside {f'segment {num}' if num else 'its closing segment'}"
+                         f" near ({x:.4g}, {y:.4g}), where it doubles back by less than {tol:.2g} units (rounding)")
+        pieces = [seg] if cut is None else cut
+        kept += pieces
+        kept_origin += [num] * len(pieces)
+    segs, origin = kept, kept_origin
     k = 0
     guard = 4 * len(segs) + 4
     while k < len(segs) and len(segs) > 1 and guard > 0:
@@ -450,7 +464,32 @@ def remove_spikes(outline: Outline, drawing_size: float) -> tuple[Outline, list[
             continue
         la, lb = _seg_length(a), _seg_length(b)
         if min(la, lb) > tol:
-            k += 1
+            rest = retrace_cut(a, b, tol)
+            if rest is None:  # the two sides part: a real cusp
+                k += 1
+                continue
+            # A hair: the shorter piece runs back along the longer one (it paints nothing).
+            gone = (k - 1) % len(segs) if la <= lb else k
+            stays = k if la <= lb else (k - 1) % len(segs)
+            x, y = file_point(outline, a.end)
+            num = origin[gone]
+            which = f"segment {num}" if num else "its closing segment"
+            notes.append(f"{outline.label}: removed {which} at ({x:.4g}, {y:.4g}), a {min(la, lb):.2g}-unit "
+                         f"hair that runs back along the outline (it encloses no area)")
+            if rest:
+                segs[stays] = rest[0]
+                del segs[gone]
+                del origin[gone]
+            else:  # out and back the same length: both go, and the outline meets itself again
+                for j in sorted((gone, stays), reverse=True):
+                    del segs[j]
+                    del origin[j]
+                if len(segs) > 1:
+                    j = min(gone, stays) % len(segs)
+                    moved = _move_end(segs[j - 1], segs[j].start)
+                    if moved is not None:
+                        segs[j - 1] = moved
+            k = max(0, min(k, len(segs)) - 1)
             continue
         drop = (k - 1) % len(segs) if la <= lb else k  # the tiny one goes; its neighbour stretches over it
         dropped = segs[drop]

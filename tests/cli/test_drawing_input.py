@@ -45,6 +45,15 @@ NOTES = [
      "skipped use #1: it refers to '#nope', which is not an element of this file"),
     ("an element a renderer leaves out", SQUARE + '<circle cx="5" cy="5"/>',
      "skipped circle #1, which cannot be drawn: it has no r; expected a positive radius"),
+    ("a hair that runs back along the outline", '<path d="M2 2 L18 2 L18 18 L18 10 L2 10 Z"/>',
+     "path #1: removed segment 3 at (18, 18), a 8-unit hair that runs back along the outline (it encloses no "
+     "area)"),
+    ("a longer piece back over a hair", '<path d="M2 2 H18 V10 H21 H14 V18 H2 Z"/>',
+     "path #1: removed segment 3 at (21, 10), a 3-unit hair that runs back along the outline (it encloses no "
+     "area)"),
+    ("a spike inside a cubic", '<path d="M18 2 C18.001 2 10 2.01 2 2 V18 H18 Z"/>',
+     "path #1: removed a spike inside segment 1 near (18, 2), where it doubles back by less than 0.016 units "
+     "(rounding)"),
     ("a layer without partner", '<rect x="2" y="2" width="16" height="16"/>'
      '<rect x="5" y="5" width="4" height="4" fill="red"/>',
      "the layer painted #ff0000 (rect #2) has no partner in the target; it shrinks into its centre, "
@@ -67,9 +76,12 @@ ERRORS = [
      "path #1 is an open path that is only stroked (it has no Z and no fill): regmorph morphs closed "
      "outlines; closing it silently would change the shape: add Z to close it, or convert the stroke to a "
      "path (Inkscape: Stroke to Path)"),
-    ("a real cusp", '<path d="M2 2 L18 2 L18 18 L18 10 L2 10 Z"/>', (),
-     "path #1, segment 3 at (18, 18) is a cusp: the outline turns back on itself there; regmorph morphs "
+    ("a real cusp", '<path d="M2 10 L10 10 A4 4 0 0 1 10 2 L2 2 Z"/>', (),
+     "path #1, segment 2 at (10, 10) is a cusp: the outline turns back on itself there; regmorph morphs "
      "outlines without cusps: round the point or remove the back-and-forth"),
+    ("a real cusp inside a cubic", '<path d="M2 12 C18 20 2 20 18 12 V2 H2 Z"/>', (),
+     "path #1, segment 1 at (10, 18) has a cusp inside the segment: its direction reverses there; regmorph "
+     "morphs outlines without cusps: smooth it or split it there"),
     ("nothing visible", '<path d="M2 2 H18 V18 H2 Z" fill="none"/>', (),
      "no visible shape: path #1 draws nothing (no fill and no stroke, or hidden); give it a fill, "
      "or --select it by id"),
@@ -180,3 +192,19 @@ def test_fit_modes_and_the_box(tmp_path):
     # viewbox: the target's box centred onto the source's: (0, 0) -> (10, 10)
     data = json.loads((tmp_path / "viewbox.json").read_text())
     assert data["fit"]["translate"] == pytest.approx([10.0, 10.0])
+
+
+def test_cusp_inside_a_segment_names_its_file_either_way(tmp_path):
+    """The file with the cusp is named, and its segment numbered as in its path data, whether
+    it is the source or the target (the matching meets the cusp first either way)."""
+    cusp, plain = tmp_path / "cusp.svg", tmp_path / "plain.svg"
+    cusp.write_text(HEAD + '<path d="M2 12 C18 20 2 20 18 12 V2 H2 Z"/><path d="M3 3 H5 V5 H3 Z"/></svg>')
+    plain.write_text(HEAD + '<path d="M2 2 H18 V18 H2 Z"/><path d="M3 3 H6 V6 H3 Z"/></svg>')
+    line = (f"Error: {cusp}: path #1, segment 1 at (10, 18) has a cusp inside the segment: its direction "
+            f"reverses there; regmorph morphs outlines without cusps: smooth it or split it there")
+    for a, b in ((cusp, plain), (plain, cusp)):
+        out = tmp_path / "o.svg"
+        result = _run(a, b, "-o", out)
+        assert result.exit_code == 1, result.output
+        assert result.stderr.splitlines() == [line]
+        assert not out.exists()
