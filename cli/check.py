@@ -63,7 +63,7 @@ def _other_aligns(src, tgt, options, index, current):
 @allow_flips_option
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
 @quiet_option
-def check(source, target, samples, correspondence, align, select, subpath, unpaired, strokes, allow_flips,
+def check(source, target, samples, correspondence, align, select, subpath, unpaired, strokes, cusps, allow_flips,
           as_json, quiet):
     """Say whether SOURCE can be morphed into TARGET with these options, and why.
 
@@ -84,7 +84,7 @@ def check(source, target, samples, correspondence, align, select, subpath, unpai
     require_stdout()
     src, tgt = read_input(source), read_input(target)
     options = dict(samples=samples, correspondence=correspondence, align=align, select=select,
-                   subpath=subpath, unpaired=unpaired, strokes=strokes)
+                   subpath=subpath, unpaired=unpaired, strokes=strokes, cusps=cusps)
     inputs = prepare_inputs(src, tgt, **options)
     results = verdicts(inputs, allow_flips=allow_flips)
     records = []

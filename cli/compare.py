@@ -65,7 +65,7 @@ def format_table(rows) -> str:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of the table.")
 @quiet_option
 def compare(source, target, output, frames, filmstrip_frames, methods, samples, correspondence, align,
-            select, subpath, unpaired, strokes, allow_flips, as_json, quiet):
+            select, subpath, unpaired, strokes, cusps, allow_flips, as_json, quiet):
     """Compare regmorph, its crossing-free mode (regmorph-avoid, as morph
     --crossings avoid), the angle-length method (Sederberg et al. 1993), the
     same with uniform weights, and straight-line interpolation, on the same
@@ -110,7 +110,7 @@ def compare(source, target, output, frames, filmstrip_frames, methods, samples, 
     require_stdout()
     src, tgt = read_input(source), read_input(target)
     inputs = prepare_inputs(src, tgt, samples=samples, correspondence=correspondence, align=align,
-                            select=select, subpath=subpath, unpaired=unpaired, strokes=strokes)
+                            select=select, subpath=subpath, unpaired=unpaired, strokes=strokes, cusps=cusps)
     # Every method keeps all its frames: count them all before any is computed.
     check_part_limit(len(names) * len(inputs.pairs), inputs.source_name,
                      f"compare runs {len(names)} methods on {len(inputs.pairs)} subpath pairs")

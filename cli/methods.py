@@ -35,6 +35,15 @@ def allow_flips_option(f):
              "the fewest possible flips, each at the vertex that costs least work.")(f)
 
 
+def cusps_option(f):
+    """``--cusps refuse|cut``: a real cusp refused, or its tip cut off (io_svg.cusp_cut)."""
+    return click.option(
+        "--cusps", type=click.Choice(["refuse", "cut"]), default="refuse", show_default=True,
+        help="A real cusp (the outline turns back on itself while its sides part, as at the waist of "
+             "a B): refuse it, or cut its tip off (0.5 % of the drawing's size along the outline "
+             "either side, joined by a straight edge; said in a note).")(f)
+
+
 def strokes_option(f):
     """``--strokes auto|outline|centerline``: how stroked paths are read (io_svg.read.STROKE_MODES)."""
     return click.option(
@@ -62,6 +71,7 @@ def input_options(f):
         click.option("--unpaired", type=click.Choice(["refuse", "shrink"]), default="shrink",
                      show_default=True, help="Subpaths without a partner (as for morph)."),
         strokes_option,
+        cusps_option,
     ]
     for opt in reversed(opts):
         f = opt(f)

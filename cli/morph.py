@@ -11,7 +11,7 @@ from morphcore.errors import RegmorphError
 
 from .common import (SAMPLES, SAMPLES_HELP, FiniteFloatRange, LimitedInt, UsageProblem, check_certified, check_vertex_limit,
                      given_options, quiet_option, read_input)
-from .methods import allow_flips_option, extra_notes, method_option, strokes_option
+from .methods import allow_flips_option, cusps_option, extra_notes, method_option, strokes_option
 from .outputs import animation_options, build_shapes, check_filmstrip_path, resolve_animation
 from .report import build_report
 
@@ -56,6 +56,7 @@ MAX_FRAMES = 100_000
               help="Parts without a partner: shrink away / grow inside the part they belong to, "
                    "or refuse (stop with a message saying how the two shapes differ).")
 @strokes_option
+@cusps_option
 @click.option("--report", "report", metavar="FILE", default=None,
               help="Write a JSON report (inputs, turning numbers, per-frame certificates, timings); - for stdout.")
 @quiet_option
@@ -75,8 +76,8 @@ MAX_FRAMES = 100_000
 @allow_flips_option
 @animation_options
 def morph(source, target, output, frames, samples, duration, solver, correspondence, align,
-          select, source_select, target_select, fit, subpath, unpaired, strokes, report, quiet, diagonal, show_diagonals,
-          bspline, crossings, method, allow_flips, clean, **animation):
+          select, source_select, target_select, fit, subpath, unpaired, strokes, cusps, report, quiet, diagonal,
+          show_diagonals, bspline, crossings, method, allow_flips, clean, **animation):
     """Morph the drawing of SOURCE into that of TARGET; every frame is regular.
 
     Every visible shape is read, grouped by paint into layers; each layer
@@ -147,7 +148,7 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
         return _after_frames(output, len(frame_files), clean, quiet)
     inputs = prepare_inputs(shape0, tgt, samples=samples, correspondence=correspondence, align=align,
                             target_select=sel1, subpath=subpath, unpaired=unpaired, fit=fit,
-                            strokes=strokes)
+                            strokes=strokes, cusps=cusps)
     clock["read_sample"] = time.perf_counter()
     if not quiet:
         for note in inputs.notes:

@@ -404,7 +404,8 @@ def curve_turning(path, G: np.ndarray | None = None, ends: tuple[np.ndarray, np.
         prev = (i - 1) % S.m
         raise _located(NotRegularError(
             f"cusp at the start of segment {i} ({z.real:.6g}, {z.imag:.6g}): segment {prev} arrives "
-            f"there in the opposite direction (turn within {CUSP_MARGIN:g} rad of pi); remove the spike"
+            f"there in the opposite direction (turn within {CUSP_MARGIN:g} rad of pi); round the point, or "
+            f"morph with --cusps cut"
         ), i, z, inside=False)
     sweeps = segment_sweeps(S, G)
     tau = int(turns_to_turning_number(np.concatenate([sweeps, turns])))

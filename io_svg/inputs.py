@@ -18,6 +18,7 @@ from morphcore.errors import InputError, NotRegularError, RegmorphError
 from morphcore.polygon import check_regular
 
 from .flip_vertices import with_flip_vertices
+from .cusp_cut import CUSP_MODES
 from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pairs
@@ -253,6 +254,7 @@ def prepare_inputs(
     target_select: str | None = None,
     fit: str = "viewbox",
     strokes: str = "auto",
+    cusps: str = "refuse",
 ) -> MorphInputs:
     """Read, pair and sample two SVG drawings into polygon pairs ready to morph.
 
@@ -279,6 +281,9 @@ def prepare_inputs(
     strokes : {"auto", "outline", "centerline"}
         Stroked elements as the regions their strokes paint, as centrelines drawn
         with the stroke, or chosen per layer pair (:func:`choose_strokes`).
+    cusps : {"refuse", "cut"}
+        A real cusp is refused (NotRegularError naming it), or its tip is cut off
+        (:func:`io_svg.cusp_cut.cut_cusps`, with a note).
 
     Returns
     -------
@@ -300,6 +305,8 @@ def prepare_inputs(
         raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
+    if cusps not in CUSP_MODES:
+        raise InputError(f"{cusps!r} is not a valid cusps option, must be one of {', '.join(CUSP_MODES)}")
     shape0 = read_input_shape(source, name=source_name, subpath=subpath, strokes=strokes,
                               select=source_select if source_select is not None else select)
     shape1 = read_input_shape(target, name=target_name, subpath=subpath, strokes=strokes,
@@ -319,6 +326,8 @@ def prepare_inputs(
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     groups0, groups1 = _layer_groups(shape0), _layer_groups(shape1)
+    if cusps == "cut":
+        groups0, groups1 = _cusps_cut(shape0, groups0, notes), _cusps_cut(shape1, groups1, notes)
     if len(groups0) == 1 and len(groups1) == 1:
         layer_pairs = [(0, 0)]
     else:
@@ -374,6 +383,28 @@ def _layer_groups(shape: Shape) -> list[list[_Sub]]:
     for layer in shape.layers:
         out.append([_Sub(k + i, o.as_path(), o) for i, o in enumerate(layer.oriented)])
         k += len(layer.oriented)
+    return out
+
+
+def _cusps_cut(shape: Shape, groups: list[list[_Sub]], notes: list[str]) -> list[list[_Sub]]:
+    """``groups`` with the tip of every real cusp cut off (``--cusps cut``), said in ``notes``."""
+    from .cusp_cut import cut_cusps
+    from .outline import _extent
+
+    size = _extent([seg for g in groups for sub in g if sub.outline is not None for seg in sub.outline.path])
+    if not size > 0:
+        return groups
+    out = []
+    for g in groups:
+        kept = []
+        for sub in g:
+            if sub.outline is not None:
+                o, said = cut_cusps(sub.outline, size)
+                if said:
+                    notes.extend(f"{shape.source}: {m}" for m in said)
+                    sub = _Sub(sub.index, o.as_path(), o)
+            kept.append(sub)
+        out.append(kept)
     return out
 
 
@@ -511,7 +542,7 @@ def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:
         if where is not None:
             raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
                                   f"morphs outlines without cusps: round the point or remove the "
-                                  f"back-and-forth", source=shape.source)
+                                  f"back-and-forth, or pass --cusps cut to cut its tip off", source=shape.source)
 
 
 def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
@@ -535,11 +566,12 @@ def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
             where = where_is(sub.outline, seg, z)
             if getattr(exc, "inside", False):
                 raise NotRegularError(f"{where} has a cusp inside the segment: its direction reverses there; "
-                                      f"regmorph morphs outlines without cusps: smooth it or split it there",
-                                      source=shape.source) from None
+                                      f"regmorph morphs outlines without cusps: smooth it or split it there, "
+                                      f"or pass --cusps cut to cut its tip off", source=shape.source) from None
             raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
                                   f"morphs outlines without cusps: round the point or remove the "
-                                  f"back-and-forth", source=shape.source) from None
+                                  f"back-and-forth, or pass --cusps cut to cut its tip off",
+                                  source=shape.source) from None
 
 
 def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer: int) -> list[Pair]:

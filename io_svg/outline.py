@@ -446,14 +446,17 @@ def remove_spikes(outline: Outline, drawing_size: float) -> tuple[Outline, list[
     slow = set(slow_cubics(segs))
     for i, (seg, num) in enumerate(zip(segs, origin)):  # a cubic whose tangent vanishes inside it
         cut = inner_spike(seg, tol) if i in slow else None
-        if cut is not None and not isinstance(cut[0], Line):
+        if cut is not None and cut[1] != "line":
             x, y = file_point(outline, seg.start)
-            notes.append(f"{outline.label}: removed a spike inside {f'segment {num}' if num else 'its closing segment'}"
-                         f" near ({x:.4g}, {y:.4g}), where it doubles back by less than {tol:.2g} units (rounding)")
-        pieces = [seg] if cut is None else cut
+            which = f"segment {num}" if num else "its closing segment"
+            notes.append(f"{outline.label}: removed a spike inside {which} near ({x:.4g}, {y:.4g}), " + (
+                f"where it doubles back by less than {tol:.2g} units (rounding)" if cut[1] == "rounding" else
+                "a hair that runs back along the outline (it encloses no area)"))
+        pieces = [seg] if cut is None else cut[0]
         kept += pieces
         kept_origin += [num] * len(pieces)
-    segs, origin = kept, kept_origin
+    if kept:  # (a subpath of nothing but a hair keeps it: it has no area and is dropped as such)
+        segs, origin = kept, kept_origin
     k = 0
     guard = 4 * len(segs) + 4
     while k < len(segs) and len(segs) > 1 and guard > 0:

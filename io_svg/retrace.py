@@ -161,15 +161,17 @@ def slow_cubics(segs) -> list[int]:
 
 
 def inner_spike(seg, tol: float):
-    """What replaces ``seg`` when its tangent vanishes inside it: a list of one segment, or
-    None when it does not (or when it turns back there with more than ``tol`` on both
-    sides: a real cusp).
+    """What replaces ``seg`` when its tangent vanishes inside it, as ``(segments, why)``,
+    or None when it does not (or when it turns back there while its sides part: a real
+    cusp).
 
-    - It turns back a rounding-sized step from one end: the segment without that bit,
-      its cut end moved back onto that end (one segment).
-    - It only stops and goes on the same way: a cubic can do that only along a straight
-      line (its velocity is then (t - t0)^2 w), so it is that line (one segment, the
-      same points).
+    - ``"rounding"``: it turns back a rounding-sized step (``tol``) from one end: the
+      segment without that bit, its cut end moved back onto that end.
+    - ``"hair"``: one side of the cusp runs back along the other (within ``tol``; MDI's
+      ``C18 20 18.1 20 18 20``): what :func:`retrace_cut` keeps of the two sides, or a
+      line over the gap it leaves (none where there is no gap).
+    - ``"line"``: it only stops and goes on the same way: a cubic can do that only
+      along a straight line (its velocity is then (t - t0)^2 w), so it is that line.
     """
     if not isinstance(seg, CubicBezier):
         return None
@@ -178,12 +180,17 @@ def inner_spike(seg, tol: float):
         return None
     t0, back = found
     head, tail = seg.cropped(0.0, t0), seg.cropped(t0, 1.0)
-    if not back:  # only a velocity (t - t0)^2 w stops without turning: a straight piece
-        return [Line(seg.start, seg.end)] if seg.start != seg.end else None
+    if not back:
+        return ([Line(seg.start, seg.end)], "line") if seg.start != seg.end else None
     # The cut is where the speed is (all but) zero: the kept piece starts (ends) there with a
     # repeated control point, as it would at an exact cusp, its cut end on the segment's end.
     if _length(head) <= tol and _length(head) <= _length(tail):
-        return [CubicBezier(seg.start, seg.start, tail.control2, tail.end)]
+        return [CubicBezier(seg.start, seg.start, tail.control2, tail.end)], "rounding"
     if _length(tail) <= tol:
-        return [CubicBezier(head.start, head.control1, seg.end, seg.end)]
-    return None
+        return [CubicBezier(head.start, head.control1, seg.end, seg.end)], "rounding"
+    rest = retrace_cut(head, tail, tol)
+    if rest is None:
+        return None
+    if not rest and seg.start != seg.end:
+        rest = [Line(seg.start, seg.end)]
+    return rest, "hair"

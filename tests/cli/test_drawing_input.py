@@ -78,10 +78,11 @@ ERRORS = [
      "path (Inkscape: Stroke to Path)"),
     ("a real cusp", '<path d="M2 10 L10 10 A4 4 0 0 1 10 2 L2 2 Z"/>', (),
      "path #1, segment 2 at (10, 10) is a cusp: the outline turns back on itself there; regmorph morphs "
-     "outlines without cusps: round the point or remove the back-and-forth"),
+     "outlines without cusps: round the point or remove the back-and-forth, or pass --cusps cut to cut its "
+     "tip off"),
     ("a real cusp inside a cubic", '<path d="M2 12 C18 20 2 20 18 12 V2 H2 Z"/>', (),
      "path #1, segment 1 at (10, 18) has a cusp inside the segment: its direction reverses there; regmorph "
-     "morphs outlines without cusps: smooth it or split it there"),
+     "morphs outlines without cusps: smooth it or split it there, or pass --cusps cut to cut its tip off"),
     ("nothing visible", '<path d="M2 2 H18 V18 H2 Z" fill="none"/>', (),
      "no visible shape: path #1 draws nothing (no fill and no stroke, or hidden); give it a fill, "
      "or --select it by id"),
@@ -201,10 +202,38 @@ def test_cusp_inside_a_segment_names_its_file_either_way(tmp_path):
     cusp.write_text(HEAD + '<path d="M2 12 C18 20 2 20 18 12 V2 H2 Z"/><path d="M3 3 H5 V5 H3 Z"/></svg>')
     plain.write_text(HEAD + '<path d="M2 2 H18 V18 H2 Z"/><path d="M3 3 H6 V6 H3 Z"/></svg>')
     line = (f"Error: {cusp}: path #1, segment 1 at (10, 18) has a cusp inside the segment: its direction "
-            f"reverses there; regmorph morphs outlines without cusps: smooth it or split it there")
+            f"reverses there; regmorph morphs outlines without cusps: smooth it or split it there, or pass "
+            f"--cusps cut to cut its tip off")
     for a, b in ((cusp, plain), (plain, cusp)):
         out = tmp_path / "o.svg"
         result = _run(a, b, "-o", out)
         assert result.exit_code == 1, result.output
         assert result.stderr.splitlines() == [line]
         assert not out.exists()
+
+
+CUTS = [
+    ("at joints", '<path d="M2 10 L10 10 A4 4 0 0 1 10 2 L2 2 Z"/>',
+     ["path #1: cut the tip off the cusp of segment 2 at (10, 10), 0.04 units deep (--cusps cut)",
+      "path #1: cut the tip off the cusp of segment 3 at (10, 2), 0.04 units deep (--cusps cut)"]),
+    ("inside a cubic", '<path d="M2 12 C18 20 2 20 18 12 V2 H2 Z"/>',
+     ["path #1: cut the tip off the cusp of segment 1 at (10, 18), 0.09 units deep (--cusps cut)"]),
+]
+
+
+@pytest.mark.parametrize("body, notes", [c[1:] for c in CUTS], ids=[c[0] for c in CUTS])
+@pytest.mark.parametrize("command", ["morph", "check"])
+def test_cusps_cut(tmp_path, body, notes, command):
+    """``--cusps cut``: the refused cusps are cut, each said in a note; ``check`` agrees."""
+    src, tgt = _files(tmp_path, body)
+    out = tmp_path / "o.svg"
+    args = [command, str(src), str(tgt), "--cusps", "cut"] + (["-o", str(out), "--frames", "3"] if command == "morph"
+                                                                else [])
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    lines = result.stderr.splitlines()
+    for note in notes:
+        assert f"Note: {src}: {note}" in lines
+    assert sum("cut the tip off" in line for line in lines) == len(notes)
+    if command == "morph":
+        assert out.exists()

@@ -118,7 +118,7 @@ CASES = [
     ("zero-radius", lambda tmp: [_bad("zero-radius.svg"), str(OK)], lambda tmp: _bad("zero-radius.svg"),
      r"r='0'; expected a positive radius"),
     ("cusp", lambda tmp: [_bad("cusp.svg"), str(OK)], lambda tmp: _bad("cusp.svg"),
-     r"path #1, segment 3 at \(18, 18\) is a cusp: the outline turns back on itself there"),
+     r"path #1, segment 2 at \(10, 10\) is a cusp: the outline turns back on itself there"),
     ("turning-zero-infeasible",
      lambda tmp: [_bad("figure-eight.svg"), _bad("figure-eight-mirror.svg"), "--align", "none"],
      lambda tmp: _bad("figure-eight-mirror.svg"), r"turning number 0.*infeasible for t in \[.*Theorem A\.1"),

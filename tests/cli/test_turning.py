@@ -8,7 +8,8 @@ from regmorph_cli.main import main
 
 FIX = Path(__file__).resolve().parents[1] / "data" / "fixtures"
 SQUARE_SVG = b'<svg xmlns="http://www.w3.org/2000/svg"><rect width="10" height="10"/></svg>'
-CUSP_SVG = b'<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 0 L 10 0 L 5 0 L 5 5 Z"/></svg>'
+#: A real cusp: a line meeting a semicircle tangentially (a line out and back is a hair, removed).
+CUSP_SVG = b'<svg xmlns="http://www.w3.org/2000/svg"><path d="M 0 5 L 10 5 A 2.5 2.5 0 0 1 10 0 L 0 0 Z"/></svg>'
 HOLE_SVG = (b'<svg xmlns="http://www.w3.org/2000/svg"><path fill-rule="evenodd" '
             b'd="M 0 0 H 30 V 30 H 0 Z M 10 10 V 20 H 20 V 10 Z"/></svg>')
 
@@ -54,8 +55,9 @@ def test_several_files_json():
 def test_not_regular():
     r = run("turning", "-", input=CUSP_SVG)
     assert r.exit_code == 0
-    assert r.output == ("<stdin>: not regular (cusp at the start of segment 1 (10, 0): segment 0 arrives there in "
-                        "the opposite direction (turn within 1e-06 rad of pi); remove the spike)\n")
+    assert r.output == ("<stdin>: not regular (cusp at the start of segment 1 (10, 5): segment 0 arrives there in "
+                        "the opposite direction (turn within 1e-06 rad of pi); round the point, or morph with "
+                        "--cusps cut)\n")
 
 
 def test_missing_file():

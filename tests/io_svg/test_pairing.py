@@ -145,10 +145,10 @@ def test_errors_name_the_right_file():
 
 
 def test_non_regular_target_named():
-    # a spike: the path goes out and comes straight back (a cusp at (20, 5))
-    spike = "M0 0 H10 V5 H20 H10 V10 H0 Z"
-    with pytest.raises(NotRegularError, match=r'^b.svg: <path id="p">, segment 4 at \(20, 5\) is a cusp') as info:
-        prepare_inputs(("a.svg", path_svg("M0 0 H10 V10 H0 Z")), ("b.svg", path_svg(spike)))
+    # a real cusp: a line meeting a semicircle tangentially at (10, 10)
+    cusp = "M2 10 L10 10 A4 4 0 0 1 10 2 L2 2 Z"
+    with pytest.raises(NotRegularError, match=r'^b.svg: <path id="p">, segment 2 at \(10, 10\) is a cusp') as info:
+        prepare_inputs(("a.svg", path_svg("M0 0 H10 V10 H0 Z")), ("b.svg", path_svg(cusp)))
     assert info.value.source == "b.svg"
 
 

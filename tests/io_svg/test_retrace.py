@@ -63,9 +63,9 @@ def test_a_stationary_point_is_its_straight_line():
     seg = CubicBezier(0j, 10 + 0j, 0j, 10 + 0j)
     square = [seg, Line(10 + 0j, 10 + 10j), Line(10 + 10j, 10j), Line(10j, 0j)]
     assert slow_cubics(square) == [0]
-    assert inner_spike(seg, TOL) == [Line(0j, 10 + 0j)]
+    assert inner_spike(seg, TOL) == ([Line(0j, 10 + 0j)], "line")
     from svgpathtools import Path
-    assert abs(curve_turning(Path(*inner_spike(seg, TOL), *square[1:])).turning_number) == 1
+    assert abs(curve_turning(Path(*inner_spike(seg, TOL)[0], *square[1:])).turning_number) == 1
 
 
 def test_a_real_cusp_inside_a_cubic_stays():
@@ -78,3 +78,45 @@ def test_a_real_cusp_inside_a_cubic_stays():
 def test_smooth_cubics_are_not_even_looked_at():
     segs = list(parse_path("M0 0 C5 -5 10 5 15 0 C20 -5 25 5 30 0"))
     assert slow_cubics(segs) == []
+
+
+@given(st.floats(0.2, 3.9), st.floats(0, 2 * np.pi), st.floats(0.01, 100))
+def test_tangent_cusps_are_cut_thin_and_regular(radius, angle, scale):
+    """A rectangle with a semicircular bite out of one side (two cusps where the bite meets the
+    side), of random bite radius, turned and scaled at random: the cut outline is regular, has
+    the rectangle's turning number, and lies within the cut depth of the original."""
+    from svgpathtools import Path
+
+    from io_svg.cusp_cut import CUT_DEPTH, cut_cusps
+    from io_svg.outline import Outline, _extent
+
+    u = scale * complex(np.cos(angle), np.sin(angle))
+
+    def pt(z):
+        w = u * z
+        return f"{w.real!r} {w.imag!r}"
+
+    r = radius * abs(u)
+    d = f"M{pt(2j * radius)} L{pt(8 + 2j * radius)} A{r!r} {r!r} 0 0 1 {pt(8)} L{pt(0)} Z"
+    segs = list(parse_path(d))
+    outline = Outline(segs, True, list(range(1, len(segs) + 1)), "path #1", np.eye(3))
+    size = _extent(segs)
+    cut, notes = cut_cusps(outline, size)
+    assert len(notes) == 2
+    assert abs(curve_turning(Path(*cut.path)).turning_number) == 1
+    pts = np.concatenate([np.asarray(s.point(np.linspace(0, 1, 65))) for s in cut.path])
+    dense = np.concatenate([np.asarray(s.point(np.linspace(0, 1, 1001))) for s in segs])
+    assert np.abs(pts[:, None] - dense[None, :]).min(axis=1).max() <= CUT_DEPTH * size
+
+
+def test_a_cubic_hair_goes():
+    """MDI flask-off's ``C18 20 18.1 20 18 20``: out and back inside one cubic; it goes, and
+    a cubic whose sides part (a real cusp) stays."""
+    hair = CubicBezier(18 + 20j, 18 + 20j, 18.1 + 20j, 18 + 20j)
+    assert inner_spike(hair, TOL) == ([], "hair")
+    hair2 = CubicBezier(18 + 20j, 18 + 20j, 18.1 + 20j, 18.001 + 20j)  # back a little short of its start
+    pieces, why = inner_spike(hair2, TOL)
+    assert why == "hair" and len(pieces) == 1
+    assert pieces[0].start == hair2.start and pieces[0].end == hair2.end
+    assert all(abs(pieces[0].point(t).imag - 20) < 1e-12 for t in np.linspace(0, 1, 9))
+    assert inner_spike(CubicBezier(2 + 12j, 18 + 20j, 2 + 20j, 18 + 12j), TOL) is None
