@@ -105,7 +105,7 @@ def seeded_parameters(groups, C) -> list:
     cid = np.array([C.index[id(tracks[t].curve)] for t in tid], dtype=np.int64)
     n = c_size[cid]
     rows = np.repeat(np.arange(len(tid)), n)
-    idx = np.repeat(c_start[cid] - np.cumsum(n) + n, n) + np.arange(n.sum())
+    idx = _spans(c_start[cid], n)
     need = ell[idx] * np.maximum(np.sqrt(hull[idx] / t_eps[tid][rows]), kappa[idx] / (2 * MAX_CHORD_ANGLE))
     off = np.array([tracks[t].off for t in tid])
     plain = np.array([len(tracks[t].ku) == 2 and tracks[t].ku[1] == 1 and tracks[t].kr[1] == 1 for t in tid])
@@ -191,6 +191,11 @@ def seeded_parameters(groups, C) -> list:
     return np.split(xa[order], np.cumsum(np.bincount(eg, minlength=G))[:-1])
 
 
+def _spans(first: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """The indices ``first[i]`` to ``first[i] + size[i] - 1`` of every i, laid end to end."""
+    return np.repeat(first - np.cumsum(size) + size, size) + np.arange(size.sum())
+
+
 def _limit(keys: np.ndarray, limit: np.ndarray, at: np.ndarray) -> np.ndarray:
     """``limit`` of the corner at each ``at`` (keys sorted), inf where none is."""
     if not keys.size:
@@ -211,7 +216,7 @@ def _corners(C, tid, cid, off, plain):
     ell, _, kappa, bend, s0, _, c_start, c_size, seg_first = C.seed_tables
     m = C.m[cid]
     rows = np.repeat(np.arange(len(tid)), m)
-    j = np.repeat(C.base[cid] - np.cumsum(m) + m, m) + np.arange(m.sum())
+    j = _spans(C.base[cid], m)
     theta = C.turns[j]
     corner = (np.abs(theta) > CORNER_TOL) & plain[rows]
     rows, j, theta = rows[corner], j[corner], theta[corner]
