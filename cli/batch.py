@@ -59,7 +59,8 @@ INTERRUPT_GRACE_S = 10.0
 #: imports it where it needs it (once per worker), a one-contour job never does.
 PRELOAD = ("regmorph_cli.morph", "regmorph_cli.network_opts", "regmorph_cli.outputs", "regmorph_cli.report", "regmorph_cli.stream",
            "regmorph_cli.parts", "regmorph_cli.collisions", "regmorph_cli.progress",
-           "io_svg.inputs", "io_svg.fit", "io_svg.stroke_outline", "io_svg.write", "io_svg.clearance", "io_svg.numbers",
+           "io_svg.inputs", "io_svg.fit", "io_svg.stroke_outline", "io_svg.write", "io_svg.clearance",
+           "io_svg.vertex_clearance", "io_svg.numbers",
            "io_svg.raster", "io_svg.atomic", "io_svg.filecache", "morphcore.pipeline", "morphcore.nesting_repair",
            "difflib")  # click's suggestions for a mistyped option
 
@@ -78,7 +79,7 @@ class Job:
     @property
     def args(self) -> list:
         """The arguments of ``regmorph morph`` for this job."""
-        return [self.source, self.target, "-o", self.output, *self.options]
+        return [self.source, self.target, "--output", self.output, *self.options]  # long: click tries a short one as long first
 
     def result(self, status: int, error: str | None = None, seconds: float = 0.0,
                notes: list | None = None, skipped: bool = False) -> dict:
