@@ -74,8 +74,19 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
         table = R * N >= _TABLE_MIN_VALUES  # enough numbers to pay for the table of moves
         return [text for lo in range(0, R, step)
                 for text in _short_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix, table)]
-    scale = int(_POW10[decimals])
     ndig = max(decimals + 1, len(str(top)))
+    a, m = a.reshape(R, N), m.reshape(R, N)
+    step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay bounded
+    return [text for lo in range(0, R, step)
+            for text in _long_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix, ndig)]
+
+
+def _long_rows(a: np.ndarray, m: np.ndarray, decimals: int, prefix, suffix, ndig: int) -> list[str]:
+    """:func:`compact_rows` of the rows ``a`` (R, N) (``m`` = |a|), every number written in
+    ``ndig`` digit places before the unused ones are dropped (the same for every block)."""
+    R, N = a.shape
+    a, m = a.reshape(-1), m.reshape(-1)
+    scale = int(_POW10[decimals])
     groups = -(-ndig // 4)
     width = 4 * groups
     G = np.empty((a.size, groups), dtype=np.int64)

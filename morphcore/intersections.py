@@ -25,9 +25,10 @@ from __future__ import annotations
 import numpy as np
 
 from .polygon import next_vertices
+from .tolerances import SWEEP_RUN_PAIRS
 
 __all__ = ["ORIENTATION_TOL", "crossing_pairs", "self_intersections", "simple_frames", "crossing_frames",
-           "edge_crossings", "box_pairs_per_frame"]
+           "edge_crossings", "box_pairs_per_frame", "box_pair_runs"]
 
 #: An orientation (a cross product) smaller than this fraction of the squared
 #: frame size counts as zero: the point is on the line.
@@ -146,14 +147,16 @@ def _sweep(x0: np.ndarray, x1: np.ndarray):
     return order, cnt, per_frame
 
 
-def _y_overlapping(order, cnt, y0, y1, frames_wanted):
-    """The sweep's candidates (flat indices a < b) of the wanted sets whose [y0, y1] (T, n) overlap too."""
+def _y_overlapping(order, cnt, y0, y1, frames_wanted, start: int = 0, stop: int | None = None):
+    """The sweep's candidates (flat indices a < b) of the wanted sets whose [y0, y1] (T, n) overlap too;
+    with ``start``, ``stop``: those of the sorted positions start to stop only."""
     T, n = y0.shape
-    cnt = np.where(frames_wanted[order // n], cnt, 0)
+    stop = T * n if stop is None else stop
+    cnt = np.where(frames_wanted[order[start:stop] // n], cnt[start:stop], 0)
     total = int(cnt.sum())
     first = np.cumsum(cnt) - cnt
-    pos = np.repeat(np.arange(T * n) - first + 1, cnt)
-    a = order[np.repeat(np.arange(T * n), cnt)]
+    pos = np.repeat(np.arange(start, stop) - first + 1, cnt)
+    a = order[np.repeat(np.arange(start, stop), cnt)]
     b = order[np.arange(total) + pos]
     y0, y1 = y0.ravel(), y1.ravel()
     keep = (y0[a] <= y1[b]) & (y0[b] <= y1[a])
@@ -181,6 +184,27 @@ def box_pairs_per_frame(lo: np.ndarray, hi: np.ndarray, limit: int | None = None
     if limit is not None and float(per_frame.sum()) > limit:
         return None
     return _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], np.ones(T, dtype=bool))
+
+
+def box_pair_runs(lo: np.ndarray, hi: np.ndarray, pairs: int | None = None):
+    """:func:`box_pairs_per_frame`'s pairs (``a``, ``b``), in runs of about ``pairs`` (default
+    :data:`~morphcore.tolerances.SWEEP_RUN_PAIRS`) x-overlapping candidates each: the same
+    pairs in the same order, laid end to end, with bounded temporaries (the edges of a
+    subpath shrunk to a point all overlap: their pairs are quadratic).
+
+    >>> lo = np.array([[[0, 0], [1, 1], [5, 5]]], float)
+    >>> [[v.tolist() for v in run] for run in box_pair_runs(lo, lo + 2, pairs=1)]
+    [[[0], [1]], [[], []]]
+    """
+    T, n = lo.shape[:2]
+    if n < 2:
+        return
+    order, cnt, _ = _sweep(lo[..., 0], hi[..., 0])
+    run = (np.cumsum(cnt) - cnt) // (SWEEP_RUN_PAIRS if pairs is None else pairs)
+    cuts = np.concatenate([[0], np.flatnonzero(np.diff(run)) + 1, [T * n]]).tolist()
+    wanted = np.ones(T, dtype=bool)
+    for start, stop in zip(cuts[:-1], cuts[1:]):
+        yield _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], wanted, start, stop)
 
 
 def _meeting(work: np.ndarray):

@@ -530,12 +530,13 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     Every frame with a fault is marked: the same tests (the same orientation
     tolerance per frame, the same point tests) run on a superset of the pairs
     :func:`nesting_faults` tests (boxes widened by :data:`_FRAME_PAD`), found by
-    one sort-and-sweep over the edges of all frames
-    (:func:`morphcore.intersections.box_pairs_per_frame`), O(TN log(TN)) for N
-    edges per frame. A frame with two parts nearly touching where no fault is may
-    be marked too; callers run :func:`nesting_faults` on the marked ones.
+    one sort-and-sweep over the edges of all frames, whose pairs are tested in
+    runs of a bounded size (:func:`morphcore.intersections.box_pair_runs`),
+    O(TN log(TN)) for N edges per frame, plus the pairs. A frame with two parts
+    nearly touching where no fault is may be marked too; callers run
+    :func:`nesting_faults` on the marked ones.
     """
-    from .intersections import box_pairs_per_frame
+    from .intersections import box_pair_runs, box_pairs_per_frame
 
     parents = np.asarray(parents, dtype=np.int64)
     T = len(frames[0]) if frames else 0
@@ -562,13 +563,13 @@ def fault_frames(frames: list[np.ndarray], parents) -> np.ndarray:
     B = np.concatenate([next_vertices(frames[q]) for q in parts], axis=1)
     owner = np.repeat(parts, [frames[q].shape[1] for q in parts])
     m = A.shape[1]
-    a, b = box_pairs_per_frame(np.minimum(A, B) - pad, np.maximum(A, B) + pad)
-    oi, oj = owner[a % m], owner[b % m]
-    keep = (oi != oj) & ((parents[oi] == oj) | (parents[oj] == oi) | ((parents[oi] == parents[oj]) & (parents[oi] >= 0)))
-    a, b = a[keep], b[keep]
     A2, B2 = A.reshape(-1, 2), B.reshape(-1, 2)
-    hit = _meet(A2, B2, a, b, tol[a // m])
-    out[a[hit] // m] = True
+    for a, b in box_pair_runs(np.minimum(A, B) - pad, np.maximum(A, B) + pad):  # bounded runs of pairs
+        oi, oj = owner[a % m], owner[b % m]
+        keep = (oi != oj) & ((parents[oi] == oj) | (parents[oj] == oi) | ((parents[oi] == parents[oj]) & (parents[oi] >= 0)))
+        a, b = a[keep], b[keep]
+        hit = _meet(A2, B2, a, b, tol[a // m])
+        out[a[hit] // m] = True
     for c in np.flatnonzero(parents >= 0):  # a hole's first vertex outside its contour
         out |= ~points_in_polygon(frames[c][:, 0], frames[int(parents[c])])
     if sibs.any():  # two holes of one contour, one inside the other: only boxes that meet

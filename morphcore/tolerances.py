@@ -46,6 +46,7 @@ __all__ = [
     "WINDING_CHUNK_VALUES",
     "GAP_CHUNK_VERTICES",
     "GAP_CHUNK_PAIRS",
+    "SWEEP_RUN_PAIRS",
     "TABLE",
 ]
 
@@ -169,6 +170,11 @@ GAP_CHUNK_VERTICES = 1 << 14
 #: distances, about 150 bytes each: about 40 MB. A subpath shrinking to a point puts
 #: all its vertices in one cell, so a grid of 16 000 vertices had 3.6 million pairs.
 GAP_CHUNK_PAIRS = 1 << 18
+#: x-overlapping candidate pairs per run of a sort-and-sweep whose pairs are consumed
+#: run by run (intersections.box_pair_runs: the nesting check of all frames), about
+#: 100 bytes each: about 50 MB. The 54 KB elsevier logo's morph made them all at once
+#: (800 MB).
+SWEEP_RUN_PAIRS = 1 << 19
 
 #: The table: name -> (value, what it bounds), for documentation and tests.
 TABLE = {name: globals()[name] for name in __all__ if name != "TABLE"}
