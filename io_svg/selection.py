@@ -150,6 +150,9 @@ def parts_of(items: list[Item], budget: list[int], notes: list[str], *, lenient:
                 notes.extend(spike_notes)
                 if spike_notes:  # pieces removed: other points
                     points = None
+                    if not o.path or not has_area(o):  # nothing but spikes and hairs
+                        flat.append(str(o.index))
+                        continue
             check_size(o, it.label if len(outs) == 1 else f"{it.label} subpath {o.index}", points)
             kept.append(o)
         if flat and kept:

@@ -51,6 +51,8 @@ NOTES = [
     ("a longer piece back over a hair", '<path d="M2 2 H18 V10 H21 H14 V18 H2 Z"/>',
      "path #1: removed segment 3 at (21, 10), a 3-unit hair that runs back along the outline (it encloses no "
      "area)"),
+    ("a subpath of nothing but hairs", '<path d="M2 2 H18 V18 H2 Z M5 5 L10 5 L5 5 L5 9 Z"/>',
+     "path #1: dropped subpath 1, which encloses no area"),
     ("a spike inside a cubic", '<path d="M18 2 C18.001 2 10 2.01 2 2 V18 H18 Z"/>',
      "path #1: removed a spike inside segment 1 near (18, 2), where it doubles back by less than 0.016 units "
      "(rounding)"),
