@@ -453,6 +453,12 @@ def remove_spikes(outline: Outline, drawing_size: float) -> tuple[Outline, list[
                 f"where it doubles back by less than {tol:.2g} units (rounding)" if cut[1] == "rounding" else
                 "a hair that runs back along the outline (it encloses no area)"))
         pieces = [seg] if cut is None else cut[0]
+        if not pieces and seg.start != seg.end:  # the hair leaves a gap: the segment before spans it
+            moved = _move_end(kept[-1], seg.end) if kept else None
+            if moved is None:
+                pieces = [seg]
+            else:
+                kept[-1] = moved
         kept += pieces
         kept_origin += [num] * len(pieces)
     if kept:  # (a subpath of nothing but a hair keeps it: it has no area and is dropped as such)

@@ -184,13 +184,15 @@ def inner_spike(seg, tol: float):
         return ([Line(seg.start, seg.end)], "line") if seg.start != seg.end else None
     # The cut is where the speed is (all but) zero: the kept piece starts (ends) there with a
     # repeated control point, as it would at an exact cusp, its cut end on the segment's end.
-    if _length(head) <= tol and _length(head) <= _length(tail):
-        return [CubicBezier(seg.start, seg.start, tail.control2, tail.end)], "rounding"
-    if _length(tail) <= tol:
-        return [CubicBezier(head.start, head.control1, seg.end, seg.end)], "rounding"
+    lh, lt = _length(head), _length(tail)
+    if max(lh, lt) > tol or retrace_cut(head, tail, tol) is None:
+        if lh <= tol and lh <= lt:
+            return [CubicBezier(seg.start, seg.start, tail.control2, tail.end)], "rounding"
+        if lt <= tol:
+            return [CubicBezier(head.start, head.control1, seg.end, seg.end)], "rounding"
     rest = retrace_cut(head, tail, tol)
     if rest is None:
         return None
-    if not rest and seg.start != seg.end:
+    if not rest and abs(seg.end - seg.start) > tol:
         rest = [Line(seg.start, seg.end)]
-    return rest, "hair"
+    return rest, "hair"  # (none left: the caller joins its neighbours over the gap, at most tol)

@@ -114,9 +114,12 @@ def test_a_cubic_hair_goes():
     a cubic whose sides part (a real cusp) stays."""
     hair = CubicBezier(18 + 20j, 18 + 20j, 18.1 + 20j, 18 + 20j)
     assert inner_spike(hair, TOL) == ([], "hair")
-    hair2 = CubicBezier(18 + 20j, 18 + 20j, 18.1 + 20j, 18.001 + 20j)  # back a little short of its start
-    pieces, why = inner_spike(hair2, TOL)
-    assert why == "hair" and len(pieces) == 1
-    assert pieces[0].start == hair2.start and pieces[0].end == hair2.end
-    assert all(abs(pieces[0].point(t).imag - 20) < 1e-12 for t in np.linspace(0, 1, 9))
+    hair2 = CubicBezier(18 + 20j, 18 + 20j, 18.1 + 20j, 18.001 + 20j)  # back a little short of its start:
+    assert inner_spike(hair2, TOL) == ([], "hair")  # the segment before is stretched over the gap
+    from io_svg.outline import Outline, remove_spikes
+    square = [Line(0j, 18 + 20j), hair2, Line(18.001 + 20j, 30j), Line(30j, 0j)]
+    out, notes = remove_spikes(Outline(square, True, [1, 2, 3, 4], "path #1", np.eye(3)), 20.0)
+    assert len(out.path) == 3 and out.path[0].end == out.path[1].start == 18.001 + 20j
+    assert notes == ["path #1: removed a spike inside segment 2 near (18, 20), a hair that runs back along "
+                     "the outline (it encloses no area)"]
     assert inner_spike(CubicBezier(2 + 12j, 18 + 20j, 2 + 20j, 18 + 12j), TOL) is None
