@@ -20,6 +20,7 @@ from morphcore.polygon import check_regular
 from .flip_vertices import with_flip_vertices
 from .cusp_cut import CUSP_MODES
 from .pairing import UNPAIRED_MODES, matched_parts
+from .part_notes import summarised
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pairs
 
@@ -503,7 +504,7 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
         elif lj is not None and _holds(matching.target, lj):
             p.parent = at1[matching.target[lj].parent]
     for side, name in ((0, n0), (1, n1)):  # one note per file: what dies there, what is born
-        said = [text for s, text in matching.notes if s == side]
+        said = summarised([text for s, text in matching.notes if s == side])
         if said:
             notes.append(f"{name}: {'; '.join(said)}")
     return out
