@@ -181,10 +181,12 @@ def morph(source, target, output, frames, samples, duration, solver, corresponde
 
     parts = settle_parts(inputs, results, repair=method == "regmorph")  # nesting kept, crossings counted
     clock["morph"] = time.perf_counter()
-    if not quiet:
-        for m in results:
+    if not quiet:  # named like the warnings: the target file (and the pair, for compound shapes)
+        compound = len(results) > 1 and len(results) == len(inputs.pairs)
+        for k, m in enumerate(results):
+            where = f"{inputs.target_name}: {inputs.pairs[k].label}" if compound else inputs.target_name
             for note in [*m.notes, *extra_notes(m)]:  # extra: flips, a baseline's bad frames
-                click.echo(f"Note: {note}", err=True)
+                click.echo(f"Note: {where}: {note}", err=True)
     # warnings, even with -q; with --crossings avoid, why the frames that still cross do
     for line in parts_warnings(parts, times, inputs.target_name, reasons=crossing_reasons(inputs, results)):
         click.echo(f"Warning: {line}", err=True)

@@ -37,8 +37,8 @@ def test_default_avoids_crossings(tmp_path):
     assert cross["min_narrowest_width_ratio"] >= 0.8
     assert report["all_regular"] is True
     assert _new_crossing_frames(out) == 0  # the written frames, read back
-    assert ("Note: to avoid self-crossings the shape morphs as a network with 8 automatic diagonal(s) "
-            "(section 8.1)") in r.stderr
+    assert (f"Note: {UNDO_REDO[1]}: to avoid self-crossings the shape morphs as a network with 8 automatic "
+            f"diagonal(s) (section 8.1)") in r.stderr
     assert "Warning" not in r.stderr
 
 

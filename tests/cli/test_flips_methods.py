@@ -32,7 +32,7 @@ def test_allow_flips_makes_exactly_one_flip_at_the_reported_vertex(tmp_path):
     r = run("morph", *LIMACON, "--allow-flips", "--frames", "31", "-o", str(tmp_path / "out.svg"),
             "--report", str(tmp_path / "r.json"))
     assert r.exit_code == 0, r.output
-    assert f"Note: flip at vertex {planned['vertex']} " in r.output
+    assert f"Note: {LIMACON[1]}: flip at vertex {planned['vertex']} " in r.output
     rep = json.loads((tmp_path / "r.json").read_text())
     (pair,) = rep["pairs"]
     assert [f["vertex"] for f in pair["flips"]] == [planned["vertex"]]
@@ -50,7 +50,7 @@ def test_method_animates_a_baseline(tmp_path, method):
     assert r.exit_code == 0, r.output
     assert out.read_text().startswith("<?xml") or out.read_text().startswith("<svg")
     if method == "angle-length":
-        assert "Note: angle-length is a baseline without guarantees" in r.output
+        assert f"Note: {QUAD[1]}: angle-length is a baseline without guarantees" in r.output
 
 
 def test_bad_method_is_a_usage_error(tmp_path):
