@@ -33,6 +33,9 @@ class PartsCheck:
     nesting_adjusted_frames: list[int]
     crossing_frames: list[int] | None
     frames: int
+    #: What breaks the nesting first: ``(file, words)``, e.g. ``("a.svg", "source subpath 1
+    #: leaves its contour (source subpath 0)")``; None when it holds (or is not known).
+    first_fault: tuple[str, str] | None = None
 
     def as_report(self, times) -> dict:
         return {
@@ -54,19 +57,39 @@ def settle_parts(inputs, results, *, repair: bool = True, crossings: bool = True
     parents = [-1 if p.parent is None else p.parent for p in inputs.pairs]
     if repair:
         res = keep_nested(frames, parents)
-        failed, adjusted = np.flatnonzero(~res.ok), np.flatnonzero(res.adjusted)
+        failed, adjusted, faults = np.flatnonzero(~res.ok), np.flatnonzero(res.adjusted), res.faults
     else:
-        from morphcore.nesting import nesting_ok_frames
+        from morphcore.nesting import frame_faults
 
-        failed = np.flatnonzero(~nesting_ok_frames(frames, parents)) if len(frames) > 1 else []
-        adjusted = []
+        faults = frame_faults(frames, parents) if len(frames) > 1 else {}
+        failed, adjusted = sorted(faults), []
     crossing = None
     if crossings:
         new = np.zeros(T, dtype=bool)
         for m in results:
             new |= _new_crossings(m, adjusted, T)
         crossing = [int(f) for f in np.flatnonzero(new)]
-    return PartsCheck(len(failed) == 0, [int(f) for f in failed], [int(f) for f in adjusted], crossing, T)
+    first = _fault_words(inputs, faults[int(failed[0])][0]) if len(failed) else None
+    return PartsCheck(len(failed) == 0, [int(f) for f in failed], [int(f) for f in adjusted], crossing, T, first)
+
+
+_WHY = {"crosses its parent": "crosses its contour ({})", "leaves its parent": "leaves its contour ({})",
+        "crosses a sibling": "crosses {}", "lies inside a sibling": "lies inside {}"}
+
+
+def _fault_words(inputs, fault) -> tuple[str, str]:
+    """``(file, words)`` for one ``(part, other, why)`` of :func:`morphcore.nesting.nesting_faults`:
+    the part named as the notes name it, by the file whose subpaths both parts are (the
+    source's when both files have them)."""
+    part, other, why = fault
+    a, b = inputs.pairs[part], inputs.pairs[other]
+    if a.source_index is not None and b.source_index is not None:
+        side, name, i, j = "source", inputs.source_name, a.source_index, b.source_index
+    elif a.target_index is not None and b.target_index is not None:
+        side, name, i, j = "target", inputs.target_name, a.target_index, b.target_index
+    else:  # a part born in one file against one dying in the other
+        return inputs.target_name, f"{a.label} " + _WHY[why].format(b.label)
+    return name, f"{side} subpath {i} " + _WHY[why].format(f"{side} subpath {j}")
 
 
 def _new_crossings(m, adjusted, T: int) -> np.ndarray:
@@ -95,9 +118,11 @@ def parts_warnings(check: PartsCheck, times, name: str, reasons=()) -> list[str]
     out = []
     if not check.nesting_ok:
         f = check.nesting_failed_frames
-        out.append(f"{name}: {len(f)} of {check.frames} frames break the nesting (a hole crosses its "
-                   f"contour or another hole; first at t = {times[f[0]]:.4g}); see nesting_failed_frames "
-                   f"in --report")
+        what = "a hole crosses its contour or another hole"
+        if check.first_fault is not None:  # the file whose part breaks out, and which part
+            name, what = check.first_fault
+        out.append(f"{name}: {len(f)} of {check.frames} frames break the nesting ({what}; first at "
+                   f"t = {times[f[0]]:.4g}); see nesting_failed_frames in --report")
     if check.crossing_frames:
         f = check.crossing_frames
         out.append(f"{name}: {len(f)} of {check.frames} frames have new self-crossings (first at "

@@ -39,7 +39,8 @@ import numpy as np
 from .polygon import next_vertices
 
 __all__ = ["Containment", "box_pairs", "containment", "points_in_polygon", "grid_in_polygon", "segments_cross",
-           "nesting_faults", "fault_frames", "frame_faults", "nesting_ok_frames", "part_fits", "scaled_fit", "scaled_fits", "free_point"]
+           "nesting_faults", "fault_frames", "frame_faults", "nesting_ok_frames", "part_fits", "scaled_fit", "scaled_fits", "free_point",
+           "edge_distances", "clear_point"]
 
 #: Orientations (cross products) below this fraction of the squared size of
 #: the segments' box count as zero, so that touching counts as crossing.
@@ -661,6 +662,18 @@ def _direct_room(points: np.ndarray, V: np.ndarray) -> np.ndarray:
     return out
 
 
+def _free_grid(region: np.ndarray, holes: list[np.ndarray], n: int) -> np.ndarray:
+    """The points of an n x n grid over the region's box (cell centres) inside ``region``
+    and outside every hole: (k, 2)."""
+    lo, hi = region.min(axis=0), region.max(axis=0)
+    g = (np.arange(n) + 0.5) / n
+    xs, ys = lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])
+    free = grid_in_polygon(xs, ys, region).reshape(-1)
+    for h in holes:
+        free &= ~grid_in_polygon(xs, ys, h).reshape(-1)
+    return np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)[free]
+
+
 def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -> np.ndarray | None:
     """A point inside ``region`` and outside every hole, with room around it, near ``want``.
 
@@ -678,16 +691,56 @@ def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) ->
     >>> bool(p.min() > 0 and p.max() < 10 and p.max() > 5)   # in the square, outside the hole
     True
     """
-    lo, hi = region.min(axis=0), region.max(axis=0)
-    g = (np.arange(FREE_GRID) + 0.5) / FREE_GRID
-    xs, ys = lo[0] + g * (hi[0] - lo[0]), lo[1] + g * (hi[1] - lo[1])
-    grid = np.stack(np.meshgrid(xs, ys), -1).reshape(-1, 2)
-    free = grid_in_polygon(xs, ys, region).reshape(-1)
-    for h in holes:
-        free &= ~grid_in_polygon(xs, ys, h).reshape(-1)
-    if not free.any():
+    pts = _free_grid(region, holes, FREE_GRID)
+    if not len(pts):
         return None
-    pts = grid[free]
     room = _room(pts, [region, *holes])
     pts = pts[room >= FREE_ROOM * room.max()]
     return pts[int(np.argmin(np.sum((pts - want) ** 2, axis=1)))].copy()
+
+
+#: Grid per side on which :func:`clear_point` looks for a point.
+CLEAR_GRID = 64
+
+
+def edge_distances(points: np.ndarray, boundaries: list[np.ndarray]) -> np.ndarray:
+    """Exact distance from each point (m, 2) to the nearest edge of the closed polygons
+    ``boundaries``: (m,). Unlike :func:`_room` (vertices and edge midpoints), a long
+    straight edge passing near a point counts."""
+    Q = np.concatenate(boundaries)
+    D = np.concatenate([next_vertices(B) for B in boundaries]) - Q
+    L2 = np.einsum("ij,ij->i", D, D)
+    L2 = np.where(L2 == 0, 1.0, L2)
+    out = np.empty(len(points))
+    step = max(1, _ROOM_BLOCK // max(len(Q), 1))
+    for s in range(0, len(points), step):
+        W = points[s:s + step, None] - Q  # (k, m, 2)
+        t = np.clip(np.einsum("kmj,mj->km", W, D) / L2, 0.0, 1.0)
+        W -= t[..., None] * D
+        out[s:s + step] = np.sqrt(np.einsum("kmj,kmj->km", W, W).min(axis=1))
+    return out
+
+
+def clear_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """:func:`free_point` with exact room: a point of a :data:`CLEAR_GRID` grid over the
+    region's box, inside ``region`` and outside every hole, with at least
+    :data:`FREE_ROOM` of the largest distance to the edges found, the nearest such to
+    ``want``; and its distance to the edges (:func:`edge_distances`). None when no grid
+    point is free.
+
+    A disc of that radius about the point lies in the free region, so any polygon
+    within it fits there.
+
+    >>> sq = np.array([[0, 0], [10, 0], [10, 10], [0, 10]], float)
+    >>> p, r = clear_point(sq, [sq / 2], np.array([9.0, 9.0]))
+    >>> bool(r > 0.5 and p.min() > 5), bool(np.isclose(r, edge_distances(p[None], [sq, sq / 2])[0]))
+    (True, True)
+    """
+    pts = _free_grid(region, holes, CLEAR_GRID)
+    if not len(pts):
+        return None
+    room = edge_distances(pts, [region, *holes])
+    keep = room >= FREE_ROOM * room.max()
+    pts, room = pts[keep], room[keep]
+    k = int(np.argmin(np.sum((pts - want) ** 2, axis=1)))
+    return pts[k].copy(), float(room[k])

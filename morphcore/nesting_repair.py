@@ -16,6 +16,14 @@ frame stays exactly as regular as the morph made it (its certificate holds
 unchanged), and frames that keep their nesting are not touched: the inputs at
 t = 0 and t = 1 never change. Parts are settled parents first, so a hole that
 was shrunk carries its islands with it.
+
+``free_point`` measures room to the vertices and edge midpoints only, so near a long
+straight edge (a stroked icon's outline) its centre may sit on the boundary and no
+factor fits. Such a part is settled again about :func:`morphcore.nesting.clear_point`'s
+centre, whose room is measured to the edges: ``MARGIN`` times that room over the part's
+reach from the centre always fits (the part lies in a disc of the free region), however
+small that makes it. Only frames the first pass could not settle take this path, so every
+other output stays as it was.
 """
 
 from __future__ import annotations
@@ -24,12 +32,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .nesting import frame_faults, free_point, part_fits, scaled_fits
+from .nesting import clear_point, frame_faults, free_point, part_fits, scaled_fit, scaled_fits
 
 __all__ = ["NestingResult", "keep_nested", "MIN_SIGMA"]
 
-#: The smallest homothety factor tried; a part that needs less is left as it is
-#: and its frame is reported as failing.
+#: The smallest homothety factor taken about free_point's centre; a part that needs
+#: less is settled again about clear_point's (:func:`_clearing`, no floor there).
 MIN_SIGMA = 1e-3
 #: The factor used is this fraction of the largest one found: the part keeps a
 #: gap of about 10 % of its distance to the centre of the homothety.
@@ -90,7 +98,7 @@ def _settle_frames(frames, parents, order, kids, faulty) -> np.ndarray:
         if p < 0:
             continue
         sibs = settled.setdefault(p, [])
-        todo, centres = [], []
+        todo, centres, unfit = [], [], []
         for g, polys in enumerate(frames):
             if (c not in faulty[g] and shrunk[g].isdisjoint(sibs)) or part_fits(polys[c], polys[p],
                                                                                 [polys[s] for s in sibs]):
@@ -99,6 +107,8 @@ def _settle_frames(frames, parents, order, kids, faulty) -> np.ndarray:
             if a is not None:
                 todo.append(g)
                 centres.append(a)
+            else:
+                unfit.append(g)
         if todo:
             a = np.array(centres)
             fits = scaled_fits(np.stack([frames[g][c] for g in todo]), a, np.stack([frames[g][p] for g in todo]),
@@ -110,14 +120,48 @@ def _settle_frames(frames, parents, order, kids, faulty) -> np.ndarray:
                 lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
             sigma = MARGIN * lo  # off the touching position, so that rounding in the output cannot cross
             ok = (sigma >= MIN_SIGMA) & fits(sigma)
-            for k in np.flatnonzero(ok).tolist():
-                g, s_k, a_k = todo[k], float(sigma[k]), a[k]
-                for x in _subtree(c, kids):
-                    frames[g][x] = a_k + s_k * (frames[g][x] - a_k)
-                moved[g] = True
-                shrunk[g].add(c)
+            done = [(todo[k], a[k], float(sigma[k])) for k in np.flatnonzero(ok).tolist()]
+            unfit.extend(todo[k] for k in np.flatnonzero(~ok).tolist())
+        else:
+            done = []
+        for g in sorted(unfit):  # no fit about free_point's centre (its room is to vertices only)
+            found = _clearing(frames[g][c], frames[g][p], [frames[g][s] for s in sibs])
+            if found is not None:
+                done.append((g, *found))
+        for g, a_k, s_k in done:
+            for x in _subtree(c, kids):
+                frames[g][x] = a_k + s_k * (frames[g][x] - a_k)
+            moved[g] = True
+            shrunk[g].add(c)
         sibs.append(c)
     return moved
+
+
+def _clearing(P, parent, siblings):
+    """``(a, sigma)``: a homothety about a point ``a`` of the free region with room
+    measured to the edges (:func:`morphcore.nesting.clear_point`) that makes ``P`` fit,
+    or None (no free grid point).
+
+    The largest fitting ``sigma`` is bisected as in :func:`_settle_frames`; should that
+    fail (a fit that is not monotone in ``sigma``), ``sigma`` is ``MARGIN`` times the
+    clearance over ``P``'s reach from ``a``, which puts ``P`` in a disc that lies in the
+    free region: it fits however small that makes it (no :data:`MIN_SIGMA` floor: a hole
+    shrunk to a speck inside its contour is what a user accepts, not one drawn outside it).
+    """
+    found = clear_point(parent, siblings, P.mean(axis=0))
+    if found is None:
+        return None
+    a, room = found
+    fits = scaled_fit(P, a, parent, siblings)
+    lo, hi = 0.0, 1.0
+    for _ in range(_STEPS):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if fits(mid) else (lo, mid)
+    reach = float(np.sqrt(np.max(np.sum((P - a) ** 2, axis=1))))
+    for sigma in (MARGIN * lo, min(1.0, MARGIN * room / reach) if reach > 0 else 1.0):
+        if sigma > 0 and fits(sigma):
+            return a, sigma
+    return None
 
 
 def keep_nested(frames: list[np.ndarray], parents) -> NestingResult:

@@ -144,3 +144,53 @@ def test_room_of_real_icons_is_the_same_by_either_path(name):
         for points in (grid, np.concatenate([region, *holes])):
             room = _same_bits(points, V)
             assert room.tobytes() == nesting._room(points, [region, *holes]).tobytes()
+
+
+def _star(rng, R, k):
+    """A star-shaped polygon about the origin with k vertices (angles jittered about
+    2 pi i / k, so never a sliver): long straight edges, the kind free_point's room (to
+    vertices and edge midpoints only) misjudges."""
+    th = 2 * np.pi * (np.arange(k) + rng.uniform(-0.3, 0.3, k)) / k
+    r = R * rng.uniform(0.4, 1.0, k)
+    return np.c_[r * np.cos(th), r * np.sin(th)]
+
+
+def _blob(rng, centre, rho, k):
+    """A small wobbly polygon of k vertices drawn clockwise (a hole)."""
+    th = np.linspace(0, 2 * np.pi, k, endpoint=False)[::-1]
+    r = rho * (1 + 0.3 * np.cos(3 * th + rng.uniform(0, 2 * np.pi)))
+    return np.c_[centre[0] + r * np.cos(th), centre[1] + r * np.sin(th)]
+
+
+@examples(150)
+@given(st.integers(0, 2**32 - 1))
+def test_property_keep_nested_settles_every_frame_by_a_homothety(seed):
+    """A contour with long straight edges and one or two holes anywhere (inside, across the
+    contour, outside, across each other), at scales 1e-3..1e3: after keep_nested every frame
+    keeps the nesting, every moved hole is a homothety of itself (factor in (0, 1]), and the
+    frames that kept their nesting are untouched."""
+    rng = np.random.default_rng(seed)
+    R, T, holes = 10.0 ** rng.uniform(-3, 3), 4, int(rng.integers(1, 3))
+    k = int(rng.integers(3, 10))
+    parts = [np.stack([_star(rng, R, k) for _ in range(T)])]
+    for _ in range(holes):
+        k = int(rng.integers(3, 40))
+        parts.append(np.stack([_blob(rng, rng.uniform(-1.2, 1.2, 2) * R, R * 10.0 ** rng.uniform(-2, -0.3), k)
+                               for _ in range(T)]))
+    parents = [-1] + [0] * holes
+    before = [P.copy() for P in parts]
+    was_ok = [nesting_faults([P[f] for P in before], parents) == [] for f in range(T)]
+    res = keep_nested(parts, parents)
+    assert res.ok.all(), res.faults
+    for f in range(T):
+        assert nesting_faults([P[f] for P in parts], parents) == []
+        np.testing.assert_array_equal(parts[0][f], before[0][f])  # the contour never moves
+        if was_ok[f]:
+            assert not res.adjusted[f]
+            for P, B in zip(parts, before):
+                np.testing.assert_array_equal(P[f], B[f])
+        for P, B in zip(parts[1:], before[1:]):
+            d, d0 = P[f] - P[f][0], B[f] - B[f][0]
+            s = np.linalg.norm(d) / np.linalg.norm(d0)
+            assert 0 < s <= 1 + 1e-12
+            np.testing.assert_allclose(d, s * d0, rtol=0, atol=1e-9 * R)
