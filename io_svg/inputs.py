@@ -18,6 +18,7 @@ from morphcore.errors import InputError, NotRegularError, RegmorphError
 from morphcore.polygon import check_regular
 
 from .flip_vertices import with_flip_vertices
+from .cusp_cut import CUSP_MODES
 from .pairing import UNPAIRED_MODES, matched_parts
 from .read import Document, Shape, read_shape
 from .sample import ALIGN_MODES, sample_pairs
@@ -253,6 +254,7 @@ def prepare_inputs(
     target_select: str | None = None,
     fit: str = "viewbox",
     strokes: str = "auto",
+    cusps: str = "refuse",
 ) -> MorphInputs:
     """Read, pair and sample two SVG drawings into polygon pairs ready to morph.
 
@@ -279,6 +281,9 @@ def prepare_inputs(
     strokes : {"auto", "outline", "centerline"}
         Stroked elements as the regions their strokes paint, as centrelines drawn
         with the stroke, or chosen per layer pair (:func:`choose_strokes`).
+    cusps : {"refuse", "cut"}
+        A real cusp is refused (NotRegularError naming it), or its tip is cut off
+        (:func:`io_svg.cusp_cut.cut_cusps`, with a note).
 
     Returns
     -------
@@ -300,6 +305,8 @@ def prepare_inputs(
         raise InputError(f"{align!r} is not a valid align option, must be one of {', '.join(ALIGN_MODES)}")
     if unpaired not in UNPAIRED_MODES:
         raise InputError(f"{unpaired!r} is not a valid unpaired option, must be one of {', '.join(UNPAIRED_MODES)}")
+    if cusps not in CUSP_MODES:
+        raise InputError(f"{cusps!r} is not a valid cusps option, must be one of {', '.join(CUSP_MODES)}")
     shape0 = read_input_shape(source, name=source_name, subpath=subpath, strokes=strokes,
                               select=source_select if source_select is not None else select)
     shape1 = read_input_shape(target, name=target_name, subpath=subpath, strokes=strokes,
@@ -319,6 +326,8 @@ def prepare_inputs(
     n0, n1 = shape0.source, shape1.source
     notes = [f"{n0}: {m}" for m in shape0.notes] + [f"{n1}: {m}" for m in shape1.notes]
     groups0, groups1 = _layer_groups(shape0), _layer_groups(shape1)
+    if cusps == "cut":
+        groups0, groups1 = _cusps_cut(shape0, groups0, notes), _cusps_cut(shape1, groups1, notes)
     if len(groups0) == 1 and len(groups1) == 1:
         layer_pairs = [(0, 0)]
     else:
@@ -377,6 +386,28 @@ def _layer_groups(shape: Shape) -> list[list[_Sub]]:
     return out
 
 
+def _cusps_cut(shape: Shape, groups: list[list[_Sub]], notes: list[str]) -> list[list[_Sub]]:
+    """``groups`` with the tip of every real cusp cut off (``--cusps cut``), said in ``notes``."""
+    from .cusp_cut import cut_cusps
+    from .outline import _extent
+
+    size = _extent([seg for g in groups for sub in g if sub.outline is not None for seg in sub.outline.path])
+    if not size > 0:
+        return groups
+    out = []
+    for g in groups:
+        kept = []
+        for sub in g:
+            if sub.outline is not None:
+                o, said = cut_cusps(sub.outline, size)
+                if said:
+                    notes.extend(f"{shape.source}: {m}" for m in said)
+                    sub = _Sub(sub.index, o.as_path(), o)
+            kept.append(sub)
+        out.append(kept)
+    return out
+
+
 def _layer_label(shape: Shape, k: int | None) -> str:
     layer = shape.layers[k] if k is not None and shape.layers else None
     if layer is None:
@@ -404,6 +435,10 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
         _refuse_cusps(shape, group)
     try:
         matching = matched_parts([x.path for x in g0], [x.path for x in g1], unpaired=unpaired)
+    except NotRegularError:  # a cusp inside a segment: name the file and the place that have it
+        _refuse_irregular(shape0, g0)
+        _refuse_irregular(shape1, g1)
+        raise
     except RegmorphError as exc:
         raise exc.with_source(n1)
     out: list[Pair] = []
@@ -439,6 +474,9 @@ def _morph_layer(shape0, shape1, g0, g1, samples, correspondence, align, unpaire
             i, j = a.index, b.index
             label = f"subpath {i}" if i == j else f"source subpath {i} / target subpath {j}"
             tlabel = job["label"]
+            if isinstance(smp, NotRegularError):
+                _refuse_irregular(shape0, [a])
+                _refuse_irregular(shape1, [b])
             if isinstance(smp, RegmorphError):  # the source's own problems name the source
                 raise smp.with_source(shape0.source if smp.message.startswith("source ") else shape1.source)
             _check(smp.P0, f"source subpath {i}" if compound else "source", n0, a.outline)
@@ -483,6 +521,7 @@ def _born_or_dying(part, sub: _Sub, shape: Shape, smp, layer: int) -> Pair:
     dying = part.target is None
     idx = sub.index
     if isinstance(smp, RegmorphError):
+        _refuse_irregular(shape, [sub])
         raise smp
     P = smp.P0
     _check(P, f"{'source' if dying else 'target'} subpath {idx}", shape.source, sub.outline)
@@ -503,7 +542,36 @@ def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:
         if where is not None:
             raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
                                   f"morphs outlines without cusps: round the point or remove the "
-                                  f"back-and-forth", source=shape.source)
+                                  f"back-and-forth, or pass --cusps cut to cut its tip off", source=shape.source)
+
+
+def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
+    """NotRegularError, named as in ``shape``'s file, for the first subpath of ``group`` whose
+    curve is not regular (a cusp inside a segment, found by its exact turning number).
+
+    Only for a morph that has already failed so: the matching and the sampler meet the cusp
+    on paths of either file, and this says which file, element and segment (numbered as in
+    the file's path data, whichever way round the subpath is morphed)."""
+    from .curve_turning import curve_turning
+    from .outline import where_is
+
+    for sub in group:
+        try:
+            curve_turning(sub.path)
+        except NotRegularError as exc:
+            seg, z = getattr(exc, "segment", None), getattr(exc, "point", None)
+            if sub.outline is None or seg is None:
+                raise NotRegularError(f"subpath {sub.index} is not regular: {exc.message}",
+                                      source=shape.source) from None
+            where = where_is(sub.outline, seg, z)
+            if getattr(exc, "inside", False):
+                raise NotRegularError(f"{where} has a cusp inside the segment: its direction reverses there; "
+                                      f"regmorph morphs outlines without cusps: smooth it or split it there, "
+                                      f"or pass --cusps cut to cut its tip off", source=shape.source) from None
+            raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
+                                  f"morphs outlines without cusps: round the point or remove the "
+                                  f"back-and-forth, or pass --cusps cut to cut its tip off",
+                                  source=shape.source) from None
 
 
 def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer: int) -> list[Pair]:
@@ -513,6 +581,7 @@ def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer:
     jobs = [dict(path0=sub.path, path1=sub.path, samples=samples, align="none") for sub in group]
     for sub, smp in zip(group, sample_pairs(jobs)):
         if isinstance(smp, RegmorphError):
+            _refuse_irregular(shape, [sub])
             raise smp
         _check(smp.P0, f"{'source' if side == 0 else 'target'} subpath {sub.index}", shape.source, sub.outline)
         polys.append((sub.index, smp))
