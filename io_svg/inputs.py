@@ -541,9 +541,14 @@ def _refuse_cusps(shape: Shape, group: list[_Sub]) -> None:
     for sub in group:
         where = find_cusp(sub.outline) if sub.outline is not None else None
         if where is not None:
-            raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
-                                  f"morphs outlines without cusps: round the point or remove the "
-                                  f"back-and-forth, or pass --cusps cut to cut its tip off", source=shape.source)
+            raise _cusp_error(where, shape.source)
+
+
+def _cusp_error(where: str, source: str) -> NotRegularError:
+    """The refusal of a real cusp at a joint, ``where`` as :func:`io_svg.outline.where_is` names it."""
+    return NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph morphs outlines "
+                           f"without cusps: round the point or remove the back-and-forth, or pass --cusps cut to "
+                           f"cut its tip off", source=source)
 
 
 def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
@@ -569,10 +574,7 @@ def _refuse_irregular(shape: Shape, group: list[_Sub]) -> None:
                 raise NotRegularError(f"{where} has a cusp inside the segment: its direction reverses there; "
                                       f"regmorph morphs outlines without cusps: smooth it or split it there, "
                                       f"or pass --cusps cut to cut its tip off", source=shape.source) from None
-            raise NotRegularError(f"{where} is a cusp: the outline turns back on itself there; regmorph "
-                                  f"morphs outlines without cusps: round the point or remove the "
-                                  f"back-and-forth, or pass --cusps cut to cut its tip off",
-                                  source=shape.source) from None
+            raise _cusp_error(where, shape.source) from None
 
 
 def _vanishing_layer(shape: Shape, group: list[_Sub], side: int, samples, layer: int) -> list[Pair]:

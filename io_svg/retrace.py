@@ -53,19 +53,29 @@ def _distance_to_polyline(z: np.ndarray, line: np.ndarray) -> np.ndarray:
     return np.abs(w - u * d).min(axis=1)
 
 
-def _nearest(seg, z: complex) -> float:
-    """The parameter of ``seg``'s point nearest ``z`` (dense points, then golden section)."""
-    t = _DENSE
-    i = int(np.argmin(np.abs(_points(seg, t) - z)))
-    lo, hi = t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)]
+def _golden_min(f, lo: float, hi: float) -> float:
+    """Where ``f`` is least in [lo, hi] (golden-section search, :data:`_REFINE_STEPS` steps)."""
     g = (np.sqrt(5.0) - 1) / 2
     for _ in range(_REFINE_STEPS):
         a, b = hi - g * (hi - lo), lo + g * (hi - lo)
-        if abs(seg.point(a) - z) <= abs(seg.point(b) - z):
+        if f(a) <= f(b):
             hi = b
         else:
             lo = a
     return (lo + hi) / 2
+
+
+def _velocity(d0, d1, d2, u):
+    """A cubic's velocity / 3 at ``u``, from its control points' differences (broadcasting)."""
+    v = 1 - u
+    return v * v * d0 + 2 * v * u * d1 + u * u * d2
+
+
+def _nearest(seg, z: complex) -> float:
+    """The parameter of ``seg``'s point nearest ``z`` (dense points, then golden section)."""
+    t = _DENSE
+    i = int(np.argmin(np.abs(_points(seg, t) - z)))
+    return _golden_min(lambda u: abs(seg.point(u) - z), t[max(i - 1, 0)], t[min(i + 1, len(t) - 1)])
 
 
 def _with_start(seg, z: complex):
@@ -120,23 +130,14 @@ def _cusp_parameter(seg: CubicBezier) -> tuple[float, bool] | None:
     d0, d1, d2 = P[1] - P[0], P[2] - P[1], P[3] - P[2]
 
     def velocity(u):
-        v = 1 - u
-        return v * v * d0 + 2 * v * u * d1 + u * u * d2
+        return _velocity(d0, d1, d2, u)
 
     s = np.abs(velocity(_DENSE))
     top = s.max()
     if not top > 0:
         return None
     i = int(np.argmin(s[1:-1])) + 1
-    lo, hi = _DENSE[i - 1], _DENSE[i + 1]
-    g = (np.sqrt(5.0) - 1) / 2
-    for _ in range(_REFINE_STEPS):
-        x, y = hi - g * (hi - lo), lo + g * (hi - lo)
-        if abs(velocity(x)) <= abs(velocity(y)):
-            hi = y
-        else:
-            lo = x
-    t0 = (lo + hi) / 2
+    t0 = _golden_min(lambda u: abs(velocity(u)), _DENSE[i - 1], _DENSE[i + 1])
     if not (_END < t0 < 1.0 - _END) or abs(velocity(t0)) > CUSP_SPEED * top:
         return None
     h = _SIDE * min(t0, 1.0 - t0)
@@ -152,9 +153,7 @@ def slow_cubics(segs) -> list[int]:
         return []
     P = np.array([[seg.start, seg.control1, seg.control2, seg.end] for seg in (segs[i] for i in at)])
     d = np.diff(P, axis=1)  # (m, 3)
-    u = _DENSE[None, :]
-    v = 1 - u
-    s = np.abs(v * v * d[:, :1] + 2 * v * u * d[:, 1:2] + u * u * d[:, 2:])
+    s = np.abs(_velocity(d[:, :1], d[:, 1:2], d[:, 2:], _DENSE[None, :]))
     top = s.max(axis=1)
     slow = (s[:, 1:-1].min(axis=1) <= _FAST * top) & (top > 0)
     return [at[k] for k in np.flatnonzero(slow)]
