@@ -106,7 +106,7 @@ def _new_crossings(m, adjusted, T: int) -> np.ndarray:
         new[list(rep.frames)] = True
         ends = rep.end_crossings
     if len(redo):
-        frames = m.frames[redo]
+        frames = m.frames if rep is None else m.frames[redo]  # (every frame: no copy)
         if ends is None and m.setup.P0.shape == m.setup.P1.shape == frames.shape[1:]:
             # The inputs counted with the frames, in one call: each frame's count is its own.
             counts = self_intersections(np.concatenate([np.stack([m.setup.P0, m.setup.P1]), frames]))

@@ -111,6 +111,18 @@ def _planes(arrays):
 _CHUNK_VALUES = 1 << 15
 
 
+def _turns(dot, cross, L, Ln):
+    """An upper bound on the turn at each corner from its edges' dot and absolute cross products
+    (and their lengths ``L``, ``Ln``): at most the angle, capped at pi / 2 where it is acute."""
+    return np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
+
+
+def _with_margin(v, big):
+    """Clearances ``v`` less the rounding margins (:data:`_REL_MARGIN`, :data:`_ABS_MARGIN`
+    times the largest coordinate ``big``), never below zero."""
+    return np.maximum(v * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
+
+
 def _corners(x, y, offs, sizes):
     """The edges (``ex``, ``ey``, lengths ``L``, the next edge's ``Ln``), the dot and absolute
     cross products of each edge and the next (``dot``, ``cross``), ``unsafe`` (module notes)
@@ -148,7 +160,7 @@ def _bounds(x, y, lay, sizes, big):
     # 2. Chains of two blocks: each edge direction within w / 2 of one direction u,
     # w the chain's turning, or else monotone along the blocks' chords.
     if lay.union_first.size:
-        turn = np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
+        turn = _turns(dot, cross, L, Ln)
         del cross, dot
         L += Ln  # |e_k| + |e_{k+1}|
         chain = _turn_bounds(turn, L, lay)
@@ -169,8 +181,8 @@ def _bounds(x, y, lay, sizes, big):
         per_block = np.minimum(per_block, ends)
     bound[np.isnan(bound)] = 0.0
     per_block[np.isnan(per_block)] = 0.0
-    safe = np.maximum(bound * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
-    block_safe = np.maximum(per_block * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
+    safe = _with_margin(bound, big)
+    block_safe = _with_margin(per_block, big)
     return safe, unsafe, block_safe, lay.block_sizes
 
 

@@ -68,15 +68,13 @@ def compact_rows(ints: np.ndarray, decimals: int, prefix: np.ndarray, suffix: np
     top = int(m.max())
     if not top < EXACT_LIMIT:
         return None
+    a, m = a.reshape(R, N), m.reshape(R, N)
+    step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay in cache, bounded
     if decimals <= _SHORT_DECIMALS and top < _SHORT_WHOLE * 10 ** decimals:
-        a, m = a.reshape(R, N), m.reshape(R, N)
-        step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay in cache
         table = R * N >= _TABLE_MIN_VALUES  # enough numbers to pay for the table of moves
         return [text for lo in range(0, R, step)
                 for text in _short_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix, table)]
     ndig = max(decimals + 1, len(str(top)))
-    a, m = a.reshape(R, N), m.reshape(R, N)
-    step = max(1, _BLOCK_VALUES // N)  # rows at a time: the temporaries stay bounded
     return [text for lo in range(0, R, step)
             for text in _long_rows(a[lo:lo + step], m[lo:lo + step], decimals, prefix, suffix, ndig)]
 

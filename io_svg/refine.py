@@ -166,7 +166,7 @@ class CurveSet:
         return joint[corner], j[corner]
 
 
-def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> list:
+def refine_groups(groups, curves: CurveSet | None = None) -> list:
     """Refine every group; per group the sorted parameters u, or the error that refuses it.
 
     Parameters
@@ -186,8 +186,7 @@ def refine_groups(groups, curves: CurveSet | None = None, seed: bool = True) -> 
     K = len(groups[0][0])
     tracks = [tr for trs, _ in groups for tr in trs]
     C = CurveSet([tr.curve for tr in tracks]) if curves is None else curves
-    if seed:
-        groups = [(trs, u) for (trs, _), u in zip(groups, seeded_parameters(groups, C))]
+    groups = [(trs, u) for (trs, _), u in zip(groups, seeded_parameters(groups, C))]
     t_cid = np.array([C.index[id(tr.curve)] for tr in tracks], dtype=np.int64)
     t_off = np.array([tr.off for tr in tracks])
     t_eps = np.array([tr.eps for tr in tracks])

@@ -54,26 +54,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .clearance import _corners, _planes, _shifted
+from .clearance import (_CHUNK_VALUES, _MAX_COORDINATE, _TURN_LIMIT, _corners, _planes,
+                        _shifted, _turns, _with_margin)
 
 __all__ = ["vertex_clearance"]
 
-#: Total turning of a chain accepted by kind 2 (below pi, with room for rounding).
-_TURN_LIMIT = math.pi - 1e-6
 #: Most vertices of a small block.
 _SMALL = 4
 #: Fewest small blocks of a polygon of more than 4 vertices (a chain is then at most
 #: two fifths of it: it never closes on itself).
 _MIN_SMALL = 5
-#: Relative and absolute (times the largest coordinate) margins taken off the bounds.
-_REL_MARGIN = 1e-9
-_ABS_MARGIN = 1e-12
-#: Coordinates up to which squares of differences stay far from overflow.
-_MAX_COORDINATE = 1e150
 #: Pairs of small blocks overlapping in x allowed per small block before the bounds give up.
 _MAX_PAIRS_PER_BLOCK = 16
-#: Vertices (frames x vertices) that :func:`_bounds` works on at a time.
-_CHUNK_VALUES = 1 << 15
 
 
 def vertex_clearance(arrays, reach: float):
@@ -111,7 +103,7 @@ def _bounds(x, y, lay, sizes, big, reach):
     else:
         np.minimum(local, far, out=local)
     local[np.isnan(local)] = 0.0
-    vertex_safe = np.maximum(local * (1.0 - _REL_MARGIN) - _ABS_MARGIN * big, 0.0)
+    vertex_safe = _with_margin(local, big)
     return vertex_safe.min(axis=1), unsafe, vertex_safe
 
 
@@ -126,7 +118,7 @@ def _kinds(x, y, lay, sizes, reach):
     # 2. Chains of two small blocks: each edge direction within w / 2 of one direction u.
     chains = np.full_like(nearest, np.inf)
     if lay.first.size:
-        turn = np.where(dot > 0, np.minimum(cross / dot, 0.5 * np.pi), np.pi - cross / (L * Ln))
+        turn = _turns(dot, cross, L, Ln)
         del cross, dot
         L += Ln  # |e_k| + |e_{k+1}|
         near = _near_pairs(L, offs)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from morphcore.distinct import distinct, median
+from morphcore.polygon import ring_neighbours
 from morphcore.tolerances import GAP_CHUNK_PAIRS, GAP_CHUNK_VERTICES
 
 from .svgtree import Drawing  # svgwrite-identical output without its import (io_svg.svgtree)
@@ -262,7 +263,7 @@ def _least_gaps(arrays, frames: np.ndarray, reach: float, keep: np.ndarray | Non
     V = np.concatenate([F[frames] for F in arrays], axis=1) if len(arrays) > 1 else arrays[0][frames]
     N = V.shape[1]
     offs = np.cumsum([0] + [F.shape[1] for F in arrays])
-    nxt = np.concatenate([np.roll(np.arange(a, b), -1) for a, b in zip(offs[:-1], offs[1:])])
+    nxt = ring_neighbours(np.diff(offs))[0]
     if keep is None:
         sel = np.arange(k * N)
     else:

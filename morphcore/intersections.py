@@ -203,8 +203,9 @@ def box_pair_runs(lo: np.ndarray, hi: np.ndarray, pairs: int | None = None):
     run = (np.cumsum(cnt) - cnt) // (SWEEP_RUN_PAIRS if pairs is None else pairs)
     cuts = np.concatenate([[0], np.flatnonzero(np.diff(run)) + 1, [T * n]]).tolist()
     wanted = np.ones(T, dtype=bool)
+    y0, y1 = np.ascontiguousarray(lo[..., 1]), np.ascontiguousarray(hi[..., 1])  # raveled per run: once
     for start, stop in zip(cuts[:-1], cuts[1:]):
-        yield _y_overlapping(order, cnt, lo[..., 1], hi[..., 1], wanted, start, stop)
+        yield _y_overlapping(order, cnt, y0, y1, wanted, start, stop)
 
 
 def _meeting(work: np.ndarray):

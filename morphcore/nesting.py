@@ -695,9 +695,7 @@ def free_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) ->
     pts = _free_grid(region, holes, FREE_GRID)
     if not len(pts):
         return None
-    room = _room(pts, [region, *holes])
-    pts = pts[room >= FREE_ROOM * room.max()]
-    return pts[int(np.argmin(np.sum((pts - want) ** 2, axis=1)))].copy()
+    return _roomiest_near(pts, _room(pts, [region, *holes]), want)[0]
 
 
 #: Grid per side on which :func:`clear_point` looks for a point.
@@ -740,7 +738,12 @@ def clear_point(region: np.ndarray, holes: list[np.ndarray], want: np.ndarray) -
     pts = _free_grid(region, holes, CLEAR_GRID)
     if not len(pts):
         return None
-    room = edge_distances(pts, [region, *holes])
+    return _roomiest_near(pts, edge_distances(pts, [region, *holes]), want)
+
+
+def _roomiest_near(pts, room, want):
+    """``(point, its room)``: of the points ``pts`` with at least :data:`FREE_ROOM` of the
+    most ``room``, the one nearest ``want``."""
     keep = room >= FREE_ROOM * room.max()
     pts, room = pts[keep], room[keep]
     k = int(np.argmin(np.sum((pts - want) ** 2, axis=1)))
